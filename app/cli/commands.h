@@ -1,0 +1,12 @@
+#pragma once
+// One function per `lchf` subcommand: each registers its options on the parent app and runs
+// when selected. main.cpp only wires them up.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace lchf::cli {
+
+// Returns the action to run when the subcommand was chosen (exit code).
+std::function<int()> addInfoCommand(CLI::App& app);
+
+}  // namespace lchf::cli

@@ -1,0 +1,21 @@
+# The detection core: data model, dataset I/O, rendering. No Qt, no VTK.
+add_library(lchf_core STATIC
+  util/error.cpp
+  util/atomic_file.cpp
+  geometry/rigid3d.cpp
+  geometry/camera.cpp
+  geometry/depth_cloud.cpp
+  model/object_model.cpp
+  model/ply_check.cpp
+  dataset/json_fields.cpp
+  dataset/bop_json.cpp
+  dataset/images.cpp
+  dataset/dataset.cpp
+  dataset/results_csv.cpp
+  render/rasterizer.cpp
+  render/overlay.cpp
+)
+target_include_directories(lchf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lchf_core
+  PUBLIC Eigen3::Eigen opencv_core nlohmann_json::nlohmann_json
+  PRIVATE lchf_warnings opencv_imgproc opencv_imgcodecs assimp::assimp TBB::tbb Threads::Threads)

@@ -1,0 +1,106 @@
+#include "util/atomic_file.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "util/error.h"
+
+namespace lchf {
+namespace fs = std::filesystem;
+namespace {
+
+fs::path temporaryPathFor(const fs::path& path) {
+  // Unique per process and call, so two writers in one process never share a temporary file.
+  static std::atomic<unsigned> counter{0};
+  return path.parent_path() / (".tmp." + path.filename().string() + "." +
+                               std::to_string(::getpid()) + "." + std::to_string(counter++));
+}
+
+void ensureParentExists(const fs::path& path) {
+  const fs::path parent = path.parent_path();
+  if (parent.empty()) return;
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) {
+    throw DataError(ErrorKind::kWriteFailed, path, "",
+                    "cannot create folder " + parent.string() + ": " + ec.message());
+  }
+}
+
+// fsync so that the rename cannot become visible before the data reach the disk.
+bool syncFile(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return false;
+  const bool ok = ::fsync(fd) == 0;
+  ::close(fd);
+  return ok;
+}
+
+void commitTemporary(const fs::path& tmp, const fs::path& path) {
+  if (!syncFile(tmp)) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw DataError(ErrorKind::kWriteFailed, path, "", "cannot flush the temporary file");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw DataError(ErrorKind::kWriteFailed, path, "", "cannot rename into place: " + ec.message());
+  }
+}
+
+}  // namespace
+
+void writeFileAtomically(const fs::path& path, std::string_view bytes) {
+  writeFileAtomicallyWith(path, [&](const fs::path& tmp) {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    return static_cast<bool>(out);
+  });
+}
+
+void writeFileAtomicallyWith(const fs::path& path,
+                             const std::function<bool(const fs::path&)>& write_to) {
+  ensureParentExists(path);
+  const fs::path tmp = temporaryPathFor(path);
+  bool ok = false;
+  try {
+    ok = write_to(tmp);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw;
+  }
+  if (!ok) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw DataError(ErrorKind::kWriteFailed, path, "", std::string("cannot write: ") +
+                                                           std::strerror(errno));
+  }
+  commitTemporary(tmp, path);
+}
+
+std::string readFile(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw DataError(ErrorKind::kMissingFile, path, "", "file not found");
+  if (fs::is_directory(path, ec)) {
+    throw DataError(ErrorKind::kUnreadable, path, "", "is a folder, not a file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DataError(ErrorKind::kUnreadable, path, "", "cannot open for reading");
+  std::ostringstream content;
+  content << in.rdbuf();
+  if (in.bad()) throw DataError(ErrorKind::kUnreadable, path, "", "read error");
+  return content.str();
+}
+
+}  // namespace lchf

@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where the shared real data lives; tests that need it skip when it is absent.
+set(LCHF_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder with lmo_scene2_rgb")
+
+add_executable(core_tests
+  core/test_main.cpp
+  core/test_support.cpp
+  core/error_test.cpp
+  core/atomic_file_test.cpp
+  core/rigid3d_test.cpp
+  core/object_model_test.cpp
+  core/bop_json_test.cpp
+  core/images_test.cpp
+  core/dataset_test.cpp
+  core/results_csv_test.cpp
+  core/rasterizer_test.cpp
+  core/lmo_real_data_test.cpp
+)
+target_link_libraries(core_tests PRIVATE lchf_core lchf_warnings GTest::gtest GTest::gmock
+                      opencv_imgproc opencv_imgcodecs)
+target_compile_definitions(core_tests PRIVATE LCHF_SHARED_DATA="${LCHF_SHARED_DATA}"
+                           LCHF_LCHF_BINARY="$<TARGET_FILE:lchf>")
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
+
+if(LCHF_BUILD_GUI)
+  add_subdirectory(widgets)
+endif()

@@ -1,0 +1,47 @@
+#include "test_support.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <fstream>
+
+namespace lchf::test {
+namespace fs = std::filesystem;
+
+TempDir::TempDir() {
+  static std::atomic<int> counter{0};
+  path_ = fs::temp_directory_path() /
+          ("lchf_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  fs::remove_all(path_);
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ignored;
+  fs::remove_all(path_, ignored);
+}
+
+fs::path lmoDataset() {
+  const fs::path p = fs::path(LCHF_SHARED_DATA) / "lmo_scene2_rgb";
+  std::error_code ec;
+  return fs::is_directory(p, ec) ? p : fs::path();
+}
+
+void writeText(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+ObjectModel makeBox(float sx, float sy, float sz) {
+  ObjectModel m;
+  const float hx = sx / 2, hy = sy / 2, hz = sz / 2;
+  for (int i = 0; i < 8; ++i) {
+    m.vertices.emplace_back((i & 1) ? hx : -hx, (i & 2) ? hy : -hy, (i & 4) ? hz : -hz);
+  }
+  // Outward-facing (counter-clockwise seen from outside).
+  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return m;
+}
+
+}  // namespace lchf::test
