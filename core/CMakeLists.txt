@@ -14,6 +14,7 @@ add_library(lchf_core STATIC
   dataset/results_csv.cpp
   render/rasterizer.cpp
   render/overlay.cpp
+  render/gt_overlay.cpp
 )
 target_include_directories(lchf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_core

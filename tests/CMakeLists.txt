@@ -4,9 +4,14 @@ include(GoogleTest)
 # Where the shared real data lives; tests that need it skip when it is absent.
 set(LCHF_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder with lmo_scene2_rgb")
 
+# Temporary folders, the shared-data location, small meshes: used by every test binary.
+add_library(lchf_test_support STATIC core/test_support.cpp)
+target_include_directories(lchf_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
+target_link_libraries(lchf_test_support PUBLIC lchf_core GTest::gtest PRIVATE lchf_warnings)
+target_compile_definitions(lchf_test_support PRIVATE LCHF_SHARED_DATA="${LCHF_SHARED_DATA}")
+
 add_executable(core_tests
   core/test_main.cpp
-  core/test_support.cpp
   core/error_test.cpp
   core/atomic_file_test.cpp
   core/rigid3d_test.cpp
@@ -18,7 +23,7 @@ add_executable(core_tests
   core/rasterizer_test.cpp
   core/lmo_real_data_test.cpp
 )
-target_link_libraries(core_tests PRIVATE lchf_core lchf_warnings GTest::gtest GTest::gmock
+target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(core_tests PRIVATE LCHF_SHARED_DATA="${LCHF_SHARED_DATA}"
                            LCHF_LCHF_BINARY="$<TARGET_FILE:lchf>")

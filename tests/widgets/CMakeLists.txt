@@ -1,0 +1,13 @@
+# Widget tests: they open real windows, so CTest runs them under xvfb-run (see the Makefile).
+set(CMAKE_AUTOMOC ON)
+add_executable(widget_tests
+  widget_test_main.cpp
+  main_window_test.cpp
+  no_qt5_test.cpp
+)
+target_link_libraries(widget_tests PRIVATE lchf_widgets lchf_test_support lchf_warnings Qt6::Test GTest::gtest
+                      VTK::RenderingCore)
+target_compile_definitions(widget_tests PRIVATE LCHF_SHARED_DATA="${LCHF_SHARED_DATA}"
+                           LCHF_STUDIO_BINARY="$<TARGET_FILE:lchf-studio>")
+# PRE_TEST: listing the tests runs the binary, which needs the X server ctest runs under.
+gtest_discover_tests(widget_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)

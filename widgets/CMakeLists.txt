@@ -1,0 +1,16 @@
+# Qt6 + VTK views and tools. Qt5 must never enter this link (see docs/platform-notes.md).
+set(CMAKE_AUTOMOC ON)
+add_library(lchf_widgets STATIC
+  vtk_view.cpp
+  vtk_conversions.cpp
+  frame_view_3d.cpp
+  image_view.cpp
+  main_window.cpp
+)
+target_include_directories(lchf_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lchf_widgets
+  PUBLIC lchf_core Qt6::Widgets Qt6::OpenGLWidgets VTK::CommonCore VTK::CommonDataModel VTK::CommonMath
+  PRIVATE lchf_warnings Qt6::OpenGL opencv_imgproc
+          VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2
+          VTK::InteractionStyle VTK::RenderingAnnotation)
+vtk_module_autoinit(TARGETS lchf_widgets MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle)

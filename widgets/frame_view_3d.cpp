@@ -1,0 +1,81 @@
+#include "frame_view_3d.h"
+
+#include <QVBoxLayout>
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+
+#include "vtk_conversions.h"
+#include "vtk_view.h"
+
+namespace lchf::widgets {
+
+FrameView3d::FrameView3d(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  view_ = new VtkView(this);
+  layout->addWidget(view_);
+  view_->renderer()->SetBackground(0.12, 0.13, 0.15);
+  view_->renderer()->SetBackground2(0.28, 0.30, 0.34);
+  view_->renderer()->GradientBackgroundOn();
+  vtkNew<vtkPolyDataMapper> mapper;
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetPointSize(2.0f);
+  actor->GetProperty()->LightingOff();
+  view_->renderer()->AddActor(actor);
+  cloud_actor_ = actor;
+}
+
+void FrameView3d::setCloud(const ColouredCloud& cloud) {
+  auto* mapper = vtkPolyDataMapper::SafeDownCast(cloud_actor_->GetMapper());
+  mapper->SetInputData(toPolyData(cloud));
+  mapper->SetScalarVisibility(!cloud.colours.empty());
+  mapper->SetColorModeToDirectScalars();
+  point_count_ = cloud.points.size();
+  view_->requestRender();
+}
+
+void FrameView3d::setMeshes(const std::vector<PlacedMesh>& meshes) {
+  for (vtkActor* actor : mesh_actors_) view_->renderer()->RemoveActor(actor);
+  mesh_actors_.clear();
+  for (const PlacedMesh& placed : meshes) {
+    auto& poly = mesh_cache_[placed.model];
+    if (!poly) poly = toPolyData(*placed.model);
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputData(poly);
+    mapper->ScalarVisibilityOff();
+    vtkNew<vtkActor> actor;
+    actor->SetMapper(mapper);
+    actor->SetUserMatrix(toVtkMatrix(placed.cam_from_model));
+    actor->GetProperty()->SetColor(placed.colour_bgr[2] / 255.0, placed.colour_bgr[1] / 255.0,
+                                   placed.colour_bgr[0] / 255.0);
+    actor->GetProperty()->SetOpacity(0.85);
+    actor->SetVisibility(placed.visible);
+    view_->renderer()->AddActor(actor);
+    mesh_actors_.push_back(actor);
+  }
+  view_->requestRender();
+}
+
+void FrameView3d::setMeshVisible(size_t index, bool visible) {
+  if (index < mesh_actors_.size()) {
+    mesh_actors_[index]->SetVisibility(visible);
+    view_->requestRender();
+  }
+}
+
+void FrameView3d::resetView() {
+  vtkCamera* camera = view_->renderer()->GetActiveCamera();
+  camera->SetPosition(0, 0, 0);
+  camera->SetFocalPoint(0, 0, 1000);
+  camera->SetViewUp(0, -1, 0);
+  view_->renderer()->ResetCamera();
+  view_->renderer()->ResetCameraClippingRange();
+  view_->requestRender();
+}
+
+}  // namespace lchf::widgets

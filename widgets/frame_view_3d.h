@@ -1,0 +1,52 @@
+#pragma once
+// The 3D view of one frame, in that frame's camera coordinates (OpenCV convention, mm): the
+// back-projected point cloud coloured by RGB and object meshes at their cam_from_model poses.
+#include <QWidget>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <vtkSmartPointer.h>
+
+#include "geometry/depth_cloud.h"
+#include "geometry/rigid3d.h"
+#include "model/object_model.h"
+
+class vtkActor;
+class vtkPolyData;
+
+namespace lchf::widgets {
+
+class VtkView;
+
+struct PlacedMesh {
+  std::shared_ptr<const ObjectModel> model;
+  Rigid3d cam_from_model;
+  cv::Vec3b colour_bgr;
+  bool visible = true;
+};
+
+class FrameView3d : public QWidget {
+  Q_OBJECT
+ public:
+  explicit FrameView3d(QWidget* parent = nullptr);
+
+  void setCloud(const ColouredCloud& cloud);
+  void setMeshes(const std::vector<PlacedMesh>& meshes);
+  void setMeshVisible(size_t index, bool visible);
+  // Looks from the camera centre along +z with y down, framing what is shown.
+  void resetView();
+  VtkView* vtkView() const { return view_; }
+  size_t pointCount() const { return point_count_; }
+
+ private:
+  VtkView* view_ = nullptr;
+  vtkActor* cloud_actor_ = nullptr;  // owned by the renderer
+  std::vector<vtkActor*> mesh_actors_;
+  // VTK polydata per model, so stepping through frames does not rebuild meshes.
+  std::map<std::shared_ptr<const ObjectModel>, vtkSmartPointer<vtkPolyData>> mesh_cache_;
+  size_t point_count_ = 0;
+};
+
+}  // namespace lchf::widgets

@@ -1,0 +1,50 @@
+#pragma once
+// A 2D image view with zoom (wheel, about the cursor) and pan (drag); double-click fits the
+// image to the view again. An optional colour legend (for false-colour depth) is drawn on top.
+#include <QImage>
+#include <QWidget>
+#include <opencv2/core.hpp>
+
+namespace lchf::widgets {
+
+class ImageView : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ImageView(QWidget* parent = nullptr);
+
+  void setImage(const QImage& image);
+  const QImage& image() const { return image_; }
+  // A vertical colour bar from `low` to `high` labelled in `unit`; an empty bar hides it.
+  void setLegend(const QImage& colour_bar, double low, double high, const QString& unit);
+  void setPlaceholder(const QString& text);
+  void fitToView();
+
+  static QImage fromBgr(const cv::Mat& bgr);  // deep copy
+
+ signals:
+  void hovered(QPoint image_pixel);
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+
+ private:
+  QPointF toImage(const QPointF& widget_pos) const;
+
+  QImage image_;
+  QImage legend_;
+  double legend_low_ = 0.0, legend_high_ = 0.0;
+  QString legend_unit_;
+  QString placeholder_;
+  double scale_ = 1.0;
+  QPointF offset_;  // widget position of image pixel (0, 0)'s top-left corner
+  bool fitted_ = true;
+  QPointF drag_start_;
+  QPointF drag_offset_;
+};
+
+}  // namespace lchf::widgets
