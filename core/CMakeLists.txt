@@ -15,6 +15,10 @@ add_library(lchf_core STATIC
   render/rasterizer.cpp
   render/overlay.cpp
   render/gt_overlay.cpp
+  render/visibility.cpp
+  synth/mesh_builder.cpp
+  synth/bundled_objects.cpp
+  synth/scene_generator.cpp
 )
 target_include_directories(lchf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_core

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<std::function<int()>> actions;
   actions.push_back(lchf::cli::addInfoCommand(app));
+  actions.push_back(lchf::cli::addSynthCommand(app));
   CLI11_PARSE(app, argc, argv);
   try {
     for (const auto& action : actions) {
@@ -19,6 +20,9 @@ int main(int argc, char** argv) {
       }
     }
   } catch (const lchf::DataError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

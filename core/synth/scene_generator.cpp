@@ -1,0 +1,207 @@
+#include "synth/scene_generator.h"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "dataset/bop_json.h"
+#include "dataset/bop_layout.h"
+#include "dataset/images.h"
+#include "render/rasterizer.h"
+#include "render/visibility.h"
+#include "synth/bundled_objects.h"
+#include "synth/mesh_builder.h"
+
+namespace lchf::synth {
+namespace fs = std::filesystem;
+namespace {
+
+struct Placed {
+  std::shared_ptr<const ObjectModel> model;
+  Rigid3d world_from_model;
+  int obj_id = 0;  // 0 for table and distractors
+};
+
+// Looks from `eye` at `target` with the image's y axis pointing as close to world -z (down) as
+// possible: rows of R are the camera's x, y, z axes in world coordinates.
+Rigid3d camFromWorldLookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d down(0, 0, -1);
+  const Eigen::Vector3d y = (down - down.dot(z) * z).normalized();  // z is never vertical here
+  const Eigen::Vector3d x = y.cross(z);
+  Eigen::Matrix3d r;
+  r.row(0) = x;
+  r.row(1) = y;
+  r.row(2) = z;
+  return {r, -(r * eye)};
+}
+
+// A pose that rests the model on the table (z = 0) in one of its stable-ish orientations.
+Rigid3d restingPose(const ObjectModel& model, std::mt19937_64& rng, double x, double y) {
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
+  std::uniform_int_distribution<int> orientation(0, 2);
+  Eigen::Matrix3d tilt = Eigen::Matrix3d::Identity();
+  const int o = orientation(rng);  // 0 standing, 1 lying on its side, 2 lying on its front
+  if (o == 1) tilt = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  if (o == 2) tilt = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt;
+  double min_z = 1e9;
+  for (const auto& v : model.vertices) min_z = std::min(min_z, (r * v.cast<double>()).z());
+  return {r, Eigen::Vector3d(x, y, -min_z)};
+}
+
+std::shared_ptr<const ObjectModel> makeTable() {
+  MeshBuilder b;
+  b.addBox({0, 0, -10}, {1400, 1400, 20}, {120, 100, 80});
+  return std::make_shared<ObjectModel>(b.build(0));
+}
+
+double kinectSigmaMm(double z_mm) {
+  const double z_m = z_mm / 1000.0;
+  return 1.2 + 1.9 * (z_m - 0.4) * (z_m - 0.4);
+}
+
+void applySensor(const SensorOptions& s, std::mt19937_64& rng, cv::Mat* depth, cv::Mat* colour) {
+  std::normal_distribution<float> unit(0.0f, 1.0f);
+  for (int y = 0; y < depth->rows; ++y) {
+    float* d = depth->ptr<float>(y);
+    for (int x = 0; x < depth->cols; ++x) {
+      if (!(d[x] > 0.0f)) continue;
+      if (s.depth_noise) d[x] += static_cast<float>(kinectSigmaMm(d[x])) * unit(rng);
+      if (s.depth_quantisation) d[x] = std::round(d[x]);
+      if (d[x] < 0.0f) d[x] = 0.0f;
+    }
+  }
+  if (s.colour_noise_sigma > 0.0) {
+    cv::Mat noise(colour->size(), CV_32FC3);
+    for (int y = 0; y < noise.rows; ++y)
+      for (int x = 0; x < noise.cols; ++x)
+        noise.at<cv::Vec3f>(y, x) = cv::Vec3f(unit(rng), unit(rng), unit(rng)) * static_cast<float>(s.colour_noise_sigma);
+    cv::Mat c;
+    colour->convertTo(c, CV_32FC3);
+    c += noise;
+    c.convertTo(*colour, CV_8UC3);
+  }
+}
+
+}  // namespace
+
+std::string SceneGeneratorOptions::validate() const {
+  if (object_ids.empty()) return "object_ids: at least one object is needed";
+  for (int id : object_ids) {
+    if (id < 1 || id > 6) return "object_ids: " + std::to_string(id) + " is not a bundled object (1 to 6)";
+  }
+  if (scenes < 1 || scenes > 1000) return "scenes: must be 1 to 1000";
+  if (frames_per_scene < 1 || frames_per_scene > 10000) return "frames_per_scene: must be 1 to 10000";
+  if (instances_per_object < 1 || instances_per_object > 20) return "instances_per_object: must be 1 to 20";
+  if (distractors < 0 || distractors > 50) return "distractors: must be 0 to 50";
+  if (intrinsics.width < 64 || intrinsics.height < 64 || intrinsics.fx <= 0 || intrinsics.fy <= 0) {
+    return "intrinsics: image at least 64x64 with positive focal lengths";
+  }
+  if (camera_distance_mm < 300 || camera_distance_mm > 3000) return "camera_distance_mm: must be 300 to 3000";
+  if (depth_scale <= 0) return "depth_scale: must be positive";
+  return "";
+}
+
+GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptions& options, ProgressSink* progress) {
+  if (const std::string error = options.validate(); !error.empty()) throw std::invalid_argument(error);
+  std::vector<BundledObject> chosen;
+  for (int id : options.object_ids) chosen.push_back(bundledObject(id));
+  writeModelsFolder((out / "models").string(), chosen);
+  bop::writeDatasetCamera(out / "camera.json", {options.intrinsics, options.depth_scale});
+
+  std::vector<std::shared_ptr<const ObjectModel>> models;
+  for (const BundledObject& o : chosen) models.push_back(std::make_shared<ObjectModel>(o.model));
+  std::vector<std::shared_ptr<const ObjectModel>> distractors;
+  for (ObjectModel& m : distractorShapes()) distractors.push_back(std::make_shared<ObjectModel>(std::move(m)));
+  const auto table = makeTable();
+
+  GenerationSummary summary;
+  const long total_frames = static_cast<long>(options.scenes) * options.frames_per_scene;
+  for (int scene_id = 0; scene_id < options.scenes; ++scene_id) {
+    // One generator per scene, seeded from (seed, scene): scenes do not depend on each other.
+    std::mt19937_64 rng(options.seed * 1000003ULL + static_cast<uint64_t>(scene_id));
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    std::vector<Placed> placed{{table, Rigid3d(), 0}};
+    std::vector<Eigen::Vector3d> footprints;  // x, y, radius
+    auto findSpot = [&](double radius) {
+      for (int attempt = 0; attempt < 200; ++attempt) {
+        const double r = 260.0 * std::sqrt(uniform(rng)), a = 2 * M_PI * uniform(rng);
+        const Eigen::Vector2d p(r * std::cos(a), r * std::sin(a));
+        bool free = true;
+        // Allow footprints to overlap by 30%: objects touch and pile up against each other.
+        for (const auto& f : footprints) free &= (p - f.head<2>()).norm() > 0.7 * (radius + f.z());
+        if (free || attempt == 199) {
+          footprints.emplace_back(p.x(), p.y(), radius);
+          return p;
+        }
+      }
+      return Eigen::Vector2d(0, 0);
+    };
+    for (size_t k = 0; k < models.size(); ++k) {
+      for (int i = 0; i < options.instances_per_object; ++i) {
+        const Eigen::Vector2d p = findSpot(chosen[k].info.diameter * 0.4);
+        placed.push_back({models[k], restingPose(*models[k], rng, p.x(), p.y()), chosen[k].obj_id});
+      }
+    }
+    for (int i = 0; i < options.distractors; ++i) {
+      const auto& shape = distractors[static_cast<size_t>(i) % distractors.size()];
+      const Eigen::Vector2d p = findSpot(40.0);
+      placed.push_back({shape, restingPose(*shape, rng, p.x(), p.y()), 0});
+    }
+
+    const bop::SceneLayout layout{out / "test" / bop::id6(scene_id)};
+    SceneCameras cameras;
+    SceneGt gt;
+    SceneGtInfo gt_info;
+    const double start_azimuth = 2 * M_PI * uniform(rng);
+    for (int f = 0; f < options.frames_per_scene; ++f) {
+      // A handheld sweep: a quarter circle around the scene with wobble in height and aim.
+      const double t = options.frames_per_scene > 1 ? double(f) / (options.frames_per_scene - 1) : 0.0;
+      const double azimuth = start_azimuth + 0.5 * M_PI * t;
+      const double elevation = (40.0 + 12.0 * std::sin(3.0 * t + scene_id) + 4.0 * (uniform(rng) - 0.5)) * M_PI / 180.0;
+      const double distance = options.camera_distance_mm * (1.0 + 0.1 * std::sin(2.0 * t) + 0.04 * (uniform(rng) - 0.5));
+      const Eigen::Vector3d eye(distance * std::cos(elevation) * std::cos(azimuth),
+                                distance * std::cos(elevation) * std::sin(azimuth), distance * std::sin(elevation));
+      const Eigen::Vector3d target(30.0 * (uniform(rng) - 0.5), 30.0 * (uniform(rng) - 0.5), 40.0);
+      const Rigid3d cam_from_world = camFromWorldLookAt(eye, target);
+
+      std::vector<RenderInstance> instances;
+      for (const Placed& p : placed) instances.push_back({p.model.get(), cam_from_world * p.world_from_model});
+      RenderOptions render_options;
+      render_options.want_colour = true;
+      RenderResult r = render(options.intrinsics, instances, render_options);
+      applySensor(options.sensor, rng, &r.depth_mm, &r.colour);
+
+      std::vector<PosedModel> objects;
+      std::vector<GtInstance> frame_gt;
+      for (const Placed& p : placed) {
+        if (p.obj_id == 0) continue;
+        objects.push_back({p.model, cam_from_world * p.world_from_model});
+        frame_gt.push_back({p.obj_id, cam_from_world * p.world_from_model});
+      }
+      const std::vector<InstanceVisibility> visibility = computeVisibility(options.intrinsics, r.depth_mm, objects);
+      std::vector<GtInfo> infos;
+      for (size_t i = 0; i < visibility.size(); ++i) {
+        writeMaskImage(layout.mask(f, static_cast<int>(i)), visibility[i].mask);
+        writeMaskImage(layout.maskVisib(f, static_cast<int>(i)), visibility[i].mask_visib);
+        infos.push_back(visibility[i].info);
+      }
+      writeColourImage(layout.rgbPng(f), r.colour);
+      writeDepthImage(layout.depth(f), r.depth_mm, options.depth_scale);
+      cameras[f] = {Intrinsics::fromMatrix(options.intrinsics.matrix(), 0, 0), options.depth_scale, cam_from_world};
+      gt[f] = frame_gt;
+      gt_info[f] = infos;
+      summary.instances += static_cast<int>(frame_gt.size());
+      ++summary.frames;
+      reportProgress(progress, "generating frames", summary.frames, total_frames);
+    }
+    bop::writeSceneCameras(layout.sceneCamera(), cameras);
+    bop::writeSceneGt(layout.sceneGt(), gt);
+    bop::writeSceneGtInfo(layout.sceneGtInfo(), gt_info);
+    ++summary.scenes;
+  }
+  return summary;
+}
+
+}  // namespace lchf::synth

@@ -1,0 +1,49 @@
+#pragma once
+// Generates complete BOP datasets of table-top scenes: many instances of the chosen objects
+// standing and lying on a table, distractor clutter, and a handheld-like camera trajectory
+// around the scene. Deterministic for a seed.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "geometry/camera.h"
+#include "util/progress.h"
+
+namespace lchf::synth {
+
+struct SensorOptions {
+  bool depth_noise = true;         // Gaussian noise, sigma = 1.2 mm + 1.9 mm * (z_m - 0.4)^2
+  bool depth_quantisation = true;  // round to whole millimetres
+  double colour_noise_sigma = 2.0; // per-channel Gaussian noise on 8-bit colour (0 = off)
+};
+
+struct SceneGeneratorOptions {
+  std::vector<int> object_ids = {1, 2};  // bundled ids; default: the bin-picking objects
+  int scenes = 1;
+  int frames_per_scene = 10;
+  int instances_per_object = 3;
+  int distractors = 4;
+  uint64_t seed = 1;
+  // A Kinect-like camera: 640 x 480, fx = fy = 575.
+  Intrinsics intrinsics{575.0, 575.0, 319.5, 239.5, 640, 480};
+  double camera_distance_mm = 800.0;  // mean distance from the scene centre
+  double depth_scale = 0.1;           // stored depth units of 0.1 mm, as BOP's synthetic sets
+  SensorOptions sensor;
+
+  // Empty when valid; else names the field and the rule.
+  std::string validate() const;
+};
+
+struct GenerationSummary {
+  int scenes = 0;
+  int frames = 0;
+  int instances = 0;  // ground-truth instances over all frames
+};
+
+// Writes <out>/models, <out>/camera.json and <out>/test/<scene>/... Throws DataError on I/O
+// failure, std::invalid_argument for bad options, Cancelled when `progress` asks to stop.
+GenerationSummary generateDataset(const std::filesystem::path& out, const SceneGeneratorOptions& options,
+                                  ProgressSink* progress = nullptr);
+
+}  // namespace lchf::synth
