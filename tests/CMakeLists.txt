@@ -22,6 +22,9 @@ add_executable(core_tests
   core/results_csv_test.cpp
   core/rasterizer_test.cpp
   core/lmo_real_data_test.cpp
+  core/bundled_objects_test.cpp
+  core/scene_generator_test.cpp
+  core/visibility_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs)

@@ -96,8 +96,9 @@ void MeshBuilder::addTorus(const Eigen::Vector3f& centre, const Eigen::Vector3f&
       const int c = addVertex(centre + ring_radius * (std::cos(a) * u + std::sin(a) * v), colour);
       for (int t = 0; t < tube_segments; ++t) {
         const int t1 = (t + 1) % tube_segments;
-        if (end == 0) addTriangle(c, start + ring * tube_segments + t1, start + ring * tube_segments + t);
-        else addTriangle(c, start + ring * tube_segments + t, start + ring * tube_segments + t1);
+        // Each cap runs its ring opposite to the way the adjoining quads do.
+        if (end == 0) addTriangle(c, start + ring * tube_segments + t, start + ring * tube_segments + t1);
+        else addTriangle(c, start + ring * tube_segments + t1, start + ring * tube_segments + t);
       }
     }
   }
