@@ -9,7 +9,7 @@ JOBS       ?= $(shell nproc)
 XVFB       := xvfb-run -a -s '-screen 0 1600x1000x24'
 CMAKE_ARGS ?=
 
-.PHONY: deps configure build sample run test test-release test-asan screenshots clean
+.PHONY: deps configure build sample run test test-release test-asan screenshots bench clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -45,6 +45,10 @@ test-asan: deps
 # README pictures, taken from the real window under Xvfb.
 screenshots: sample
 	bash scripts/take-screenshots.sh $(BUILD_DIR) $(SAMPLE_DIR)
+
+# Speed figures with ratios against a baseline measured in the same run.
+bench: build
+	$(BUILD_DIR)/bin/render_bench
 
 clean:
 	rm -rf build

@@ -16,9 +16,11 @@ add_library(lchf_core STATIC
   render/overlay.cpp
   render/gt_overlay.cpp
   render/visibility.cpp
+  render/viewpoints.cpp
   synth/mesh_builder.cpp
   synth/bundled_objects.cpp
   synth/scene_generator.cpp
+  synth/sensor_model.cpp
 )
 target_include_directories(lchf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_core

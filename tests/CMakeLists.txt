@@ -25,6 +25,8 @@ add_executable(core_tests
   core/bundled_objects_test.cpp
   core/scene_generator_test.cpp
   core/visibility_test.cpp
+  core/viewpoints_test.cpp
+  core/sensor_model_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs)

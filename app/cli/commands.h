@@ -9,5 +9,6 @@ namespace lchf::cli {
 // Returns the action to run when the subcommand was chosen (exit code).
 std::function<int()> addInfoCommand(CLI::App& app);
 std::function<int()> addSynthCommand(CLI::App& app);
+std::function<int()> addPreviewCommand(CLI::App& app);
 
 }  // namespace lchf::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   std::vector<std::function<int()>> actions;
   actions.push_back(lchf::cli::addInfoCommand(app));
   actions.push_back(lchf::cli::addSynthCommand(app));
+  actions.push_back(lchf::cli::addPreviewCommand(app));
   CLI11_PARSE(app, argc, argv);
   try {
     for (const auto& action : actions) {

@@ -13,13 +13,24 @@ namespace {
 struct SynthCommandOptions {
   std::string out;
   synth::SceneGeneratorOptions generator;
+  std::string container = "table";
   bool no_depth_noise = false;
   bool no_quantisation = false;
+  bool no_edge_dropout = false;
+  bool no_grazing_dropout = false;
+  bool no_holes = false;
+  bool no_lighting_changes = false;
 };
 
 int runSynth(SynthCommandOptions& options) {
-  options.generator.sensor.depth_noise = !options.no_depth_noise;
-  options.generator.sensor.depth_quantisation = !options.no_quantisation;
+  synth::SensorOptions& sensor = options.generator.sensor;
+  sensor.depth_noise = !options.no_depth_noise;
+  sensor.quantisation = !options.no_quantisation;
+  sensor.edge_dropout = !options.no_edge_dropout;
+  sensor.grazing_dropout = !options.no_grazing_dropout;
+  sensor.random_holes = !options.no_holes;
+  sensor.lighting_changes = !options.no_lighting_changes;
+  options.generator.container = options.container == "bin" ? synth::Container::kBin : synth::Container::kTable;
   if (const std::string error = options.generator.validate(); !error.empty()) {
     std::fprintf(stderr, "error: %s\n", error.c_str());
     return 2;
@@ -54,8 +65,20 @@ std::function<int()> addSynthCommand(CLI::App& app) {
   cmd->add_option("--seed", options->generator.seed, "random seed (same seed, same bytes)")->capture_default_str();
   cmd->add_option("--distance", options->generator.camera_distance_mm, "mean camera distance in mm")
       ->capture_default_str();
-  cmd->add_flag("--no-depth-noise", options->no_depth_noise, "turn off the depth noise");
-  cmd->add_flag("--no-quantisation", options->no_quantisation, "keep sub-millimetre depth");
+  cmd->add_option("--container", options->container, "table (household scenes) or bin (bin picking, piles)")
+      ->check(CLI::IsMember({"table", "bin"}))
+      ->capture_default_str();
+  cmd->add_option("--occluders", options->generator.foreground_occluders, "foreground occluders per scene")
+      ->capture_default_str();
+  synth::SensorOptions& sensor = options->generator.sensor;
+  cmd->add_flag("--no-depth-noise", options->no_depth_noise, "no axial depth noise (default: 1.4 mm at 1 m, ~z^2)");
+  cmd->add_flag("--no-quantisation", options->no_quantisation, "no disparity quantisation (default: 1/8 px, 75 mm baseline)");
+  cmd->add_flag("--no-edge-dropout", options->no_edge_dropout, "keep depth at depth discontinuities");
+  cmd->add_flag("--no-grazing-dropout", options->no_grazing_dropout, "keep depth at grazing angles (default: dropped beyond 78 deg)");
+  cmd->add_flag("--no-holes", options->no_holes, "no random small holes (default: 30 per frame)");
+  cmd->add_flag("--no-lighting-changes", options->no_lighting_changes, "same light in every frame");
+  cmd->add_option("--lateral-offset", sensor.lateral_offset_px, "depth shifted against colour, pixels")->capture_default_str();
+  cmd->add_option("--colour-noise", sensor.colour_noise_sigma, "colour noise sigma (8-bit units)")->capture_default_str();
   return [cmd, options]() { return cmd->parsed() ? runSynth(*options) : -1; };
 }
 

@@ -10,32 +10,34 @@ namespace {
 
 // A vertex after the model-to-camera transform, with what the shading pass needs.
 struct ClipVertex {
-  Eigen::Vector3f p;  // camera frame
-  int face = -1;      // source face (for the deferred shading pass)
+  Eigen::Vector3f p;     // camera frame
+  int face = -1;         // source face (for the deferred shading pass)
   Eigen::Vector3f bary;  // barycentric coordinates in the source face (model space)
 };
 
 // Per-pixel record of the nearest surface, shaded after all triangles are drawn (deferred
 // shading), so normals and colours are computed once per visible pixel, not per fragment.
-struct GBuffer {
-  cv::Mat depth;     // CV_32F, +inf where empty
-  cv::Mat instance;  // CV_16U
-  cv::Mat face;      // CV_32S
-  cv::Mat bary;      // CV_32FC2: weights of the face's vertices 1 and 2 (0 = 1 - both)
+// Kept per thread and cleared only where the previous render drew.
+struct SurfaceBuffer {
+  cv::Mat face;  // CV_32S, face index in its instance's model
+  cv::Mat bary;  // CV_32FC2: weights of the face's vertices 1 and 2 (vertex 0: 1 - both)
 };
+
+// Makes `m` a zero image of the given size and type, reusing its memory when possible.
+void prepareZeroed(cv::Mat* m, int rows, int cols, int type, const cv::Rect& dirty) {
+  const bool reusable = m->rows == rows && m->cols == cols && m->type() == type && m->u != nullptr &&
+                        m->u->refcount == 1 && m->isContinuous();
+  if (reusable) {
+    if (dirty.area() > 0) (*m)(dirty).setTo(0);
+  } else {
+    *m = cv::Mat::zeros(rows, cols, type);
+  }
+}
 
 class Rasterizer {
  public:
-  Rasterizer(const Intrinsics& k, const RenderOptions& options, bool record_surface)
-      : k_(k), options_(options), record_surface_(record_surface) {
-    const int w = k.width, h = k.height;
-    g_.depth = cv::Mat(h, w, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
-    g_.instance = cv::Mat::zeros(h, w, CV_16U);
-    if (record_surface_) {
-      g_.face = cv::Mat(h, w, CV_32S, cv::Scalar(-1));
-      g_.bary = cv::Mat::zeros(h, w, CV_32FC2);
-    }
-  }
+  Rasterizer(const Intrinsics& k, const RenderOptions& options, RenderResult* out, SurfaceBuffer* surface)
+      : k_(k), options_(options), out_(out), surface_(surface) {}
 
   void drawInstance(const RenderInstance& instance, uint16_t id) {
     const ObjectModel& model = *instance.model;
@@ -64,7 +66,9 @@ class Rasterizer {
     }
   }
 
-  GBuffer& gbuffer() { return g_; }
+  cv::Rect drawn() const {
+    return x_max_ < x_min_ ? cv::Rect() : cv::Rect(x_min_, y_min_, x_max_ - x_min_ + 1, y_max_ - y_min_ + 1);
+  }
 
  private:
   // Sutherland-Hodgman against the plane z = near: the polygon keeps at most 4 vertices.
@@ -132,33 +136,38 @@ class Rasterizer {
       top_left[i] = (dy == 0.0 && dx < 0.0) || dy > 0.0;
     }
     const double inv_area = 1.0 / area;
-    const float near = static_cast<float>(options_.near_mm);
+    const float near = static_cast<float>(options_.near_mm) * 0.9999f;
     const float far = static_cast<float>(options_.far_mm);
+    const bool record = surface_ != nullptr;
     for (int y = y0; y <= y1; ++y) {
-      float* depth_row = g_.depth.ptr<float>(y);
-      uint16_t* id_row = g_.instance.ptr<uint16_t>(y);
-      for (int x = x0; x <= x1; ++x) {
-        double e[3];
-        bool inside = true;
-        for (int i = 0; i < 3 && inside; ++i) {
-          e[i] = ea[i] * x + eb[i] * y + ec[i];
-          inside = e[i] > 0.0 || (e[i] == 0.0 && top_left[i]);
-        }
+      float* depth_row = out_->depth_mm.ptr<float>(y);
+      uint16_t* id_row = out_->instance_id.ptr<uint16_t>(y);
+      int* face_row = record ? surface_->face.ptr<int>(y) : nullptr;
+      cv::Vec2f* bary_row = record ? surface_->bary.ptr<cv::Vec2f>(y) : nullptr;
+      double e0 = ea[0] * x0 + eb[0] * y + ec[0];
+      double e1 = ea[1] * x0 + eb[1] * y + ec[1];
+      double e2 = ea[2] * x0 + eb[2] * y + ec[2];
+      for (int x = x0; x <= x1; ++x, e0 += ea[0], e1 += ea[1], e2 += ea[2]) {
+        const bool inside = (e0 > 0.0 || (e0 == 0.0 && top_left[0])) && (e1 > 0.0 || (e1 == 0.0 && top_left[1])) &&
+                            (e2 > 0.0 || (e2 == 0.0 && top_left[2]));
         if (!inside) continue;
-        const float l0 = static_cast<float>(e[0] * inv_area);
-        const float l1 = static_cast<float>(e[1] * inv_area);
-        const float l2 = static_cast<float>(e[2] * inv_area);
+        const float l0 = static_cast<float>(e0 * inv_area);
+        const float l1 = static_cast<float>(e1 * inv_area);
+        const float l2 = static_cast<float>(e2 * inv_area);
         // Perspective-correct: 1/z is affine in screen space.
         const float iz = l0 * inv_z[0] + l1 * inv_z[1] + l2 * inv_z[2];
         const float z = 1.0f / iz;
-        if (z < near * 0.9999f || z > far || z >= depth_row[x]) continue;
+        const float current = depth_row[x];  // 0 = empty
+        if (z < near || z > far || (current != 0.0f && z >= current)) continue;
         depth_row[x] = z;
         id_row[x] = id;
-        if (record_surface_) {
+        x_min_ = std::min(x_min_, x), x_max_ = std::max(x_max_, x);
+        y_min_ = std::min(y_min_, y), y_max_ = std::max(y_max_, y);
+        if (record) {
           const float w0 = l0 * inv_z[0] * z, w1 = l1 * inv_z[1] * z, w2 = l2 * inv_z[2] * z;
           const Eigen::Vector3f b = w0 * v[0]->bary + w1 * v[1]->bary + w2 * v[2]->bary;
-          g_.face.at<int>(y, x) = v[0]->face;
-          g_.bary.at<cv::Vec2f>(y, x) = cv::Vec2f(b.y(), b.z());
+          face_row[x] = v[0]->face;
+          bary_row[x] = cv::Vec2f(b.y(), b.z());
         }
       }
     }
@@ -166,34 +175,34 @@ class Rasterizer {
 
   const Intrinsics& k_;
   const RenderOptions& options_;
-  bool record_surface_;
-  GBuffer g_;
+  RenderResult* out_;
+  SurfaceBuffer* surface_;
   std::vector<Eigen::Vector3f> cam_points_;
+  int x_min_ = std::numeric_limits<int>::max(), x_max_ = -1;
+  int y_min_ = std::numeric_limits<int>::max(), y_max_ = -1;
 };
 
 void shade(const std::vector<RenderInstance>& instances, const RenderOptions& options,
-           const GBuffer& g, RenderResult* out) {
-  const int h = g.depth.rows, w = g.depth.cols;
-  if (options.want_normals) out->normals = cv::Mat::zeros(h, w, CV_32FC3);
-  if (options.want_colour) out->colour = cv::Mat(h, w, CV_8UC3, options.background);
+           const SurfaceBuffer& surface, RenderResult* out) {
   const Eigen::Vector3f light = options.light_towards.normalized().cast<float>();
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const uint16_t id = g.instance.at<uint16_t>(y, x);
+  const cv::Rect r = out->drawn;
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const uint16_t* ids = out->instance_id.ptr<uint16_t>(y);
+    const int* faces = surface.face.ptr<int>(y);
+    const cv::Vec2f* barys = surface.bary.ptr<cv::Vec2f>(y);
+    for (int x = r.x; x < r.x + r.width; ++x) {
+      const uint16_t id = ids[x];
       if (id == 0) continue;
       const RenderInstance& inst = instances[id - 1];
       const ObjectModel& model = *inst.model;
-      const auto& face = model.faces[g.face.at<int>(y, x)];
-      const cv::Vec2f b12 = g.bary.at<cv::Vec2f>(y, x);
-      const float b[3] = {1.0f - b12[0] - b12[1], b12[0], b12[1]};
-      const Eigen::Matrix3f r = inst.cam_from_model.rotation.cast<float>();
+      const auto& face = model.faces[faces[x]];
+      const float b[3] = {1.0f - barys[x][0] - barys[x][1], barys[x][0], barys[x][1]};
+      const Eigen::Matrix3f rot = inst.cam_from_model.rotation.cast<float>();
       Eigen::Vector3f n;
       if (options.smooth_normals && model.normals.size() == model.vertices.size()) {
-        n = r * (b[0] * model.normals[face[0]] + b[1] * model.normals[face[1]] +
-                 b[2] * model.normals[face[2]]);
+        n = rot * (b[0] * model.normals[face[0]] + b[1] * model.normals[face[1]] + b[2] * model.normals[face[2]]);
       } else {
-        n = r * (model.vertices[face[1]] - model.vertices[face[0]])
-                    .cross(model.vertices[face[2]] - model.vertices[face[0]]);
+        n = rot * (model.vertices[face[1]] - model.vertices[face[0]]).cross(model.vertices[face[2]] - model.vertices[face[0]]);
       }
       const float len = n.norm();
       n = len > 0.0f ? Eigen::Vector3f(n / len) : Eigen::Vector3f(0.0f, 0.0f, -1.0f);
@@ -219,19 +228,51 @@ void shade(const std::vector<RenderInstance>& instances, const RenderOptions& op
 
 }  // namespace
 
-RenderResult render(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
-                    const RenderOptions& options) {
+void renderInto(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
+                const RenderOptions& options, RenderResult* out) {
+  const int h = intrinsics.height, w = intrinsics.width;
+  const cv::Rect dirty = out->drawn;
+  prepareZeroed(&out->depth_mm, h, w, CV_32F, dirty);
+  prepareZeroed(&out->instance_id, h, w, CV_16U, dirty);
+  if (options.want_normals) {
+    prepareZeroed(&out->normals, h, w, CV_32FC3, dirty);
+  } else {
+    out->normals.release();
+  }
+  if (options.want_colour) {
+    const bool reuse = out->colour.rows == h && out->colour.cols == w && out->colour.type() == CV_8UC3 &&
+                       out->colour.u != nullptr && out->colour.u->refcount == 1;
+    if (reuse) {
+      if (dirty.area() > 0) out->colour(dirty).setTo(options.background);
+      // The background colour may differ from the last render's: refresh it everywhere then.
+      if (out->colour.at<cv::Vec3b>(0, 0) != options.background) out->colour.setTo(options.background);
+    } else {
+      out->colour = cv::Mat(h, w, CV_8UC3, options.background);
+    }
+  } else {
+    out->colour.release();
+  }
+  out->drawn = cv::Rect();
   const bool record_surface = options.want_normals || options.want_colour;
-  Rasterizer rasterizer(intrinsics, options, record_surface);
+  // The surface buffer is scratch: entries outside the drawn pixels are never read, so it is
+  // allocated once per thread and never cleared.
+  thread_local SurfaceBuffer surface;
+  if (record_surface && (surface.face.rows != h || surface.face.cols != w)) {
+    surface.face.create(h, w, CV_32S);
+    surface.bary.create(h, w, CV_32FC2);
+  }
+  Rasterizer rasterizer(intrinsics, options, out, record_surface ? &surface : nullptr);
   for (size_t i = 0; i < instances.size(); ++i) {
     if (instances[i].model != nullptr) rasterizer.drawInstance(instances[i], static_cast<uint16_t>(i + 1));
   }
-  GBuffer& g = rasterizer.gbuffer();
+  out->drawn = rasterizer.drawn();
+  if (record_surface) shade(instances, options, surface, out);
+}
+
+RenderResult render(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
+                    const RenderOptions& options) {
   RenderResult result;
-  result.instance_id = g.instance;
-  result.depth_mm = g.depth;
-  result.depth_mm.setTo(0.0f, g.instance == 0);
-  if (record_surface) shade(instances, options, g, &result);
+  renderInto(intrinsics, instances, options, &result);
   return result;
 }
 

@@ -47,10 +47,17 @@ struct RenderResult {
   cv::Mat instance_id;  // CV_16U, 0 = background, k + 1 = instances[k]
   cv::Mat normals;      // CV_32FC3 (when asked for), zero where nothing was drawn
   cv::Mat colour;       // CV_8UC3 (when asked for)
+  cv::Rect drawn;       // bounding box of the drawn pixels (empty when nothing was drawn)
 };
 
 RenderResult render(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
                     const RenderOptions& options = {});
+
+// The same into `out`, reusing its buffers when their size and type fit and nothing else shares
+// them: only the previously drawn rectangle is cleared. Rendering many views this way avoids
+// allocating and zeroing ~10 MB per view, which dominated the cost of small object renders.
+void renderInto(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
+                const RenderOptions& options, RenderResult* out);
 
 // The full (amodal) mask of one instance alone: 255 where its surface projects.
 cv::Mat renderMask(const Intrinsics& intrinsics, const RenderInstance& instance,

@@ -56,32 +56,31 @@ std::shared_ptr<const ObjectModel> makeTable() {
   return std::make_shared<ObjectModel>(b.build(0));
 }
 
-double kinectSigmaMm(double z_mm) {
-  const double z_m = z_mm / 1000.0;
-  return 1.2 + 1.9 * (z_m - 0.4) * (z_m - 0.4);
+// A walled bin, 520 x 420 mm inside, 130 mm high walls, floor top at z = 0.
+std::shared_ptr<const ObjectModel> makeBin() {
+  MeshBuilder b;
+  const Rgb grey{90, 110, 130};
+  b.addBox({0, 0, -10}, {1400, 1400, 20}, {120, 100, 80});  // the table under the bin
+  b.addBox({0, 0, 5}, {560, 460, 10}, grey);                  // bin floor, top at z = 10
+  b.addBox({0, 225, 70}, {560, 10, 130}, grey);
+  b.addBox({0, -225, 70}, {560, 10, 130}, grey);
+  b.addBox({275, 0, 70}, {10, 440, 130}, grey);
+  b.addBox({-275, 0, 70}, {10, 440, 130}, grey);
+  return std::make_shared<ObjectModel>(b.build(0));
 }
 
-void applySensor(const SensorOptions& s, std::mt19937_64& rng, cv::Mat* depth, cv::Mat* colour) {
-  std::normal_distribution<float> unit(0.0f, 1.0f);
-  for (int y = 0; y < depth->rows; ++y) {
-    float* d = depth->ptr<float>(y);
-    for (int x = 0; x < depth->cols; ++x) {
-      if (!(d[x] > 0.0f)) continue;
-      if (s.depth_noise) d[x] += static_cast<float>(kinectSigmaMm(d[x])) * unit(rng);
-      if (s.depth_quantisation) d[x] = std::round(d[x]);
-      if (d[x] < 0.0f) d[x] = 0.0f;
-    }
-  }
-  if (s.colour_noise_sigma > 0.0) {
-    cv::Mat noise(colour->size(), CV_32FC3);
-    for (int y = 0; y < noise.rows; ++y)
-      for (int x = 0; x < noise.cols; ++x)
-        noise.at<cv::Vec3f>(y, x) = cv::Vec3f(unit(rng), unit(rng), unit(rng)) * static_cast<float>(s.colour_noise_sigma);
-    cv::Mat c;
-    colour->convertTo(c, CV_32FC3);
-    c += noise;
-    c.convertTo(*colour, CV_8UC3);
-  }
+std::shared_ptr<const ObjectModel> makeOccluder(double height) {
+  MeshBuilder b;
+  b.addLathe({{0, 0}, {22, 0}, {22, static_cast<float>(height)}, {0, static_cast<float>(height)}}, 32,
+             [](float z) { return z > 150 ? Rgb{200, 200, 210} : Rgb{60, 140, 160}; });
+  return std::make_shared<ObjectModel>(b.build(0));
+}
+
+// Top of the model's world-space bounding box.
+double topOf(const ObjectModel& m, const Rigid3d& world_from_model) {
+  double top = -1e9;
+  for (const auto& v : m.vertices) top = std::max(top, (world_from_model * v.cast<double>()).z());
+  return top;
 }
 
 }  // namespace
@@ -95,6 +94,7 @@ std::string SceneGeneratorOptions::validate() const {
   if (frames_per_scene < 1 || frames_per_scene > 10000) return "frames_per_scene: must be 1 to 10000";
   if (instances_per_object < 1 || instances_per_object > 20) return "instances_per_object: must be 1 to 20";
   if (distractors < 0 || distractors > 50) return "distractors: must be 0 to 50";
+  if (foreground_occluders < 0 || foreground_occluders > 5) return "foreground_occluders: must be 0 to 5";
   if (intrinsics.width < 64 || intrinsics.height < 64 || intrinsics.fx <= 0 || intrinsics.fy <= 0) {
     return "intrinsics: image at least 64x64 with positive focal lengths";
   }
@@ -114,7 +114,11 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
   for (const BundledObject& o : chosen) models.push_back(std::make_shared<ObjectModel>(o.model));
   std::vector<std::shared_ptr<const ObjectModel>> distractors;
   for (ObjectModel& m : distractorShapes()) distractors.push_back(std::make_shared<ObjectModel>(std::move(m)));
-  const auto table = makeTable();
+  const auto support = options.container == Container::kBin ? makeBin() : makeTable();
+  const double floor_z = options.container == Container::kBin ? 10.0 : 0.0;
+  // Where objects may stand: a disc on the table, the bin's inside.
+  const double half_x = options.container == Container::kBin ? 210.0 : 260.0;
+  const double half_y = options.container == Container::kBin ? 160.0 : 260.0;
 
   GenerationSummary summary;
   const long total_frames = static_cast<long>(options.scenes) * options.frames_per_scene;
@@ -122,39 +126,58 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
     // One generator per scene, seeded from (seed, scene): scenes do not depend on each other.
     std::mt19937_64 rng(options.seed * 1000003ULL + static_cast<uint64_t>(scene_id));
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    std::vector<Placed> placed{{table, Rigid3d(), 0}};
-    std::vector<Eigen::Vector3d> footprints;  // x, y, radius
-    auto findSpot = [&](double radius) {
+    std::vector<Placed> placed{{support, Rigid3d(), 0}};
+    struct Footprint {
+      Eigen::Vector2d centre;
+      double radius, top;
+    };
+    std::vector<Footprint> footprints;
+    // Places a model: on the table, spots are chosen so footprints overlap by at most 30%
+    // (objects touch); in the bin, spots may overlap and the model is dropped onto the highest
+    // footprint below it, so objects pile up.
+    const bool pile = options.container == Container::kBin;
+    auto place = [&](const std::shared_ptr<const ObjectModel>& model, double radius, int obj_id) {
+      Eigen::Vector2d p(0, 0);
       for (int attempt = 0; attempt < 200; ++attempt) {
-        const double r = 260.0 * std::sqrt(uniform(rng)), a = 2 * M_PI * uniform(rng);
-        const Eigen::Vector2d p(r * std::cos(a), r * std::sin(a));
+        // In the bin the whole footprint stays inside the walls; on the table objects may
+        // overhang the placement disc a little.
+        const double margin = pile ? radius : 0.5 * radius;
+        p = Eigen::Vector2d((2 * uniform(rng) - 1) * std::max(20.0, half_x - margin),
+                            (2 * uniform(rng) - 1) * std::max(20.0, half_y - margin));
+        if (options.container == Container::kTable && p.norm() > half_x) continue;
         bool free = true;
-        // Allow footprints to overlap by 30%: objects touch and pile up against each other.
-        for (const auto& f : footprints) free &= (p - f.head<2>()).norm() > 0.7 * (radius + f.z());
-        if (free || attempt == 199) {
-          footprints.emplace_back(p.x(), p.y(), radius);
-          return p;
+        for (const auto& f : footprints) free &= (p - f.centre).norm() > (pile ? 0.35 : 0.7) * (radius + f.radius);
+        if (free) break;
+      }
+      Rigid3d pose = restingPose(*model, rng, p.x(), p.y());
+      double base = floor_z;
+      if (pile) {
+        for (const auto& f : footprints) {
+          if ((p - f.centre).norm() < 0.8 * (radius + f.radius)) base = std::max(base, f.top);
         }
       }
-      return Eigen::Vector2d(0, 0);
+      pose.translation.z() += base;
+      footprints.push_back({p, radius, topOf(*model, pose)});
+      placed.push_back({model, pose, obj_id});
     };
     for (size_t k = 0; k < models.size(); ++k) {
-      for (int i = 0; i < options.instances_per_object; ++i) {
-        const Eigen::Vector2d p = findSpot(chosen[k].info.diameter * 0.4);
-        placed.push_back({models[k], restingPose(*models[k], rng, p.x(), p.y()), chosen[k].obj_id});
-      }
+      for (int i = 0; i < options.instances_per_object; ++i) place(models[k], chosen[k].info.diameter * 0.4, chosen[k].obj_id);
     }
-    for (int i = 0; i < options.distractors; ++i) {
-      const auto& shape = distractors[static_cast<size_t>(i) % distractors.size()];
-      const Eigen::Vector2d p = findSpot(40.0);
-      placed.push_back({shape, restingPose(*shape, rng, p.x(), p.y()), 0});
-    }
+    for (int i = 0; i < options.distractors; ++i) place(distractors[static_cast<size_t>(i) % distractors.size()], 40.0, 0);
 
     const bop::SceneLayout layout{out / "test" / bop::id6(scene_id)};
     SceneCameras cameras;
     SceneGt gt;
     SceneGtInfo gt_info;
     const double start_azimuth = 2 * M_PI * uniform(rng);
+    // Foreground occluders stand between the sweep and the scene, so some frames see objects
+    // partly hidden behind them.
+    for (int i = 0; i < options.foreground_occluders; ++i) {
+      const double a = start_azimuth + 0.5 * M_PI * (i + 0.5) / options.foreground_occluders;
+      const double r = std::max(half_x, half_y) + (options.container == Container::kBin ? 130.0 : 60.0);
+      placed.push_back({makeOccluder(260.0 + 60.0 * uniform(rng)), Rigid3d(Eigen::Matrix3d::Identity(),
+                        Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.0)), 0});
+    }
     for (int f = 0; f < options.frames_per_scene; ++f) {
       // A handheld sweep: a quarter circle around the scene with wobble in height and aim.
       const double t = options.frames_per_scene > 1 ? double(f) / (options.frames_per_scene - 1) : 0.0;
@@ -170,8 +193,19 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
       for (const Placed& p : placed) instances.push_back({p.model.get(), cam_from_world * p.world_from_model});
       RenderOptions render_options;
       render_options.want_colour = true;
+      render_options.want_normals = options.sensor.grazing_dropout;
+      if (options.sensor.lighting_changes) {
+        // A light direction within the cone about the default, and gains of +-20%.
+        const double cone = options.sensor.lighting_cone_deg * M_PI / 180.0;
+        const Eigen::Vector3d axis = Eigen::Vector3d(uniform(rng) - 0.5, uniform(rng) - 0.5, 0.0).normalized();
+        render_options.light_towards =
+            Eigen::AngleAxisd(cone * uniform(rng), axis) * render_options.light_towards.normalized();
+        render_options.ambient *= 0.8 + 0.4 * uniform(rng);
+        render_options.diffuse *= 0.8 + 0.4 * uniform(rng);
+      }
       RenderResult r = render(options.intrinsics, instances, render_options);
-      applySensor(options.sensor, rng, &r.depth_mm, &r.colour);
+      applyDepthSensorModel(options.sensor, options.intrinsics, r.normals, rng, &r.depth_mm);
+      applyColourNoise(options.sensor, rng, &r.colour);
 
       std::vector<PosedModel> objects;
       std::vector<GtInstance> frame_gt;

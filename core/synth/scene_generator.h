@@ -8,22 +8,24 @@
 #include <vector>
 
 #include "geometry/camera.h"
+#include "synth/sensor_model.h"
 #include "util/progress.h"
 
 namespace lchf::synth {
 
-struct SensorOptions {
-  bool depth_noise = true;         // Gaussian noise, sigma = 1.2 mm + 1.9 mm * (z_m - 0.4)^2
-  bool depth_quantisation = true;  // round to whole millimetres
-  double colour_noise_sigma = 2.0; // per-channel Gaussian noise on 8-bit colour (0 = off)
+enum class Container {
+  kTable,  // household: objects spread on a table top
+  kBin,    // bin picking: a walled bin, objects piled on each other
 };
 
 struct SceneGeneratorOptions {
   std::vector<int> object_ids = {1, 2};  // bundled ids; default: the bin-picking objects
+  Container container = Container::kTable;
   int scenes = 1;
   int frames_per_scene = 10;
   int instances_per_object = 3;
-  int distractors = 4;
+  int distractors = 4;           // clutter shapes among the objects
+  int foreground_occluders = 1;  // tall shapes between the camera path and the scene
   uint64_t seed = 1;
   // A Kinect-like camera: 640 x 480, fx = fy = 575.
   Intrinsics intrinsics{575.0, 575.0, 319.5, 239.5, 640, 480};

@@ -43,3 +43,22 @@ TEST(Visibility, PartsOutsideTheImageCountInPxCountAllAndBboxObj) {
 }
 
 }  // namespace lchf
+
+namespace lchf {
+
+TEST(Visibility, PlateHidingTheLeftHalfGivesHalfVisibility) {
+  const Intrinsics k{500.0, 500.0, 319.5, 239.5, 640, 480};
+  auto box = std::make_shared<ObjectModel>(test::makeBox(100, 100, 100));
+  // Box centred on the optical axis: its silhouette is its front face, centred on cx.
+  const Rigid3d box_pose(Eigen::Matrix3d::Identity(), {0, 0, 1000});
+  // A plate at z = 500 whose right edge is at x = 0 (projects onto u = cx) hides x < 0.
+  auto plate = std::make_shared<ObjectModel>(test::makeBox(400, 400, 2));
+  const Rigid3d plate_pose(Eigen::Matrix3d::Identity(), {-200, 0, 500});
+  const RenderResult scene = render(k, {{box.get(), box_pose}, {plate.get(), plate_pose}});
+  const auto v = computeVisibility(k, scene.depth_mm, {{box, box_pose}});
+  // Half a column of 52 is on the line: 0.5 within 1/52.
+  EXPECT_NEAR(v[0].info.visib_fract, 0.5, 0.02);
+  EXPECT_EQ(v[0].info.bbox_visib.x, 320);
+}
+
+}  // namespace lchf

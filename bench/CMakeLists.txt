@@ -1,0 +1,5 @@
+# Benchmarks: programs that print figures and ratios against a baseline measured in the same
+# run. Not tests: run them by hand or through `make bench`.
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE lchf_core lchf_warnings TBB::tbb)
+set_target_properties(render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
