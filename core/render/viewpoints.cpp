@@ -50,9 +50,11 @@ std::vector<Eigen::Vector3d> icosahedronVertices(int level) {
   return v;
 }
 
-Rigid3d lookAtOrigin(const Eigen::Vector3d& eye) {
-  const Eigen::Vector3d z = (-eye).normalized();
-  Eigen::Vector3d down(0, 0, -1);
+Rigid3d lookAtOrigin(const Eigen::Vector3d& eye) { return lookAt(eye, Eigen::Vector3d::Zero()); }
+
+Rigid3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& down_hint) {
+  const Eigen::Vector3d z = (target - eye).normalized();
+  Eigen::Vector3d down = down_hint.normalized();
   if ((down - down.dot(z) * z).norm() < 1e-6) down = Eigen::Vector3d(0, 1, 0);  // at a pole
   const Eigen::Vector3d y = (down - down.dot(z) * z).normalized();
   const Eigen::Vector3d x = y.cross(z);

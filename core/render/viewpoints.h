@@ -26,6 +26,11 @@ struct ViewpointOptions {
 // pushed to the sphere). Deterministic order.
 std::vector<Eigen::Vector3d> icosahedronVertices(int level);
 
+// cam_from_world for a camera at `eye` looking at `target` (world frame, mm) whose image y
+// axis points as close to `down` as possible; when `down` is along the viewing direction the
+// world's +y serves instead.
+Rigid3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+               const Eigen::Vector3d& down = Eigen::Vector3d(0, 0, -1));
 // cam_from_model for a camera at `eye` (model frame, mm) looking at the model origin.
 Rigid3d lookAtOrigin(const Eigen::Vector3d& eye);
 

@@ -8,6 +8,7 @@
 #include "dataset/bop_layout.h"
 #include "dataset/images.h"
 #include "render/rasterizer.h"
+#include "render/viewpoints.h"
 #include "render/visibility.h"
 #include "synth/bundled_objects.h"
 #include "synth/mesh_builder.h"
@@ -21,20 +22,6 @@ struct Placed {
   Rigid3d world_from_model;
   int obj_id = 0;  // 0 for table and distractors
 };
-
-// Looks from `eye` at `target` with the image's y axis pointing as close to world -z (down) as
-// possible: rows of R are the camera's x, y, z axes in world coordinates.
-Rigid3d camFromWorldLookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d down(0, 0, -1);
-  const Eigen::Vector3d y = (down - down.dot(z) * z).normalized();  // z is never vertical here
-  const Eigen::Vector3d x = y.cross(z);
-  Eigen::Matrix3d r;
-  r.row(0) = x;
-  r.row(1) = y;
-  r.row(2) = z;
-  return {r, -(r * eye)};
-}
 
 // A pose that rests the model on the table (z = 0) in one of its stable-ish orientations.
 Rigid3d restingPose(const ObjectModel& model, std::mt19937_64& rng, double x, double y) {
@@ -187,7 +174,7 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
       const Eigen::Vector3d eye(distance * std::cos(elevation) * std::cos(azimuth),
                                 distance * std::cos(elevation) * std::sin(azimuth), distance * std::sin(elevation));
       const Eigen::Vector3d target(30.0 * (uniform(rng) - 0.5), 30.0 * (uniform(rng) - 0.5), 40.0);
-      const Rigid3d cam_from_world = camFromWorldLookAt(eye, target);
+      const Rigid3d cam_from_world = lookAt(eye, target);
 
       std::vector<RenderInstance> instances;
       for (const Placed& p : placed) instances.push_back({p.model.get(), cam_from_world * p.world_from_model});
