@@ -1,6 +1,7 @@
 #include "frame_view_3d.h"
 
 #include <QVBoxLayout>
+#include <algorithm>
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkPolyData.h>
@@ -48,6 +49,9 @@ void FrameView3d::setMeshes(const std::vector<PlacedMesh>& meshes) {
     vtkNew<vtkPolyDataMapper> mapper;
     mapper->SetInputData(poly);
     mapper->ScalarVisibilityOff();
+    // The meshes lie on the measured points they explain: pull their polygons towards the
+    // camera in the depth test so they are not lost in the cloud.
+    mapper->SetRelativeCoincidentTopologyPolygonOffsetParameters(-6.0, -60.0);
     vtkNew<vtkActor> actor;
     actor->SetMapper(mapper);
     actor->SetUserMatrix(toVtkMatrix(placed.cam_from_model));
@@ -73,7 +77,24 @@ void FrameView3d::resetView() {
   camera->SetPosition(0, 0, 0);
   camera->SetFocalPoint(0, 0, 1000);
   camera->SetViewUp(0, -1, 0);
-  view_->renderer()->ResetCamera();
+  // Frame the objects when there are any (a table or a bin would otherwise fill the view and
+  // leave the objects tiny), else everything.
+  double bounds[6] = {1e30, -1e30, 1e30, -1e30, 1e30, -1e30};
+  bool any = false;
+  for (vtkActor* actor : mesh_actors_) {
+    if (!actor->GetVisibility()) continue;
+    const double* b = actor->GetBounds();
+    for (int i = 0; i < 3; ++i) {
+      bounds[2 * i] = std::min(bounds[2 * i], b[2 * i]);
+      bounds[2 * i + 1] = std::max(bounds[2 * i + 1], b[2 * i + 1]);
+    }
+    any = true;
+  }
+  if (any) {
+    view_->renderer()->ResetCamera(bounds);
+  } else {
+    view_->renderer()->ResetCamera();
+  }
   view_->renderer()->ResetCameraClippingRange();
   view_->requestRender();
 }
