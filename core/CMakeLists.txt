@@ -21,8 +21,19 @@ add_library(lchf_core STATIC
   synth/bundled_objects.cpp
   synth/scene_generator.cpp
   synth/sensor_model.cpp
+  lchf/modalities.cpp
+  lchf/patch.cpp
+  lchf/training_data.cpp
+  lchf/forest.cpp
+  lchf/forest_io.cpp
+  lchf/detector.cpp
+  lchf/trace_io.cpp
+  eval/pose_error.cpp
+  eval/matching.cpp
+  eval/evaluate.cpp
 )
 target_include_directories(lchf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_core
   PUBLIC Eigen3::Eigen opencv_core nlohmann_json::nlohmann_json
-  PRIVATE lchf_warnings opencv_imgproc opencv_imgcodecs assimp::assimp TBB::tbb Threads::Threads)
+  PRIVATE lchf_warnings opencv_imgproc opencv_imgcodecs assimp::assimp TBB::tbb Threads::Threads
+          pcl_common pcl_kdtree)

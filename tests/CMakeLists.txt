@@ -27,6 +27,9 @@ add_executable(core_tests
   core/visibility_test.cpp
   core/viewpoints_test.cpp
   core/sensor_model_test.cpp
+  core/modalities_test.cpp
+  core/patch_test.cpp
+  core/forest_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs)

@@ -10,5 +10,8 @@ namespace lchf::cli {
 std::function<int()> addInfoCommand(CLI::App& app);
 std::function<int()> addSynthCommand(CLI::App& app);
 std::function<int()> addPreviewCommand(CLI::App& app);
+std::function<int()> addTrainCommand(CLI::App& app);
+std::function<int()> addDetectCommand(CLI::App& app);
+std::function<int()> addEvalCommand(CLI::App& app);
 
 }  // namespace lchf::cli

@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
   actions.push_back(lchf::cli::addInfoCommand(app));
   actions.push_back(lchf::cli::addSynthCommand(app));
   actions.push_back(lchf::cli::addPreviewCommand(app));
+  actions.push_back(lchf::cli::addTrainCommand(app));
+  actions.push_back(lchf::cli::addDetectCommand(app));
+  actions.push_back(lchf::cli::addEvalCommand(app));
   CLI11_PARSE(app, argc, argv);
   try {
     for (const auto& action : actions) {

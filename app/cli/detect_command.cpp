@@ -1,0 +1,112 @@
+// `lchf detect`: runs one or more forests on the frames of a dataset and writes BOP results.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "dataset/dataset.h"
+#include "dataset/results_csv.h"
+#include "lchf/detector.h"
+#include "lchf/forest_io.h"
+#include "lchf/trace_io.h"
+#include "progress_bar.h"
+
+namespace lchf::cli {
+namespace {
+
+struct DetectOptions {
+  std::string dataset, out, trace_dir;
+  std::vector<std::string> forests;
+  std::vector<int> scenes;      // empty: all
+  int max_frames = 0;           // per scene; 0: all
+  int frame_step = 1;
+  bool all_hypotheses = false;  // write invalid hypotheses too
+  detector::DetectorOptions detector;
+};
+
+int runDetect(DetectOptions& o) {
+  o.detector.keep_trace = !o.trace_dir.empty();
+  if (std::string e = o.detector.validate(); !e.empty()) {
+    std::fprintf(stderr, "error: %s\n", e.c_str());
+    return 2;
+  }
+  const auto dataset = Dataset::open(o.dataset);
+  std::vector<detector::Forest> forests;
+  for (const std::string& f : o.forests) forests.push_back(detector::loadForest(f));
+  std::vector<std::pair<int, int>> frames;
+  for (int scene_id : o.scenes.empty() ? dataset->sceneIds() : o.scenes) {
+    const auto ids = dataset->scene(scene_id)->imageIds();
+    int taken = 0;
+    for (size_t i = 0; i < ids.size(); i += o.frame_step) {
+      if (o.max_frames > 0 && taken++ >= o.max_frames) break;
+      frames.emplace_back(scene_id, ids[i]);
+    }
+  }
+  std::vector<ResultRow> rows;
+  ProgressBar progress;
+  std::vector<double> times;
+  try {
+    for (size_t f = 0; f < frames.size(); ++f) {
+      const auto [scene_id, im_id] = frames[f];
+      const Frame frame = dataset->loadFrame(scene_id, im_id);
+      if (!frame.hasDepth()) {
+        std::fprintf(stderr, "\nskipping scene %d image %d: no depth\n", scene_id, im_id);
+        continue;
+      }
+      const auto start = std::chrono::steady_clock::now();
+      // Modalities once per image and forest settings (the common case: one setting for all).
+      std::vector<detector::Modalities> modalities;
+      for (const auto& forest : forests) {
+        modalities.push_back(detector::computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, forest.modalities));
+      }
+      for (size_t k = 0; k < forests.size(); ++k) {
+        const auto result = detector::detect(forests[k], modalities[k], frame.camera.intrinsics, o.detector);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        for (const auto& h : result.hypotheses) {
+          if (h.valid || o.all_hypotheses) rows.push_back({scene_id, im_id, h.obj_id, h.score, h.cam_from_model, seconds});
+        }
+        if (!o.trace_dir.empty()) {
+          char name[64];
+          std::snprintf(name, sizeof name, "%06d_%06d_obj%06d", scene_id, im_id, forests[k].obj_id);
+          detector::writeTrace(std::filesystem::path(o.trace_dir) / name, result, frame.colour);
+        }
+      }
+      times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      // The BOP convention: the time column is the whole image's time for all objects.
+      for (auto& row : rows)
+        if (row.scene_id == scene_id && row.im_id == im_id) row.time_s = times.back();
+      progress.report("detecting", static_cast<long>(f + 1), static_cast<long>(frames.size()));
+    }
+  } catch (const Cancelled&) {
+    std::fprintf(stderr, "\ncancelled after %zu frames; writing their results\n", times.size());
+  }
+  writeResultsCsv(o.out, rows);
+  std::sort(times.begin(), times.end());
+  std::printf("\n%zu frames, %zu detections written to %s; median %.3f s per frame\n", times.size(), rows.size(),
+              o.out.c_str(), times.empty() ? 0.0 : times[times.size() / 2]);
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> addDetectCommand(CLI::App& app) {
+  auto o = std::make_shared<DetectOptions>();
+  CLI::App* cmd = app.add_subcommand("detect", "Detect objects with trained forests and write a BOP results CSV");
+  cmd->add_option("--dataset", o->dataset, "BOP dataset")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--forest", o->forests, "forest file(s), one per object")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out, "results CSV (scene_id,im_id,obj_id,score,R,t,time)")->required();
+  cmd->add_option("--scenes", o->scenes, "scene ids to run (default: all)");
+  cmd->add_option("--frames", o->max_frames, "at most this many frames per scene (0: all)")->capture_default_str();
+  cmd->add_option("--frame-step", o->frame_step, "use every n-th frame")->capture_default_str();
+  cmd->add_option("--iterations", o->detector.iterations, "latent-class iterations (0-20)")->capture_default_str();
+  cmd->add_option("--hypotheses", o->detector.max_hypotheses, "vote peaks per object")->capture_default_str();
+  cmd->add_option("--min-score", o->detector.min_score, "score a hypothesis needs to be valid")->capture_default_str();
+  cmd->add_option("--stride", o->detector.stride_px, "patch stride in pixels")->capture_default_str();
+  cmd->add_option("--trees-per-iteration", o->detector.trees_per_iteration, "0: alternate halves (co-training); k: bagging of k trees")->capture_default_str();
+  cmd->add_flag("--all-hypotheses", o->all_hypotheses, "also write hypotheses below --min-score");
+  cmd->add_option("--trace", o->trace_dir, "write the per-iteration trace (images + JSON) here");
+  cmd->add_option("--seed", o->detector.seed, "random seed (bagging)")->capture_default_str();
+  return [cmd, o]() { return cmd->parsed() ? runDetect(*o) : -1; };
+}
+
+}  // namespace lchf::cli

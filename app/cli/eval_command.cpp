@@ -1,0 +1,51 @@
+// `lchf eval`: scores BOP results CSVs against a dataset's ground truth.
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "dataset/dataset.h"
+#include "dataset/results_csv.h"
+#include "eval/evaluate.h"
+
+namespace lchf::cli {
+namespace {
+
+struct EvalOptions {
+  std::string dataset;
+  std::vector<std::string> results;
+  eval::MatchOptions match;
+  bool all_gt_images = false;
+};
+
+int runEval(const EvalOptions& o) {
+  const auto dataset = Dataset::open(o.dataset);
+  for (const std::string& file : o.results) {
+    const auto rows = readResultsCsv(file);
+    const eval::EvaluationReport report = eval::evaluate(*dataset, rows, o.match, o.all_gt_images);
+    std::printf("%s: %d images, k_m %.2f, median %.3f s per image (p90 %.3f)\n", file.c_str(), report.images, o.match.k_m,
+                report.median_time_s, report.p90_time_s);
+    std::printf("  %-6s %9s %9s %6s %10s %8s %12s\n", "obj", "precision", "recall", "F1", "threshold", "top-1 %",
+                "mean err mm");
+    for (const auto& [obj_id, r] : report.objects) {
+      std::printf("  %-6d %9.3f %9.3f %6.3f %10.4f %8.1f %12.1f%s\n", obj_id, r.pr.precision_at_best, r.pr.recall_at_best,
+                  r.pr.best_f1, r.pr.best_threshold, 100.0 * r.top1Rate(), r.mean_tp_error_mm, r.symmetric ? "  (ADI)" : "");
+    }
+    std::printf("  mean F1 %.3f\n", report.meanF1());
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> addEvalCommand(CLI::App& app) {
+  auto o = std::make_shared<EvalOptions>();
+  CLI::App* cmd = app.add_subcommand("eval", "Score BOP results CSVs against ground truth (ADD/ADI, precision-recall, F1)");
+  cmd->add_option("--dataset", o->dataset, "BOP dataset with ground truth")->required()->check(CLI::ExistingDirectory);
+  cmd->add_option("--results", o->results, "results CSV file(s)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--k-m", o->match.k_m, "correct if error <= k_m x diameter")->capture_default_str();
+  cmd->add_option("--min-visib", o->match.min_visib_fract, "ground truth less visible than this is don't-care")->capture_default_str();
+  cmd->add_flag("--all-images", o->all_gt_images, "count every image with ground truth, not only those in the results");
+  return [cmd, o]() { return cmd->parsed() ? runEval(*o) : -1; };
+}
+
+}  // namespace lchf::cli

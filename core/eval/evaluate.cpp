@@ -1,0 +1,90 @@
+#include "eval/evaluate.h"
+
+#include <algorithm>
+#include <set>
+
+#include "eval/pose_error.h"
+
+namespace lchf::eval {
+
+double EvaluationReport::meanF1() const {
+  if (objects.empty()) return 0.0;
+  double sum = 0.0;
+  for (const auto& [id, r] : objects) sum += r.pr.best_f1;
+  return sum / static_cast<double>(objects.size());
+}
+
+EvaluationReport evaluate(const Dataset& dataset, const std::vector<ResultRow>& results, const MatchOptions& options,
+                          bool all_gt_images) {
+  std::map<std::pair<int, int>, std::vector<ResultRow>> by_image;
+  std::set<int> result_objects;
+  for (const ResultRow& r : results) {
+    by_image[{r.scene_id, r.im_id}].push_back(r);
+    result_objects.insert(r.obj_id);
+  }
+  if (all_gt_images) {
+    for (int scene_id : dataset.sceneIds())
+      for (int im_id : dataset.scene(scene_id)->imageIds()) by_image[{scene_id, im_id}];
+  }
+  std::map<int, std::vector<Eigen::Vector3f>> points;
+  std::map<int, std::vector<ImageMatch>> matches;
+  EvaluationReport report;
+  std::vector<double> times;
+  for (auto& [key, rows] : by_image) {
+    const auto scene = dataset.scene(key.first);
+    const auto gt_it = scene->gt.find(key.second);
+    if (gt_it == scene->gt.end()) continue;
+    ++report.images;
+    if (!rows.empty()) times.push_back(rows.front().time_s);
+    const auto info_it = scene->gt_info.find(key.second);
+    std::set<int> objects = result_objects;
+    for (const GtInstance& g : gt_it->second) objects.insert(g.obj_id);
+    for (int obj_id : objects) {
+      if (!dataset.modelsInfo().count(obj_id)) continue;
+      const ModelInfo& info = dataset.modelsInfo().at(obj_id);
+      if (!points.count(obj_id)) points[obj_id] = evaluationPoints(*dataset.model(obj_id));
+      std::vector<GtForMatching> gt;
+      for (size_t i = 0; i < gt_it->second.size(); ++i) {
+        if (gt_it->second[i].obj_id != obj_id) continue;
+        const double visib = info_it != scene->gt_info.end() && i < info_it->second.size() ? info_it->second[i].visib_fract : 1.0;
+        gt.push_back({gt_it->second[i], visib});
+      }
+      std::vector<ResultRow> dets;
+      for (const ResultRow& r : rows)
+        if (r.obj_id == obj_id) dets.push_back(r);
+      const bool symmetric = info.isSymmetric();
+      const auto& pts = points[obj_id];
+      ImageMatch m = matchImage(dets, gt, info.diameter, options, [&](const ResultRow& d, const GtInstance& g) {
+        return poseError(pts, symmetric, d.cam_from_model, g.cam_from_model);
+      });
+      ObjectReport& obj = report.objects[obj_id];
+      obj.obj_id = obj_id;
+      obj.symmetric = symmetric;
+      if (m.relevant_gt > 0) {
+        ++obj.images;
+        if (!m.detections.empty() && m.detections.front().true_positive) ++obj.top1_correct;
+      }
+      matches[obj_id].push_back(std::move(m));
+    }
+  }
+  for (auto& [obj_id, obj] : report.objects) {
+    obj.pr = precisionRecall(matches[obj_id]);
+    double sum = 0.0;
+    int n = 0;
+    for (const ImageMatch& m : matches[obj_id]) {
+      for (const MatchedDetection& d : m.detections) {
+        if (d.true_positive && d.detection.score >= obj.pr.best_threshold) sum += d.error_mm, ++n;
+      }
+    }
+    obj.true_positives_at_best = n;
+    obj.mean_tp_error_mm = n > 0 ? sum / n : 0.0;
+  }
+  std::sort(times.begin(), times.end());
+  if (!times.empty()) {
+    report.median_time_s = times[times.size() / 2];
+    report.p90_time_s = times[std::min(times.size() - 1, static_cast<size_t>(0.9 * times.size()))];
+  }
+  return report;
+}
+
+}  // namespace lchf::eval

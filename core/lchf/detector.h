@@ -1,0 +1,77 @@
+#pragma once
+// Inference (LCHF Sec. 3.2, Algorithm 1): patches sampled on pixels with depth go down the
+// forest once (their leaves are cached); then, per iteration, a subset of trees votes
+// (weighted by the leaves' p_fg, Eq. 6-7), hypotheses are localised in three stages (2D vote
+// peaks, mean shift in 3D translation, rotation mode given the translation), the consensus
+// patches of valid hypotheses are back-projected to label pixels foreground or background
+// (Eq. 8), and each leaf's p_fg becomes the fraction of foreground patches reaching it (Eq. 9).
+// The iterations' state is returned as a trace for the studio's inspector.
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "geometry/camera.h"
+#include "geometry/rigid3d.h"
+#include "lchf/forest.h"
+#include "lchf/modalities.h"
+
+namespace lchf::detector {
+
+struct DetectorOptions {
+  int stride_px = 6;          // patch centres every n pixels (with valid depth)
+  int iterations = 10;        // latent-class updates before the final vote (0 to 20)
+  int max_hypotheses = 10;    // N: vote peaks kept per object
+  // A hypothesis is valid when its score reaches this. The score is the vote mass supporting the
+  // pose divided by the number of patches the object's silhouette would hold at that distance
+  // (so it does not depend on distance or stride); about the fraction of the object's patches
+  // that agree on the pose.
+  double min_score = 0.15;
+  double vote_sigma_px = 2.0;             // smoothing of the 2D vote map
+  double translation_bandwidth = 0.08;    // mean shift bandwidth, x diameter
+  double rotation_bandwidth_deg = 20.0;   // rotation mode kernel
+  double foreground_radius = 1.0;         // consensus pixels within this x diameter of the centre (Eq. 8)
+  // Trees voting per iteration: 0 splits the forest into two halves that alternate and update
+  // each other (co-training); k > 0 draws k trees at random (bagging).
+  int trees_per_iteration = 0;
+  bool keep_trace = true;
+  uint64_t seed = 1;
+  std::string validate() const;
+};
+
+struct Hypothesis {
+  int obj_id = 0;
+  Rigid3d cam_from_model;
+  Eigen::Vector3d centre_in_cam = Eigen::Vector3d::Zero();
+  double score = 0.0;
+  bool valid = false;
+  int first_iteration = 0;  // the iteration in which a hypothesis here was first found
+  cv::Mat consensus_mask;   // CV_8U: cells of the foreground patches that voted for it
+  cv::Mat segmentation;     // CV_8U: M = B(theta) n Z, the occlusion-aware mask (final only)
+};
+
+struct IterationTrace {
+  int iteration = 0;
+  std::vector<int> trees;           // which trees voted
+  cv::Mat vote_map;                 // CV_32F, image size: smoothed 2D vote mass
+  cv::Mat foreground_probability;   // CV_32F, image size: mean leaf p_fg of each patch's cell
+  std::vector<Hypothesis> hypotheses;
+};
+
+struct DetectionResult {
+  std::vector<Hypothesis> hypotheses;  // final, sorted by score (valid and not)
+  std::vector<IterationTrace> trace;   // iterations 0..K (K = the final vote), when kept
+  int patches = 0;
+  double seconds = 0.0;
+};
+
+// Eq. 9 for one tree: each leaf reached by at least one patch gets the fraction of those
+// patches labelled foreground; leaves no patch reached keep their p_fg.
+// `leaf_of_patch[i]` is the leaf patch i reached, `foreground[i]` its label.
+void updateLeafForegroundProbabilities(const std::vector<int>& leaf_of_patch, const std::vector<uint8_t>& foreground,
+                                       std::vector<float>* p_fg);
+
+// `image` holds the frame's modalities (computeModalities with the forest's options) and depth.
+DetectionResult detect(const Forest& forest, const Modalities& image, const Intrinsics& intrinsics,
+                       const DetectorOptions& options);
+
+}  // namespace lchf::detector

@@ -1,0 +1,183 @@
+#include "lchf/modalities.h"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace lchf::detector {
+
+std::string ModalityOptions::validate() const {
+  if (!(gradient_threshold >= 0.0)) return "gradient_threshold: must be >= 0";
+  if (normal_step_px < 1 || normal_step_px > 10) return "normal_step_px: must be 1 to 10";
+  if (!(normal_max_jump_mm > 0.0)) return "normal_max_jump_mm: must be positive";
+  if (spread_t < 1 || spread_t > 16) return "spread_t: must be 1 to 16";
+  return "";
+}
+
+int gradientBin(double angle_rad) {
+  // Fold to [0, pi): opposite gradient directions are the same edge (dark-on-light or
+  // light-on-dark), then 8 bins of 22.5 degrees centred on multiples of 22.5.
+  double a = std::fmod(angle_rad, M_PI);
+  if (a < 0) a += M_PI;
+  return static_cast<int>(std::floor(a / (M_PI / kBins) + 0.5)) % kBins;
+}
+
+const std::array<cv::Vec3f, kBins>& normalDirections() {
+  static const std::array<cv::Vec3f, kBins> dirs = [] {
+    std::array<cv::Vec3f, kBins> d;
+    const float s = std::sin(float(M_PI) / 4), c = std::cos(float(M_PI) / 4);  // 45-degree cone
+    for (int i = 0; i < kBins; ++i) {
+      const float a = 2.0f * float(M_PI) * i / kBins;
+      d[i] = cv::Vec3f(s * std::cos(a), s * std::sin(a), -c);
+    }
+    return d;
+  }();
+  return dirs;
+}
+
+int normalBin(const cv::Vec3f& n) {
+  const auto& dirs = normalDirections();
+  int best = 0;
+  float best_dot = -2.0f;
+  for (int i = 0; i < kBins; ++i) {
+    const float d = n.dot(dirs[i]);
+    if (d > best_dot) best_dot = d, best = i;
+  }
+  return best;
+}
+
+const ResponseTable& responseTable() {
+  static const ResponseTable table = [] {
+    ResponseTable t{};
+    for (int bin = 0; bin < kBins; ++bin) {
+      for (int byte = 0; byte < 256; ++byte) {
+        float best = 0.0f;
+        for (int j = 0; j < kBins; ++j) {
+          if (!(byte & (1 << j))) continue;
+          // Bins are circular for both modalities: gradients over 180 degrees, normals
+          // around the cone.
+          const int d = std::min((bin - j + kBins) % kBins, (j - bin + kBins) % kBins);
+          best = std::max(best, d == 0 ? 1.0f : d == 1 ? 0.25f : 0.0f);
+        }
+        t.gradient[bin][byte] = best;
+        t.normal[bin][byte] = best;
+      }
+    }
+    return t;
+  }();
+  return table;
+}
+
+namespace {
+
+cv::Mat quantiseGradients(const cv::Mat& bgr, double threshold) {
+  cv::Mat smooth;
+  cv::GaussianBlur(bgr, smooth, cv::Size(5, 5), 0);
+  cv::Mat dx, dy;
+  cv::Sobel(smooth, dx, CV_32F, 1, 0, 3);
+  cv::Sobel(smooth, dy, CV_32F, 0, 1, 3);
+  cv::Mat raw = cv::Mat::zeros(bgr.size(), CV_8U);  // bin + 1, 0 = none
+  const float t2 = static_cast<float>(threshold * threshold);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const cv::Vec3f* gx = dx.ptr<cv::Vec3f>(y);
+    const cv::Vec3f* gy = dy.ptr<cv::Vec3f>(y);
+    uint8_t* out = raw.ptr<uint8_t>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      int best = 0;
+      float best_m = -1.0f;
+      for (int c = 0; c < 3; ++c) {
+        const float m = gx[x][c] * gx[x][c] + gy[x][c] * gy[x][c];
+        if (m > best_m) best_m = m, best = c;
+      }
+      if (best_m < t2) continue;
+      out[x] = static_cast<uint8_t>(1 + gradientBin(std::atan2(gy[x][best], gx[x][best])));
+    }
+  }
+  // 3x3 vote: keep the label at least 5 of the 9 neighbours share (LINEMOD's rule).
+  cv::Mat voted = cv::Mat::zeros(bgr.size(), CV_8U);
+  for (int y = 1; y + 1 < bgr.rows; ++y) {
+    for (int x = 1; x + 1 < bgr.cols; ++x) {
+      if (raw.at<uint8_t>(y, x) == 0) continue;
+      int counts[kBins + 1] = {0};
+      for (int dy2 = -1; dy2 <= 1; ++dy2)
+        for (int dx2 = -1; dx2 <= 1; ++dx2) ++counts[raw.at<uint8_t>(y + dy2, x + dx2)];
+      for (int b = 1; b <= kBins; ++b) {
+        if (counts[b] >= 5) voted.at<uint8_t>(y, x) = static_cast<uint8_t>(1 << (b - 1));
+      }
+    }
+  }
+  return voted;
+}
+
+cv::Mat quantiseNormals(const cv::Mat& depth, const Intrinsics& k, int step, double max_jump) {
+  cv::Mat out = cv::Mat::zeros(depth.size(), CV_8U);
+  auto point = [&](int x, int y) {
+    const float z = depth.at<float>(y, x);
+    return cv::Vec3f(static_cast<float>((x - k.cx) * z / k.fx), static_cast<float>((y - k.cy) * z / k.fy), z);
+  };
+  for (int y = step; y + step < depth.rows; ++y) {
+    for (int x = step; x + step < depth.cols; ++x) {
+      const float z = depth.at<float>(y, x);
+      if (!(z > 0.0f)) continue;
+      const float zl = depth.at<float>(y, x - step), zr = depth.at<float>(y, x + step);
+      const float zu = depth.at<float>(y - step, x), zd = depth.at<float>(y + step, x);
+      if (!(zl > 0 && zr > 0 && zu > 0 && zd > 0)) continue;
+      if (std::abs(zl - z) > max_jump || std::abs(zr - z) > max_jump || std::abs(zu - z) > max_jump ||
+          std::abs(zd - z) > max_jump) {
+        continue;
+      }
+      cv::Vec3f n = (point(x + step, y) - point(x - step, y)).cross(point(x, y + step) - point(x, y - step));
+      const float len = static_cast<float>(cv::norm(n));
+      if (len <= 0.0f) continue;
+      n /= len;
+      if (n.dot(point(x, y)) > 0.0f) n = -n;  // towards the camera
+      out.at<uint8_t>(y, x) = static_cast<uint8_t>(1 << normalBin(n));
+    }
+  }
+  return out;
+}
+
+// OR over the T x T block centred on each pixel: the bit-parallel "spreading" of LINEMOD.
+cv::Mat spread(const cv::Mat& labels, int t) {
+  const int lo = -(t / 2), hi = lo + t - 1;
+  cv::Mat rows = cv::Mat::zeros(labels.size(), CV_8U), out = cv::Mat::zeros(labels.size(), CV_8U);
+  for (int y = 0; y < labels.rows; ++y) {
+    const uint8_t* in = labels.ptr<uint8_t>(y);
+    uint8_t* r = rows.ptr<uint8_t>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      uint8_t v = 0;
+      for (int d = lo; d <= hi; ++d) {
+        const int xx = x + d;
+        if (xx >= 0 && xx < labels.cols) v |= in[xx];
+      }
+      r[x] = v;
+    }
+  }
+  for (int y = 0; y < labels.rows; ++y) {
+    uint8_t* o = out.ptr<uint8_t>(y);
+    for (int d = lo; d <= hi; ++d) {
+      const int yy = y + d;
+      if (yy < 0 || yy >= labels.rows) continue;
+      const uint8_t* r = rows.ptr<uint8_t>(yy);
+      for (int x = 0; x < labels.cols; ++x) o[x] |= r[x];
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Modalities computeModalities(const cv::Mat& bgr, const cv::Mat& depth_mm, const Intrinsics& k,
+                             const ModalityOptions& options) {
+  CV_Assert(bgr.type() == CV_8UC3);
+  CV_Assert(depth_mm.empty() || (depth_mm.type() == CV_32FC1 && depth_mm.size() == bgr.size()));
+  Modalities m;
+  m.gradient = quantiseGradients(bgr, options.gradient_threshold);
+  m.normal = depth_mm.empty() ? cv::Mat::zeros(bgr.size(), CV_8U)
+                              : quantiseNormals(depth_mm, k, options.normal_step_px, options.normal_max_jump_mm);
+  m.gradient_spread = spread(m.gradient, options.spread_t);
+  m.normal_spread = spread(m.normal, options.spread_t);
+  m.depth_mm = depth_mm;
+  return m;
+}
+
+}  // namespace lchf::detector

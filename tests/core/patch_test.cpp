@@ -1,0 +1,137 @@
+#include "lchf/patch.h"
+
+#include <gtest/gtest.h>
+
+#include "render/rasterizer.h"
+#include "synth/bundled_objects.h"
+
+namespace lchf::detector {
+namespace {
+
+const Intrinsics kCamera{575.0, 575.0, 319.5, 239.5, 640, 480};
+
+struct View {
+  Modalities modalities;
+  cv::Mat mask;
+};
+
+View renderView(const ObjectModel& model, const Rigid3d& pose, const ObjectModel* background = nullptr,
+                const Rigid3d& background_pose = Rigid3d()) {
+  RenderOptions options;
+  options.want_colour = true;
+  std::vector<RenderInstance> instances = {{&model, pose}};
+  if (background) instances.push_back({background, background_pose});
+  const RenderResult r = render(kCamera, instances, options);
+  return {computeModalities(r.colour, r.depth_mm, kCamera), r.instance_id == 1};
+}
+
+cv::Point projectedCentre(const Rigid3d& pose) {
+  const Eigen::Vector2d uv = kCamera.project(pose.translation);
+  return {static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y()))};
+}
+
+}  // namespace
+
+TEST(Patch, SimilarityIsScaleInvariantAndDiscriminative) {
+  const ObjectModel cup = synth::bundledObject(1).model;
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(-1.9, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ())).toRotationMatrix();
+  const Rigid3d near_pose(r, {0, 0, 500}), far_pose(r, {0, 0, 1000});
+  PatchOptions options;
+  options.side_mm = 2.0 / 3.0 * cup.bboxSize().maxCoeff();
+  const View near = renderView(cup, near_pose), far = renderView(cup, far_pose);
+  const PatchTemplate t = extractTemplate(near.modalities, near.mask, kCamera, projectedCentre(near_pose), options);
+  ASSERT_GE(t.features.size(), 30u);
+  // The same patch seen at twice the distance: the offsets scale with 1/z and it still matches.
+  const float same = patchSimilarity(t, far.modalities, kCamera, projectedCentre(far_pose), options);
+  EXPECT_GT(same, 0.7f);
+  // A different patch: the carton, seen at the far distance.
+  const ObjectModel carton = synth::bundledObject(2).model;
+  const View other = renderView(carton, far_pose);
+  const float different = patchSimilarity(t, other.modalities, kCamera, projectedCentre(far_pose), options);
+  EXPECT_LT(different, same - 0.25f);
+  // Without scale normalisation (template offsets used as pixels at the near scale) the far
+  // view would not match: check that the near template in the near view is ~1.
+  EXPECT_GT(patchSimilarity(t, near.modalities, kCamera, projectedCentre(near_pose), options), 0.95f);
+}
+
+TEST(Patch, ZCheckRejectsMatchingFeaturesOnAFlatBackground) {
+  // A box front face: the template's normal features all lie on one plane, and its gradient
+  // features on the box outline. A big flat plate with the same outline painted on it matches
+  // the labels, but not the depth profile.
+  ObjectModel box;
+  {
+    const ObjectModel b = synth::bundledObject(6).model;  // milk carton: a box with a gable
+    box = b;
+  }
+  // Seen from the side and above, corner-on: two faces and the gable give a deep profile.
+  const Rigid3d pose(Eigen::AngleAxisd(-2.2, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                         Eigen::AngleAxisd(0.8, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                     {0, 0, 700});
+  PatchOptions options;
+  options.side_mm = 150.0;
+  const View view = renderView(box, pose);
+  const cv::Point c = projectedCentre(pose);
+  const PatchTemplate t = extractTemplate(view.modalities, view.mask, kCamera, c, options);
+  ASSERT_GT(t.features.size(), 20u);
+  // A fake: the same labels, but on a plane facing the camera at the centre's depth (so the
+  // patch scale is the same): only the depth profile differs.
+  Modalities fake = view.modalities;
+  fake.depth_mm = cv::Mat(480, 640, CV_32F, cv::Scalar(view.modalities.depth_mm.at<float>(c)));
+  options.z_check_mm = 0.0;  // off: the fake matches as well as the real thing
+  const float without_check = patchSimilarity(t, fake, kCamera, c, options);
+  options.z_check_mm = 30.0;
+  const float with_check = patchSimilarity(t, fake, kCamera, c, options);
+  const float real = patchSimilarity(t, view.modalities, kCamera, c, options);
+  EXPECT_GT(without_check, 0.95f);
+  EXPECT_GT(real, 0.95f);
+  EXPECT_LT(with_check, without_check - 0.3f);
+  std::printf("z-check: real %.2f, flat fake without check %.2f, with check %.2f\n", real, without_check, with_check);
+}
+
+TEST(Patch, FeatureSetsSelectModalities) {
+  const ObjectModel cup = synth::bundledObject(1).model;
+  const Rigid3d pose(Eigen::AngleAxisd(-1.9, Eigen::Vector3d::UnitX()).toRotationMatrix(), {0, 0, 600});
+  const View view = renderView(cup, pose);
+  PatchOptions options;
+  options.side_mm = 80.0;
+  for (FeatureSet set : {FeatureSet::kRgbOnly, FeatureSet::kDepthOnly, FeatureSet::kRgbD}) {
+    options.feature_set = set;
+    const PatchTemplate t = extractTemplate(view.modalities, view.mask, kCamera, projectedCentre(pose), options);
+    int gradients = 0, normals = 0;
+    for (const auto& f : t.features) (f.modality == Modality::kGradient ? gradients : normals)++;
+    if (set == FeatureSet::kRgbOnly) {
+      EXPECT_EQ(normals, 0);
+    } else if (set == FeatureSet::kDepthOnly) {
+      EXPECT_EQ(gradients, 0);
+    } else {
+      EXPECT_TRUE(gradients > 0 && normals > 0);
+    }
+    EXPECT_LE(static_cast<int>(t.features.size()), options.gradient_features + options.normal_features);
+  }
+}
+
+}  // namespace lchf::detector
+
+namespace lchf::detector {
+
+TEST(Patch, FeaturesAreDistinctAndSpreadOverThePatch) {
+  const ObjectModel cup = synth::bundledObject(1).model;
+  const Rigid3d pose(Eigen::AngleAxisd(-1.9, Eigen::Vector3d::UnitX()).toRotationMatrix(), {0, 0, 600});
+  RenderOptions ro;
+  ro.want_colour = true;
+  const RenderResult r = render(kCamera, {{&cup, pose}}, ro);
+  const Modalities m = computeModalities(r.colour, r.depth_mm, kCamera);
+  PatchOptions options;
+  options.side_mm = 80.0;
+  const PatchTemplate t = extractTemplate(m, r.instance_id == 1, kCamera, projectedCentre(pose), options);
+  ASSERT_GE(t.features.size(), 30u);
+  double min_gap = 1e9;
+  for (size_t i = 0; i < t.features.size(); ++i)
+    for (size_t j = i + 1; j < t.features.size(); ++j) {
+      if (t.features[i].modality != t.features[j].modality) continue;
+      min_gap = std::min(min_gap, std::hypot(double(t.features[i].dx_mm - t.features[j].dx_mm), double(t.features[i].dy_mm - t.features[j].dy_mm)));
+    }
+  EXPECT_GT(min_gap, 1.0);  // millimetres: no feature picked twice
+}
+
+}  // namespace lchf::detector
