@@ -28,6 +28,7 @@ add_library(lchf_core STATIC
   lchf/forest_io.cpp
   lchf/detector.cpp
   lchf/trace_io.cpp
+  lchf/icp_refine.cpp
   eval/pose_error.cpp
   eval/matching.cpp
   eval/evaluate.cpp
@@ -36,4 +37,7 @@ target_include_directories(lchf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_core
   PUBLIC Eigen3::Eigen opencv_core nlohmann_json::nlohmann_json
   PRIVATE lchf_warnings opencv_imgproc opencv_imgcodecs assimp::assimp TBB::tbb Threads::Threads
-          pcl_common pcl_kdtree)
+          pcl_common pcl_kdtree pcl_search pcl_registration)
+# PCL's ICP templates, instantiated here, trip GCC 12's -Warray-bounds inside Eigen's SSE loads
+# (a false positive on Eigen::Vector3f reads); the warning is not about our code.
+set_source_files_properties(lchf/icp_refine.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")

@@ -60,7 +60,9 @@ int runDetect(DetectOptions& o) {
         modalities.push_back(detector::computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, forest.modalities));
       }
       for (size_t k = 0; k < forests.size(); ++k) {
-        const auto result = detector::detect(forests[k], modalities[k], frame.camera.intrinsics, o.detector);
+        // The mesh for rotation verification, from the dataset's models when it has the object.
+        const auto model = dataset->modelsInfo().count(forests[k].obj_id) ? dataset->model(forests[k].obj_id) : nullptr;
+        const auto result = detector::detect(forests[k], modalities[k], frame.camera.intrinsics, o.detector, model.get());
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         for (const auto& h : result.hypotheses) {
           if (h.valid || o.all_hypotheses) rows.push_back({scene_id, im_id, h.obj_id, h.score, h.cam_from_model, seconds});
@@ -103,6 +105,8 @@ std::function<int()> addDetectCommand(CLI::App& app) {
   cmd->add_option("--min-score", o->detector.min_score, "score a hypothesis needs to be valid")->capture_default_str();
   cmd->add_option("--stride", o->detector.stride_px, "patch stride in pixels")->capture_default_str();
   cmd->add_option("--trees-per-iteration", o->detector.trees_per_iteration, "0: alternate halves (co-training); k: bagging of k trees")->capture_default_str();
+  cmd->add_option("--verify", o->detector.verify_rotations, "rotation modes verified against the depth by rendering (0: the paper's single mode)")->capture_default_str();
+  cmd->add_flag("--icp", o->detector.icp_refine, "refine final hypotheses with ICP on their masked scene points");
   cmd->add_flag("--all-hypotheses", o->all_hypotheses, "also write hypotheses below --min-score");
   cmd->add_option("--trace", o->trace_dir, "write the per-iteration trace (images + JSON) here");
   cmd->add_option("--seed", o->detector.seed, "random seed (bagging)")->capture_default_str();

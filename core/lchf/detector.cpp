@@ -9,7 +9,9 @@
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "lchf/icp_refine.h"
 #include "lchf/training_data.h"
+#include "render/rasterizer.h"
 
 namespace lchf::detector {
 
@@ -23,6 +25,8 @@ std::string DetectorOptions::validate() const {
   if (!(rotation_bandwidth_deg > 0.0)) return "rotation_bandwidth_deg: must be positive";
   if (!(foreground_radius > 0.0)) return "foreground_radius: must be positive";
   if (trees_per_iteration < 0) return "trees_per_iteration: must be >= 0";
+  if (verify_rotations < 0 || verify_rotations > 20) return "verify_rotations: must be 0 to 20";
+  if (!(verify_tolerance_mm > 0.0)) return "verify_tolerance_mm: must be positive";
   return "";
 }
 
@@ -48,8 +52,10 @@ double angleBetween(const Eigen::Quaternionf& a, const Eigen::Quaternionf& b) {
 
 class Inference {
  public:
-  Inference(const Forest& forest, const Modalities& image, const Intrinsics& k, const DetectorOptions& options)
-      : forest_(forest), image_(image), k_(k), options_(options), rng_(options.seed) {}
+  Inference(const Forest& forest, const Modalities& image, const Intrinsics& k, const DetectorOptions& options,
+            const ObjectModel* model)
+      : forest_(forest), image_(image), k_(k), options_(options), model_(model), image_colour_(image.colour),
+        rng_(options.seed) {}
 
   DetectionResult run() {
     const auto start = std::chrono::steady_clock::now();
@@ -66,6 +72,9 @@ class Inference {
       std::vector<Vote> votes;
       cv::Mat vote_map, z_map;
       castVotes(voting, &votes, &vote_map, &z_map);
+      // Rendering-based verification only for the final answer: the iterations only need
+      // to know which patches are consensus, and the paper's single mode serves that.
+      verify_now_ = final_round;
       std::vector<Hypothesis> hypotheses = localise(votes, vote_map, z_map);
       for (Hypothesis& h : hypotheses) {
         h.first_iteration = it;
@@ -93,6 +102,7 @@ class Inference {
         trace.foreground_probability = foregroundMap();
         trace.hypotheses = hypotheses;
         if (final_round) segment(&hypotheses, trace.foreground_probability);
+        if (final_round && options_.icp_refine && model_ != nullptr) refine(&hypotheses);
         if (final_round) trace.hypotheses = hypotheses;
         if (options_.keep_trace) result.trace.push_back(std::move(trace));
       }
@@ -240,36 +250,65 @@ class Inference {
         if ((v->centre.cast<double>() - t).norm() <= 2.0 * h) support.push_back(v);
       }
       if (support.empty()) continue;
-      // Stage 3: the rotation mode among the supporting votes (kernel density, then the
-      // weighted mean of the rotations near the densest one).
+      // Stage 3: the rotation mode given the translation: kernel density over the supporting
+      // votes' rotations, the densest first; with a mesh, several modes are verified against
+      // the depth and the best kept.
       std::vector<const Vote*> sample = support;
       if (sample.size() > 300) {
         std::shuffle(sample.begin(), sample.end(), rng_);
         sample.resize(300);
       }
-      size_t best = 0;
-      double best_density = -1.0;
+      std::vector<double> density(sample.size(), 0.0);
       for (size_t i = 0; i < sample.size(); ++i) {
-        double density = 0.0;
         for (const Vote* v : sample) {
           const double a = angleBetween(sample[i]->rotation, v->rotation) / rot_sigma;
-          density += v->weight * std::exp(-0.5 * a * a);
+          density[i] += v->weight * std::exp(-0.5 * a * a);
         }
-        if (density > best_density) best_density = density, best = i;
       }
-      const Eigen::Quaternionf ref = sample[best]->rotation;
-      Eigen::Vector4f acc = Eigen::Vector4f::Zero();
-      for (const Vote* v : support) {
-        if (angleBetween(ref, v->rotation) > rot_sigma) continue;
-        Eigen::Vector4f q = v->rotation.coeffs();
-        if (q.dot(ref.coeffs()) < 0) q = -q;
-        acc += v->weight * q;
+      const bool verify = verify_now_ && model_ != nullptr && options_.verify_rotations > 0;
+      const int wanted = verify ? options_.verify_rotations : 1;
+      std::vector<Eigen::Quaternionf> candidates;
+      std::vector<bool> taken(sample.size(), false);
+      while (static_cast<int>(candidates.size()) < wanted) {
+        int best = -1;
+        for (size_t i = 0; i < sample.size(); ++i)
+          if (!taken[i] && (best < 0 || density[i] > density[best])) best = static_cast<int>(i);
+        if (best < 0) break;
+        const Eigen::Quaternionf ref = sample[best]->rotation;
+        Eigen::Vector4f acc = Eigen::Vector4f::Zero();
+        for (const Vote* v : support) {
+          if (angleBetween(ref, v->rotation) > rot_sigma) continue;
+          Eigen::Vector4f q = v->rotation.coeffs();
+          if (q.dot(ref.coeffs()) < 0) q = -q;
+          acc += v->weight * q;
+        }
+        Eigen::Quaternionf mode;
+        mode.coeffs() = acc.norm() > 0 ? Eigen::Vector4f(acc.normalized()) : ref.coeffs();
+        candidates.push_back(mode);
+        for (size_t i = 0; i < sample.size(); ++i) taken[i] = taken[i] || angleBetween(ref, sample[i]->rotation) <= rot_sigma;
       }
-      Eigen::Quaternionf rotation;
-      rotation.coeffs() = acc.norm() > 0 ? Eigen::Vector4f(acc.normalized()) : ref.coeffs();
+      if (candidates.empty()) continue;
+      Eigen::Quaternionf rotation = candidates.front();
+      double agreement = 1.0;
+      if (verify) {
+        // Half turns about the model axes: the poses that orientation-only features confuse
+        // with the true one on box- and cylinder-like objects.
+        const size_t modes = candidates.size();
+        for (size_t c = 0; c < modes; ++c) {
+          for (int a = 0; a < 3; ++a) {
+            const Eigen::Vector3f axis = Eigen::Vector3f::Unit(a);
+            candidates.push_back(candidates[c] * Eigen::Quaternionf(Eigen::AngleAxisf(float(M_PI), axis)));
+          }
+        }
+        agreement = -1.0;
+        for (const Eigen::Quaternionf& c : candidates) {
+          const double a = verificationScore(c, t);
+          if (a > agreement) agreement = a, rotation = c;
+        }
+      }
       // The score counts the votes that agree on the whole pose: near in translation and
-      // within the rotation kernel of the mode. Clutter can pile translation votes on a
-      // peak; it rarely agrees on the rotation too.
+      // within the rotation kernel of the chosen rotation. Clutter can pile translation
+      // votes on a peak; it rarely agrees on the rotation too.
       double mass = 0.0;
       std::vector<const Vote*> agreeing;
       for (const Vote* v : support) {
@@ -281,7 +320,9 @@ class Inference {
       hyp.centre_in_cam = t;
       const Eigen::Matrix3d r = rotation.toRotationMatrix().cast<double>();
       hyp.cam_from_model = Rigid3d(r, t - r * forest_.centre_in_model.cast<double>());
-      hyp.score = mass / expectedPatches(t.z());
+      hyp.vote_score = mass / expectedPatches(t.z());
+      hyp.depth_agreement = agreement;
+      hyp.score = hyp.vote_score * agreement;
       hyp.valid = hyp.score >= options_.min_score;
       out.push_back(hyp);
       supports.emplace_back();  // remembered for Eq. 8
@@ -302,6 +343,80 @@ class Inference {
     }
     hypothesis_support_ = std::move(kept_support);
     return kept;
+  }
+
+  // How well the model rendered at a pose explains the image: the product of
+  //  - depth: of the rendered pixels with a measurement, the fraction within tolerance,
+  //    counting measurements in front (an occluder) as neither for nor against and behind
+  //    (seeing through where the object should be) as against;
+  //  - appearance: LINEMOD's holistic test on the render, the mean response of the rendered
+  //    gradient and normal labels against the image's spread labels at the same pixels.
+  // Depth alone cannot tell a cup's handle side (a few percent of its pixels); the edges can.
+  double verificationScore(const Eigen::Quaternionf& rotation, const Eigen::Vector3d& centre) {
+    const Eigen::Matrix3d r = rotation.toRotationMatrix().cast<double>();
+    const Rigid3d pose(r, centre - r * forest_.centre_in_model.cast<double>());
+    RenderOptions render_options;
+    render_options.want_colour = true;
+    renderInto(k_, {{model_, pose}}, render_options, &verify_buffer_);
+    const cv::Rect box = verify_buffer_.drawn;
+    if (box.area() == 0) return 0.0;
+    long inliers = 0, against = 0;
+    const float tol = static_cast<float>(options_.verify_tolerance_mm);
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const float* rendered = verify_buffer_.depth_mm.ptr<float>(y);
+      const float* measured = image_.depth_mm.ptr<float>(y);
+      for (int x = box.x; x < box.x + box.width; ++x) {
+        if (!(rendered[x] > 0.0f) || !(measured[x] > 0.0f)) continue;
+        const float d = measured[x] - rendered[x];
+        if (std::abs(d) <= tol) ++inliers;
+        else if (d > tol) ++against;
+      }
+    }
+    const double depth = inliers + against > 0 ? static_cast<double>(inliers) / static_cast<double>(inliers + against) : 0.0;
+    // Appearance on the render's own crop (cheap: the object's box only).
+    const cv::Rect crop = (box + cv::Size(4, 4) - cv::Point(2, 2)) & cv::Rect(0, 0, k_.width, k_.height);
+    Intrinsics kc = k_;
+    kc.cx -= crop.x, kc.cy -= crop.y, kc.width = crop.width, kc.height = crop.height;
+    const Modalities rendered = computeModalities(verify_buffer_.colour(crop).clone(), verify_buffer_.depth_mm(crop).clone(), kc, forest_.modalities);
+    const ResponseTable& lut = responseTable();
+    double sum = 0.0;
+    long n = 0;
+    for (int y = 0; y < crop.height; y += 2) {
+      for (int x = 0; x < crop.width; x += 2) {
+        const uint8_t g = rendered.gradient.at<uint8_t>(y, x), nn = rendered.normal.at<uint8_t>(y, x);
+        if (g) {
+          int bin = 0;
+          while (!(g & (1 << bin))) ++bin;
+          sum += lut.gradient[bin][image_.gradient_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;
+        }
+        if (nn) {
+          int bin = 0;
+          while (!(nn & (1 << bin))) ++bin;
+          sum += lut.normal[bin][image_.normal_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;
+        }
+      }
+    }
+    const double appearance = n > 0 ? sum / static_cast<double>(n) : 0.0;
+    // Colour, as LINEMOD's final colour check: on pixels where the depth agrees, the fraction
+    // whose chromaticity (r, g, b) / (r + g + b) matches the render's within 0.08. Gradients
+    // are orientation-only (mod 180 degrees), so a box turned half a turn looks the same to
+    // them; a red button on the wrong side does not look the same to this.
+    long colour_match = 0, colour_total = 0;
+    if (!image_colour_.empty()) {
+      for (int y = box.y; y < box.y + box.height; y += 2) {
+        for (int x = box.x; x < box.x + box.width; x += 2) {
+          const float rz = verify_buffer_.depth_mm.at<float>(y, x), mz = image_.depth_mm.at<float>(y, x);
+          if (!(rz > 0.0f) || !(mz > 0.0f) || std::abs(mz - rz) > tol) continue;
+          const cv::Vec3b a = verify_buffer_.colour.at<cv::Vec3b>(y, x), b = image_colour_.at<cv::Vec3b>(y, x);
+          const float sa = 1.0f + a[0] + a[1] + a[2], sb = 1.0f + b[0] + b[1] + b[2];
+          const float d = std::abs(a[0] / sa - b[0] / sb) + std::abs(a[1] / sa - b[1] / sb) + std::abs(a[2] / sa - b[2] / sb);
+          colour_match += d < 0.08f;
+          ++colour_total;
+        }
+      }
+    }
+    const double colour = colour_total > 0 ? static_cast<double>(colour_match) / colour_total : appearance;
+    return depth * (0.5 * appearance + 0.5 * colour);
   }
 
   // Eq. 8: a patch is foreground when it voted for a valid hypothesis and lies within the
@@ -369,10 +484,27 @@ class Inference {
     }
   }
 
+  void refine(std::vector<Hypothesis>* hypotheses) const {
+    for (Hypothesis& h : *hypotheses) {
+      if (!h.valid) continue;  // ICP is the slow part: only what will be reported
+      IcpOptions icp;
+      icp.stride_px = 3;
+      const IcpResult r = refineWithIcp(*model_, h.cam_from_model, image_.depth_mm, k_, h.segmentation, icp);
+      if (!r.converged) continue;
+      h.cam_from_model = r.cam_from_model;
+      h.centre_in_cam = r.cam_from_model * forest_.centre_in_model.cast<double>();
+      h.icp_rmse_mm = r.rmse_mm;
+    }
+  }
+
   const Forest& forest_;
   const Modalities& image_;
   const Intrinsics& k_;
   const DetectorOptions& options_;
+  const ObjectModel* model_;
+  cv::Mat image_colour_;  // BGR of the frame, for the colour check (empty: no colour check)
+  RenderResult verify_buffer_;
+  bool verify_now_ = false;
   std::mt19937_64 rng_;
   std::vector<TestPatch> patches_;
   std::vector<int> leaves_;                // [patch * trees + tree]
@@ -395,10 +527,10 @@ void updateLeafForegroundProbabilities(const std::vector<int>& leaf_of_patch, co
 }
 
 DetectionResult detect(const Forest& forest, const Modalities& image, const Intrinsics& intrinsics,
-                       const DetectorOptions& options) {
+                       const DetectorOptions& options, const ObjectModel* model) {
   if (std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
   if (image.depth_mm.empty()) throw std::invalid_argument("detection needs a depth image");
-  Inference inference(forest, image, intrinsics, options);
+  Inference inference(forest, image, intrinsics, options, model);
   return inference.run();
 }
 

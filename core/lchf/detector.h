@@ -14,6 +14,7 @@
 #include "geometry/rigid3d.h"
 #include "lchf/forest.h"
 #include "lchf/modalities.h"
+#include "model/object_model.h"
 
 namespace lchf::detector {
 
@@ -25,7 +26,7 @@ struct DetectorOptions {
   // pose divided by the number of patches the object's silhouette would hold at that distance
   // (so it does not depend on distance or stride); about the fraction of the object's patches
   // that agree on the pose.
-  double min_score = 0.15;
+  double min_score = 0.04;
   double vote_sigma_px = 2.0;             // smoothing of the 2D vote map
   double translation_bandwidth = 0.08;    // mean shift bandwidth, x diameter
   double rotation_bandwidth_deg = 20.0;   // rotation mode kernel
@@ -34,6 +35,16 @@ struct DetectorOptions {
   // each other (co-training); k > 0 draws k trees at random (bagging).
   int trees_per_iteration = 0;
   bool keep_trace = true;
+  // Beyond the paper: when the object's mesh is given to detect(), the best `verify_rotations`
+  // rotation modes of each hypothesis are rendered and the one that explains the image best
+  // (depth agreement x LINEMOD appearance response) is kept; the score is then multiplied by
+  // that verification score. Votes alone cannot tell a cup's handle side when most patches
+  // see its body. 0: the paper's single rotation mode, no rendering.
+  int verify_rotations = 5;
+  // Optional refinement: ICP (PCL) of the final hypotheses on the scene points of their
+  // occlusion-aware masks only. Needs the mesh too.
+  bool icp_refine = false;
+  double verify_tolerance_mm = 15.0;
   uint64_t seed = 1;
   std::string validate() const;
 };
@@ -43,10 +54,13 @@ struct Hypothesis {
   Rigid3d cam_from_model;
   Eigen::Vector3d centre_in_cam = Eigen::Vector3d::Zero();
   double score = 0.0;
+  double vote_score = 0.0;       // the vote mass part of the score (the paper's score)
+  double depth_agreement = 1.0;  // verification score in [0, 1] (1 without verification)
   bool valid = false;
   int first_iteration = 0;  // the iteration in which a hypothesis here was first found
   cv::Mat consensus_mask;   // CV_8U: cells of the foreground patches that voted for it
   cv::Mat segmentation;     // CV_8U: M = B(theta) n Z, the occlusion-aware mask (final only)
+  double icp_rmse_mm = -1.0;  // when refined
 };
 
 struct IterationTrace {
@@ -71,7 +85,8 @@ void updateLeafForegroundProbabilities(const std::vector<int>& leaf_of_patch, co
                                        std::vector<float>* p_fg);
 
 // `image` holds the frame's modalities (computeModalities with the forest's options) and depth.
+// `model` (optional) enables the rotation verification of DetectorOptions::verify_rotations.
 DetectionResult detect(const Forest& forest, const Modalities& image, const Intrinsics& intrinsics,
-                       const DetectorOptions& options);
+                       const DetectorOptions& options, const ObjectModel* model = nullptr);
 
 }  // namespace lchf::detector

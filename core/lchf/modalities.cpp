@@ -177,6 +177,7 @@ Modalities computeModalities(const cv::Mat& bgr, const cv::Mat& depth_mm, const 
   m.gradient_spread = spread(m.gradient, options.spread_t);
   m.normal_spread = spread(m.normal, options.spread_t);
   m.depth_mm = depth_mm;
+  m.colour = bgr;
   return m;
 }
 

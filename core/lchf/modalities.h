@@ -37,6 +37,7 @@ struct Modalities {
   cv::Mat gradient_spread;  // CV_8U: OR over T x T
   cv::Mat normal_spread;    // CV_8U
   cv::Mat depth_mm;         // CV_32F, 0 = no depth (empty for RGB-only images)
+  cv::Mat colour;           // CV_8UC3, the image itself (shared, not copied)
 };
 
 // `bgr` must be CV_8UC3; `depth_mm` CV_32F of the same size, or empty (RGB only: no normals).
