@@ -49,6 +49,7 @@ screenshots: sample
 # Speed figures with ratios against a baseline measured in the same run.
 bench: build
 	$(BUILD_DIR)/bin/render_bench
+	$(BUILD_DIR)/bin/detect_bench
 
 clean:
 	rm -rf build

@@ -3,3 +3,7 @@
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE lchf_core lchf_warnings TBB::tbb)
 set_target_properties(render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(detect_bench detect_bench.cpp)
+target_link_libraries(detect_bench PRIVATE lchf_core lchf_warnings)
+set_target_properties(detect_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

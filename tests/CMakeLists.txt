@@ -30,6 +30,7 @@ add_executable(core_tests
   core/modalities_test.cpp
   core/patch_test.cpp
   core/forest_test.cpp
+  core/detector_e2e_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs)

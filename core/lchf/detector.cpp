@@ -82,6 +82,8 @@ class Inference {
           if ((p.centre_in_cam - h.centre_in_cam).norm() < 0.5 * forest_.diameter_mm) h.first_iteration = std::min(h.first_iteration, p.first_iteration);
         }
       }
+      // The trace shows the leaf probabilities this iteration voted with (before its update).
+      cv::Mat foreground_map = options_.keep_trace || final_round ? foregroundMap() : cv::Mat();
       std::vector<uint8_t> foreground;
       labelForeground(hypotheses, &foreground);
       const bool any_valid = std::any_of(hypotheses.begin(), hypotheses.end(), [](const Hypothesis& h) { return h.valid; });
@@ -99,7 +101,7 @@ class Inference {
         trace.iteration = it;
         trace.trees = voting;
         trace.vote_map = vote_map;
-        trace.foreground_probability = foregroundMap();
+        trace.foreground_probability = foreground_map;
         trace.hypotheses = hypotheses;
         if (final_round) segment(&hypotheses, trace.foreground_probability);
         if (final_round && options_.icp_refine && model_ != nullptr) refine(&hypotheses);
@@ -157,8 +159,9 @@ class Inference {
     tbb::parallel_for(size_t(0), patches_.size(), [&](size_t i) {
       const cv::Point c = patches_[i].pixel;
       for (size_t t = 0; t < trees; ++t) {
-        leaves_[i * trees + t] = forest_.trees[t].descend(
-            [&](const PatchTemplate& templ) { return patchSimilarity(templ, image_, k_, c, forest_.patch); });
+        leaves_[i * trees + t] = forest_.trees[t].descend([&](const PatchTemplate& templ, float tau) {
+          return patchSimilarityExceeds(templ, image_, k_, c, forest_.patch, tau);
+        });
       }
     });
   }

@@ -67,7 +67,8 @@ struct IterationTrace {
   int iteration = 0;
   std::vector<int> trees;           // which trees voted
   cv::Mat vote_map;                 // CV_32F, image size: smoothed 2D vote mass
-  cv::Mat foreground_probability;   // CV_32F, image size: mean leaf p_fg of each patch's cell
+  cv::Mat foreground_probability;   // CV_32F, image size: mean leaf p_fg of each patch's cell,
+                                    // as this iteration voted with it (before its update)
   std::vector<Hypothesis> hypotheses;
 };
 

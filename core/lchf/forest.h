@@ -36,11 +36,11 @@ struct Node {
 struct Tree {
   std::vector<Node> nodes;  // nodes[0] is the root
   std::vector<Leaf> leaves;
-  // The leaf a patch reaches: `similarity(templ)` evaluates S(X, T) for the patch.
-  template <typename Similarity>
-  int descend(Similarity&& similarity) const {
+  // The leaf a patch reaches: `exceeds(templ, tau)` decides S(X, T) > tau for the patch.
+  template <typename Exceeds>
+  int descend(Exceeds&& exceeds) const {
     int n = 0;
-    while (!nodes[n].isLeaf()) n = similarity(nodes[n].templ) > nodes[n].tau ? nodes[n].right : nodes[n].left;
+    while (!nodes[n].isLeaf()) n = exceeds(nodes[n].templ, nodes[n].tau) ? nodes[n].right : nodes[n].left;
     return nodes[n].leaf;
   }
 };

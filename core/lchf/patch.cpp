@@ -99,31 +99,84 @@ PatchTemplate extractTemplate(const Modalities& view, const cv::Mat& mask, const
   return t;
 }
 
-float patchSimilarity(const PatchTemplate& templ, const Modalities& image, const Intrinsics& k, cv::Point centre,
-                      const PatchOptions& options) {
-  if (templ.features.empty()) return 0.0f;
+namespace {
+
+// Rounds to the nearest integer (halves away from zero) without a libm call: this sits in the
+// innermost loop of training and inference.
+inline int roundToInt(float v) { return static_cast<int>(v + (v >= 0.0f ? 0.5f : -0.5f)); }
+
+// Visits the features' responses in order; `visit(response, remaining_after)` returns false to
+// stop. Returns false when the patch has no depth at its centre.
+template <typename Visit>
+bool forEachResponse(const PatchTemplate& templ, const Modalities& image, const Intrinsics& k, cv::Point centre,
+                     const PatchOptions& options, Visit&& visit) {
   // The patch scale comes from the depth at its centre (Eq. 5): no depth, no patch.
-  if (image.depth_mm.empty()) return 0.0f;
+  if (image.depth_mm.empty()) return false;
   const float zc = image.depth_mm.at<float>(centre);
-  if (!(zc > 0.0f)) return 0.0f;
+  if (!(zc > 0.0f)) return false;
   const ResponseTable& lut = responseTable();
   const float sx = static_cast<float>(k.fx) / zc, sy = static_cast<float>(k.fy) / zc;
   const float tolerance = static_cast<float>(options.z_check_mm);
   const int w = image.gradient_spread.cols, h = image.gradient_spread.rows;
-  float sum = 0.0f;
-  for (const PatchFeature& f : templ.features) {
-    const int x = centre.x + static_cast<int>(std::lround(f.dx_mm * sx));
-    const int y = centre.y + static_cast<int>(std::lround(f.dy_mm * sy));
-    if (x < 0 || y < 0 || x >= w || y >= h) continue;
-    if (tolerance > 0.0f) {
+  const size_t n = templ.features.size();
+  for (size_t i = 0; i < n; ++i) {
+    const PatchFeature& f = templ.features[i];
+    const int x = centre.x + roundToInt(f.dx_mm * sx);
+    const int y = centre.y + roundToInt(f.dy_mm * sy);
+    float response = 0.0f;
+    if (x >= 0 && y >= 0 && x < w && y < h) {
       // Eq. 4: the depth profile must agree, or background features would match (Fig. 4).
-      const float zr = image.depth_mm.at<float>(y, x);
-      if (!(zr > 0.0f) || std::abs((zc - zr) - f.dz_mm) >= tolerance) continue;
+      bool depth_ok = true;
+      if (tolerance > 0.0f) {
+        const float zr = image.depth_mm.ptr<float>(y)[x];
+        depth_ok = zr > 0.0f && std::abs((zc - zr) - f.dz_mm) < tolerance;
+      }
+      if (depth_ok) {
+        response = f.modality == Modality::kGradient ? lut.gradient[f.bin][image.gradient_spread.ptr<uint8_t>(y)[x]]
+                                                     : lut.normal[f.bin][image.normal_spread.ptr<uint8_t>(y)[x]];
+      }
     }
-    sum += f.modality == Modality::kGradient ? lut.gradient[f.bin][image.gradient_spread.at<uint8_t>(y, x)]
-                                             : lut.normal[f.bin][image.normal_spread.at<uint8_t>(y, x)];
+    if (!visit(response, n - 1 - i)) break;
   }
-  return sum / static_cast<float>(templ.features.size());
+  return true;
+}
+
+}  // namespace
+
+float patchSimilarity(const PatchTemplate& templ, const Modalities& image, const Intrinsics& k, cv::Point centre,
+                      const PatchOptions& options) {
+  if (templ.features.empty()) return 0.0f;
+  float sum = 0.0f;
+  const bool ok = forEachResponse(templ, image, k, centre, options, [&](float r, size_t) {
+    sum += r;
+    return true;
+  });
+  return ok ? sum / static_cast<float>(templ.features.size()) : 0.0f;
+}
+
+bool patchSimilarityExceeds(const PatchTemplate& templ, const Modalities& image, const Intrinsics& k, cv::Point centre,
+                            const PatchOptions& options, float tau) {
+  if (templ.features.empty()) return 0.0f > tau;
+  // Decide on the same float sum as patchSimilarity: accumulate in the same order and only
+  // stop when the outcome is certain whatever the remaining responses are (each in [0, 1]);
+  // a margin of 1e-4 keeps rounding from deciding differently near the threshold.
+  const float n = static_cast<float>(templ.features.size());
+  float sum = 0.0f;
+  bool decided = false, result = false;
+  const bool ok = forEachResponse(templ, image, k, centre, options, [&](float r, size_t remaining) {
+    sum += r;
+    if (sum / n > tau + 1e-4f) {
+      decided = true, result = true;
+      return false;
+    }
+    if ((sum + static_cast<float>(remaining)) / n < tau - 1e-4f) {
+      decided = true, result = false;
+      return false;
+    }
+    return true;
+  });
+  if (!ok) return 0.0f > tau;
+  return decided ? result : sum / n > tau;
 }
 
 }  // namespace lchf::detector

@@ -54,6 +54,12 @@ PatchTemplate extractTemplate(const Modalities& view, const cv::Mat& mask, const
 float patchSimilarity(const PatchTemplate& templ, const Modalities& image, const Intrinsics& intrinsics,
                       cv::Point centre, const PatchOptions& options);
 
+// Whether S(X, T) > tau, exactly as patchSimilarity() would decide, but stopping as soon as
+// the remaining features can no longer change the answer (every response is in [0, 1]).
+// What a tree's descent needs; several times faster than the full sum on average.
+bool patchSimilarityExceeds(const PatchTemplate& templ, const Modalities& image, const Intrinsics& intrinsics,
+                            cv::Point centre, const PatchOptions& options, float tau);
+
 // The patch side in pixels at depth z (Eq. 5's normalisation).
 inline double patchSidePx(double side_mm, double focal_px, double z_mm) { return side_mm * focal_px / z_mm; }
 

@@ -135,3 +135,31 @@ TEST(Patch, FeaturesAreDistinctAndSpreadOverThePatch) {
 }
 
 }  // namespace lchf::detector
+
+namespace lchf::detector {
+
+TEST(Patch, EarlyExitDecidesLikeTheFullSum) {
+  const ObjectModel cup = synth::bundledObject(1).model;
+  const Rigid3d pose(Eigen::AngleAxisd(-1.9, Eigen::Vector3d::UnitX()).toRotationMatrix(), {0, 0, 600});
+  RenderOptions ro;
+  ro.want_colour = true;
+  const RenderResult r = render(kCamera, {{&cup, pose}}, ro);
+  const Modalities m = computeModalities(r.colour, r.depth_mm, kCamera);
+  PatchOptions options;
+  options.side_mm = 80.0;
+  const PatchTemplate t = extractTemplate(m, r.instance_id == 1, kCamera, projectedCentre(pose), options);
+  int checked = 0;
+  for (int y = 150; y < 330; y += 7) {
+    for (int x = 230; x < 410; x += 7) {
+      const float s = patchSimilarity(t, m, kCamera, {x, y}, options);
+      for (float tau : {0.1f, 0.3f, 0.5f, 0.7f, 0.9f}) {
+        if (std::abs(s - tau) < 2e-4f) continue;  // within the documented margin
+        EXPECT_EQ(patchSimilarityExceeds(t, m, kCamera, {x, y}, options, tau), s > tau) << x << "," << y << " " << tau;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 500);
+}
+
+}  // namespace lchf::detector

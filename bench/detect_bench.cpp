@@ -1,0 +1,108 @@
+// Detector benchmark (issue targets, per 640x480 frame and object on this 2-core machine):
+//   full: 10 trees, 2/3 patch, 10 iterations          <= 150 ms
+//   fast: 2 trees, 1/2 patch, no iterations           <= 30 ms
+//   training 10 trees from level-2 views of a bundled object  <= 120 s
+// Prints medians over several frames and runs, the ratio of each figure to its target and to
+// the paper's reported 2 s per frame, peak memory and the forest file size.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "dataset/dataset.h"
+#include "lchf/detector.h"
+#include "lchf/forest_io.h"
+#include "synth/bundled_objects.h"
+#include "synth/scene_generator.h"
+
+using namespace lchf;
+using namespace lchf::detector;
+
+namespace {
+
+double seconds(const std::chrono::steady_clock::time_point& start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+Forest train(const ObjectModel& model, int trees, double fraction, double* train_seconds) {
+  TrainingDataOptions training;
+  PatchOptions patch;
+  patch.side_mm = fraction * model.bboxSize().maxCoeff();
+  ForestOptions options;
+  options.trees = trees;
+  const auto start = std::chrono::steady_clock::now();
+  const TrainingData data = buildTrainingData(model, training, patch);
+  Forest forest = trainForest(model, 1, data, options, patch, fraction);
+  *train_seconds = seconds(start);
+  return forest;
+}
+
+}  // namespace
+
+int main() {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "lchf_detect_bench";
+  std::filesystem::remove_all(dir);
+  synth::SceneGeneratorOptions scene;
+  scene.object_ids = {1, 2};
+  scene.instances_per_object = 3;
+  scene.frames_per_scene = 5;
+  scene.seed = 3;
+  synth::generateDataset(dir, scene);
+  const auto dataset = Dataset::open(dir);
+  const ObjectModel cup = *dataset->model(1);
+
+  double full_train = 0, fast_train = 0;
+  const Forest full = train(cup, 10, 2.0 / 3.0, &full_train);
+  const Forest fast = train(cup, 2, 0.5, &fast_train);
+  saveForest(dir / "full.lchf", full);
+  const double file_mb = std::filesystem::file_size(dir / "full.lchf") / 1e6;
+
+  std::vector<Frame> frames;
+  std::vector<Modalities> modalities;
+  for (int im_id : dataset->scene(0)->imageIds()) frames.push_back(dataset->loadFrame(0, im_id));
+  std::vector<double> feature_times;
+  for (const Frame& f : frames) {
+    const auto start = std::chrono::steady_clock::now();
+    modalities.push_back(computeModalities(f.colour, f.depth_mm, f.camera.intrinsics, full.modalities));
+    feature_times.push_back(seconds(start));
+  }
+  auto run = [&](const Forest& forest, int iterations, int verify) {
+    DetectorOptions options;
+    options.iterations = iterations;
+    options.verify_rotations = verify;
+    options.keep_trace = false;
+    std::vector<double> times;
+    for (int rep = 0; rep < 2; ++rep) {
+      for (size_t i = 0; i < frames.size(); ++i) {
+        const auto start = std::chrono::steady_clock::now();
+        detect(forest, modalities[i], frames[i].camera.intrinsics, options, verify > 0 ? &cup : nullptr);
+        times.push_back(seconds(start));
+      }
+    }
+    return median(times);
+  };
+  const double features = median(feature_times);
+  const double t_full = run(full, 10, 0), t_full_verified = run(full, 10, 5), t_fast = run(fast, 0, 0);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf("detect_bench: coffee cup, %zu generated 640x480 frames, median of %zu runs each\n", frames.size(), 2 * frames.size());
+  std::printf("  modalities (once per image, shared by all objects): %.1f ms\n", 1e3 * features);
+  std::printf("  full (10 trees, 2/3 patch, 10 iterations):       %7.1f ms + features  target 150 ms: %.2fx of target, paper 2 s: %.1fx faster\n",
+              1e3 * t_full, (t_full + features) / 0.150, 2.0 / (t_full + features));
+  std::printf("  full + rotation verification (5 modes):          %7.1f ms + features\n", 1e3 * t_full_verified);
+  std::printf("  fast (2 trees, 1/2 patch, no iterations):        %7.1f ms + features  target 30 ms:  %.2fx of target, paper 1 s: %.1fx faster\n",
+              1e3 * t_fast, (t_fast + features) / 0.030, 1.0 / (t_fast + features));
+  std::printf("  training 10 trees, level-2 views (%ld patches):  %7.1f s   target 120 s: %.2fx of target\n",
+              full.training_patches, full_train, full_train / 120.0);
+  std::printf("  training 2 trees, 1/2 patch:                     %7.1f s\n", fast_train);
+  std::printf("  forest file: %.1f MB; peak memory: %.0f MB\n", file_mb, usage.ru_maxrss / 1024.0);
+  std::filesystem::remove_all(dir);
+  return 0;
+}
