@@ -30,6 +30,24 @@ cv::Point projectedCentre(const Rigid3d& pose) {
   return {static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y()))};
 }
 
+// The cup seen from the side at 600 mm, with an 80 mm template at its centre.
+struct CupPatch {
+  Modalities modalities;
+  PatchOptions options;
+  PatchTemplate templ;
+};
+
+CupPatch cupPatch() {
+  const ObjectModel cup = synth::bundledObject(1).model;
+  const Rigid3d pose(Eigen::AngleAxisd(-1.9, Eigen::Vector3d::UnitX()).toRotationMatrix(), {0, 0, 600});
+  const View view = renderView(cup, pose);
+  CupPatch c;
+  c.modalities = view.modalities;
+  c.options.side_mm = 80.0;
+  c.templ = extractTemplate(view.modalities, view.mask, kCamera, projectedCentre(pose), c.options);
+  return c;
+}
+
 }  // namespace
 
 TEST(Patch, SimilarityIsScaleInvariantAndDiscriminative) {
@@ -115,15 +133,8 @@ TEST(Patch, FeatureSetsSelectModalities) {
 namespace lchf::detector {
 
 TEST(Patch, FeaturesAreDistinctAndSpreadOverThePatch) {
-  const ObjectModel cup = synth::bundledObject(1).model;
-  const Rigid3d pose(Eigen::AngleAxisd(-1.9, Eigen::Vector3d::UnitX()).toRotationMatrix(), {0, 0, 600});
-  RenderOptions ro;
-  ro.want_colour = true;
-  const RenderResult r = render(kCamera, {{&cup, pose}}, ro);
-  const Modalities m = computeModalities(r.colour, r.depth_mm, kCamera);
-  PatchOptions options;
-  options.side_mm = 80.0;
-  const PatchTemplate t = extractTemplate(m, r.instance_id == 1, kCamera, projectedCentre(pose), options);
+  const CupPatch c = cupPatch();
+  const PatchTemplate& t = c.templ;
   ASSERT_GE(t.features.size(), 30u);
   double min_gap = 1e9;
   for (size_t i = 0; i < t.features.size(); ++i)
@@ -139,15 +150,10 @@ TEST(Patch, FeaturesAreDistinctAndSpreadOverThePatch) {
 namespace lchf::detector {
 
 TEST(Patch, EarlyExitDecidesLikeTheFullSum) {
-  const ObjectModel cup = synth::bundledObject(1).model;
-  const Rigid3d pose(Eigen::AngleAxisd(-1.9, Eigen::Vector3d::UnitX()).toRotationMatrix(), {0, 0, 600});
-  RenderOptions ro;
-  ro.want_colour = true;
-  const RenderResult r = render(kCamera, {{&cup, pose}}, ro);
-  const Modalities m = computeModalities(r.colour, r.depth_mm, kCamera);
-  PatchOptions options;
-  options.side_mm = 80.0;
-  const PatchTemplate t = extractTemplate(m, r.instance_id == 1, kCamera, projectedCentre(pose), options);
+  const CupPatch c = cupPatch();
+  const Modalities& m = c.modalities;
+  const PatchOptions& options = c.options;
+  const PatchTemplate& t = c.templ;
   int checked = 0;
   for (int y = 150; y < 330; y += 7) {
     for (int x = 230; x < 410; x += 7) {
