@@ -34,7 +34,7 @@ add_executable(core_tests
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs)
-target_compile_definitions(core_tests PRIVATE LCHF_SHARED_DATA="${LCHF_SHARED_DATA}"
+target_compile_definitions(core_tests PRIVATE LCHF_SHARED_DATA="${LCHF_SHARED_DATA}" LCHF_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            LCHF_LCHF_BINARY="$<TARGET_FILE:lchf>")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 

@@ -13,5 +13,6 @@ std::function<int()> addPreviewCommand(CLI::App& app);
 std::function<int()> addTrainCommand(CLI::App& app);
 std::function<int()> addDetectCommand(CLI::App& app);
 std::function<int()> addEvalCommand(CLI::App& app);
+std::function<int()> addModelsCommand(CLI::App& app);
 
 }  // namespace lchf::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   actions.push_back(lchf::cli::addTrainCommand(app));
   actions.push_back(lchf::cli::addDetectCommand(app));
   actions.push_back(lchf::cli::addEvalCommand(app));
+  actions.push_back(lchf::cli::addModelsCommand(app));
   CLI11_PARSE(app, argc, argv);
   try {
     for (const auto& action : actions) {

@@ -4,6 +4,8 @@
 
 #include <map>
 
+#include "dataset/bop_json.h"
+#include "dataset/bop_layout.h"
 #include "test_support.h"
 
 namespace lchf::synth {
@@ -65,6 +67,22 @@ TEST(BundledObjects, ModelsFolderLoadsBack) {
     const ObjectModel m = loadObjectModel(dir / ("models/obj_00000" + std::to_string(o.obj_id) + ".ply"), o.obj_id);
     EXPECT_EQ(m.faces.size(), o.model.faces.size());
     EXPECT_NEAR(m.diameter(), o.info.diameter, 1e-3);
+  }
+}
+
+// resources/models is what `lchf models --out resources/models` writes: it must load through the
+// BOP reader and stay in step with the generator.
+TEST(BundledObjects, ShippedResourcesMatchTheGenerator) {
+  const std::filesystem::path dir = std::filesystem::path(LCHF_SOURCE_DIR) / "resources" / "models";
+  const ModelsInfo shipped = bop::readModelsInfo(dir / "models_info.json");
+  ASSERT_EQ(shipped.size(), 6u);
+  for (const BundledObject& o : bundledObjects()) {
+    SCOPED_TRACE(o.name);
+    const ObjectModel m = loadObjectModel(bop::modelFile(dir, o.obj_id), o.obj_id);
+    EXPECT_EQ(m.faces.size(), o.model.faces.size());
+    EXPECT_EQ(m.colours.size(), m.vertices.size());
+    EXPECT_NEAR(shipped.at(o.obj_id).diameter, o.info.diameter, 1e-3);
+    EXPECT_EQ(shipped.at(o.obj_id).isSymmetric(), o.info.isSymmetric());
   }
 }
 
