@@ -26,6 +26,8 @@ std::string DetectorOptions::validate() const {
   if (!(foreground_radius > 0.0)) return "foreground_radius: must be positive";
   if (trees_per_iteration < 0) return "trees_per_iteration: must be >= 0";
   if (verify_rotations < 0 || verify_rotations > 20) return "verify_rotations: must be 0 to 20";
+  if (!(min_verification >= 0.0 && min_verification <= 1.0)) return "min_verification: must be in [0, 1]";
+  if (!(min_vote_score >= 0.0)) return "min_vote_score: must be >= 0";
   if (!(verify_tolerance_mm > 0.0)) return "verify_tolerance_mm: must be positive";
   return "";
 }
@@ -326,7 +328,8 @@ class Inference {
       hyp.vote_score = mass / expectedPatches(t.z());
       hyp.depth_agreement = agreement;
       hyp.score = hyp.vote_score * agreement;
-      hyp.valid = hyp.score >= options_.min_score;
+      hyp.valid = verify ? agreement >= options_.min_verification && hyp.vote_score >= options_.min_vote_score
+                         : hyp.vote_score >= options_.min_score;
       out.push_back(hyp);
       supports.emplace_back();  // remembered for Eq. 8
       for (const Vote* v : support) supports.back().push_back(v->patch);

@@ -41,6 +41,12 @@ struct DetectorOptions {
   // that verification score. Votes alone cannot tell a cup's handle side when most patches
   // see its body. 0: the paper's single rotation mode, no rendering.
   int verify_rotations = 5;
+  // With verification, a final hypothesis is valid when its verification score reaches
+  // min_verification and its vote score reaches min_vote_score (the votes then only need to
+  // say "something is here"; measured: true poses verify at 0.66-0.85, false peaks at
+  // 0.13-0.42).
+  double min_verification = 0.5;
+  double min_vote_score = 0.005;
   // Optional refinement: ICP (PCL) of the final hypotheses on the scene points of their
   // occlusion-aware masks only. Needs the mesh too.
   bool icp_refine = false;

@@ -22,6 +22,8 @@ cv::Mat heat(const cv::Mat& values, double max_value, const cv::Mat& colour) {
 nlohmann::json hypothesisJson(const Hypothesis& h) {
   return {{"obj_id", h.obj_id},
           {"score", h.score},
+          {"vote_score", h.vote_score},
+          {"verification", h.depth_agreement},
           {"valid", h.valid},
           {"first_iteration", h.first_iteration},
           {"cam_R_m2c", json_fields::matrixToJsonRowMajor(h.cam_from_model.rotation)},
