@@ -21,3 +21,12 @@ trap 'rm -rf "$tmp"' EXIT
 "$build/bin/lchf" synth --out "$tmp/household" --objects 1 2 3 4 5 6 --instances 1 --distractors 5 --frames 6 --seed 5 >/dev/null 2>&1
 "$build/bin/lchf" preview "$tmp/household" --frame 2 --out "$images/generated-household.png"
 echo "pictures written to docs/images/"
+# A detection trace (vote map and foreground probability) on a generated joystick scene.
+"$build/bin/lchf" synth --out "$tmp/joy" --objects 4 --instances 3 --distractors 4 --frames 1 --seed 8 >/dev/null 2>&1
+"$build/bin/lchf" train --dataset "$tmp/joy" --obj-id 4 --out "$tmp/joy.lchf" --trees 4 --stride 10 >/dev/null 2>&1
+"$build/bin/lchf" detect --dataset "$tmp/joy" --forest "$tmp/joy.lchf" --out "$tmp/joy.csv" --iterations 4 --icp \
+  --trace "$tmp/trace" >/dev/null 2>&1
+trace=$(ls -d "$tmp"/trace/*obj000004 | head -n 1)
+cp "$trace/iter_00_votes.png" "$images/trace-votes-iter0.png"
+cp "$trace/iter_04_foreground.png" "$images/trace-foreground-iter4.png"
+echo "trace pictures written"
