@@ -3,12 +3,14 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
+#include "geometry/quaternions.h"
 #include "lchf/icp_refine.h"
 #include "lchf/training_data.h"
 #include "render/rasterizer.h"
@@ -46,11 +48,6 @@ struct Vote {
   Eigen::Quaternionf rotation;  // cam_from_model
   float weight;
 };
-
-double angleBetween(const Eigen::Quaternionf& a, const Eigen::Quaternionf& b) {
-  const double d = std::min(1.0, std::abs(static_cast<double>(a.dot(b))));
-  return 2.0 * std::acos(d);
-}
 
 class Inference {
  public:
@@ -266,7 +263,7 @@ class Inference {
       std::vector<double> density(sample.size(), 0.0);
       for (size_t i = 0; i < sample.size(); ++i) {
         for (const Vote* v : sample) {
-          const double a = angleBetween(sample[i]->rotation, v->rotation) / rot_sigma;
+          const double a = quaternionAngle(sample[i]->rotation, v->rotation) / rot_sigma;
           density[i] += v->weight * std::exp(-0.5 * a * a);
         }
       }
@@ -280,17 +277,12 @@ class Inference {
           if (!taken[i] && (best < 0 || density[i] > density[best])) best = static_cast<int>(i);
         if (best < 0) break;
         const Eigen::Quaternionf ref = sample[best]->rotation;
-        Eigen::Vector4f acc = Eigen::Vector4f::Zero();
+        QuaternionMean mode(ref);
         for (const Vote* v : support) {
-          if (angleBetween(ref, v->rotation) > rot_sigma) continue;
-          Eigen::Vector4f q = v->rotation.coeffs();
-          if (q.dot(ref.coeffs()) < 0) q = -q;
-          acc += v->weight * q;
+          if (quaternionAngle(ref, v->rotation) <= rot_sigma) mode.add(v->rotation, v->weight);
         }
-        Eigen::Quaternionf mode;
-        mode.coeffs() = acc.norm() > 0 ? Eigen::Vector4f(acc.normalized()) : ref.coeffs();
-        candidates.push_back(mode);
-        for (size_t i = 0; i < sample.size(); ++i) taken[i] = taken[i] || angleBetween(ref, sample[i]->rotation) <= rot_sigma;
+        candidates.push_back(mode.mean());
+        for (size_t i = 0; i < sample.size(); ++i) taken[i] = taken[i] || quaternionAngle(ref, sample[i]->rotation) <= rot_sigma;
       }
       if (candidates.empty()) continue;
       Eigen::Quaternionf rotation = candidates.front();
@@ -317,7 +309,7 @@ class Inference {
       double mass = 0.0;
       std::vector<const Vote*> agreeing;
       for (const Vote* v : support) {
-        if (angleBetween(rotation, v->rotation) <= 1.5 * rot_sigma) agreeing.push_back(v), mass += v->weight;
+        if (quaternionAngle(rotation, v->rotation) <= 1.5 * rot_sigma) agreeing.push_back(v), mass += v->weight;
       }
       support = std::move(agreeing);
       Hypothesis hyp;
@@ -390,16 +382,8 @@ class Inference {
     for (int y = 0; y < crop.height; y += 2) {
       for (int x = 0; x < crop.width; x += 2) {
         const uint8_t g = rendered.gradient.at<uint8_t>(y, x), nn = rendered.normal.at<uint8_t>(y, x);
-        if (g) {
-          int bin = 0;
-          while (!(g & (1 << bin))) ++bin;
-          sum += lut.gradient[bin][image_.gradient_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;
-        }
-        if (nn) {
-          int bin = 0;
-          while (!(nn & (1 << bin))) ++bin;
-          sum += lut.normal[bin][image_.normal_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;
-        }
+        if (g) sum += lut.gradient[std::countr_zero(g)][image_.gradient_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;
+        if (nn) sum += lut.normal[std::countr_zero(nn)][image_.normal_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;
       }
     }
     const double appearance = n > 0 ? sum / static_cast<double>(n) : 0.0;

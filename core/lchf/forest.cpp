@@ -9,6 +9,8 @@
 #include <numeric>
 #include <random>
 
+#include "geometry/quaternions.h"
+
 namespace lchf::detector {
 
 std::string ForestOptions::validate() const {
@@ -36,9 +38,16 @@ double offsetSpread(const std::vector<const TrainingPatch*>& set) {
   return sum;
 }
 
+Eigen::Quaternionf meanRotation(const std::vector<const TrainingPatch*>& set) {
+  QuaternionMean mean(set.front()->rotation_in_ray);
+  for (const TrainingPatch* p : set) mean.add(p->rotation_in_ray);
+  return mean.mean();
+}
+
 double rotationSpread(const std::vector<const TrainingPatch*>& set) {
   if (set.empty()) return 0.0;
-  // Mean quaternion by sign-aligned averaging (q and -q are the same rotation).
+  // Mean quaternion by sign-aligned averaging in double precision (q and -q are the same
+  // rotation); the gain compares small differences of these sums.
   const Eigen::Vector4d ref = set.front()->rotation_in_ray.coeffs().cast<double>();
   Eigen::Vector4d mean = Eigen::Vector4d::Zero();
   for (const TrainingPatch* p : set) {
@@ -55,24 +64,7 @@ double rotationSpread(const std::vector<const TrainingPatch*>& set) {
   return sum;
 }
 
-Eigen::Quaternionf meanRotation(const std::vector<const TrainingPatch*>& set) {
-  const Eigen::Vector4f ref = set.front()->rotation_in_ray.coeffs();
-  Eigen::Vector4f mean = Eigen::Vector4f::Zero();
-  for (const TrainingPatch* p : set) {
-    Eigen::Vector4f q = p->rotation_in_ray.coeffs();
-    if (q.dot(ref) < 0) q = -q;
-    mean += q;
-  }
-  Eigen::Quaternionf out;
-  out.coeffs() = mean.normalized();
-  return out;
-}
-
 constexpr double kRotationClusterRadiusRad = 25.0 * M_PI / 180.0;
-
-double quaternionAngle(const Eigen::Quaternionf& a, const Eigen::Quaternionf& b) {
-  return 2.0 * std::acos(std::min(1.0, std::abs(static_cast<double>(a.dot(b)))));
-}
 
 // Greedy mode seeking on rotations: the member with the most others within `radius` seeds a
 // cluster of those members; repeat on the rest. Largest first.

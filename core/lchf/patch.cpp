@@ -1,5 +1,6 @@
 #include "lchf/patch.h"
 
+#include <bit>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -46,12 +47,6 @@ std::vector<Candidate> spreadEvenly(const std::vector<Candidate>& candidates, in
   return chosen;
 }
 
-int bitIndex(uint8_t byte) {
-  for (int b = 0; b < kBins; ++b)
-    if (byte & (1 << b)) return b;
-  return -1;
-}
-
 }  // namespace
 
 PatchTemplate extractTemplate(const Modalities& view, const cv::Mat& mask, const Intrinsics& k, cv::Point centre,
@@ -72,8 +67,8 @@ PatchTemplate extractTemplate(const Modalities& view, const cv::Mat& mask, const
       const float d = inside_dist.at<float>(y - box.y, x - box.x);
       if (d <= 0.0f || !(view.depth_mm.at<float>(y, x) > 0.0f)) continue;
       const uint8_t g = view.gradient.at<uint8_t>(y, x), n = view.normal.at<uint8_t>(y, x);
-      if (g && d <= 2.0f) contour.push_back({{x, y}, static_cast<uint8_t>(bitIndex(g))});
-      if (n && d > 2.0f) body.push_back({{x, y}, static_cast<uint8_t>(bitIndex(n))});
+      if (g && d <= 2.0f) contour.push_back({{x, y}, static_cast<uint8_t>(std::countr_zero(g))});
+      if (n && d > 2.0f) body.push_back({{x, y}, static_cast<uint8_t>(std::countr_zero(n))});
     }
   }
   const bool use_gradients = options.feature_set != FeatureSet::kDepthOnly;
