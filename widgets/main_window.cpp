@@ -140,7 +140,7 @@ bool MainWindow::openDataset(const QString& path) {
   object_list_->clear();
   const std::vector<int> ids = dataset_->objectIds();
   for (size_t i = 0; i < ids.size(); ++i) {
-    auto* item = new QListWidgetItem(swatch(paletteColour(static_cast<int>(i))),
+    auto* item = new QListWidgetItem(swatch(objectColour(ids, ids[i])),
                                      QString("obj %1  (%2 mm)").arg(ids[i]).arg(dataset_->modelsInfo().at(ids[i]).diameter, 0, 'f', 1));
     item->setData(Qt::UserRole, ids[i]);
     item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
@@ -228,8 +228,7 @@ void MainWindow::showFrameIndex(int index) {
   const std::vector<int> ids = dataset_->objectIds();
   for (size_t i = 0; i < posed.size(); ++i) {
     const int obj_id = frame_->gt[i].obj_id;
-    const int colour_index = static_cast<int>(std::find(ids.begin(), ids.end(), obj_id) - ids.begin());
-    meshes.push_back({posed[i].model, posed[i].cam_from_model, paletteColour(colour_index), object_visible_[obj_id]});
+    meshes.push_back({posed[i].model, posed[i].cam_from_model, objectColour(ids, obj_id), object_visible_[obj_id]});
   }
   view_3d_->setMeshes(meshes);
   statusBar()->showMessage(QString("scene %1, image %2: %3 ground-truth instance(s)%4")
@@ -244,8 +243,7 @@ void MainWindow::updateColourView() {
   std::vector<bool> visible;
   const std::vector<int> ids = dataset_->objectIds();
   for (const GtInstance& inst : frame_->gt) {
-    const int colour_index = static_cast<int>(std::find(ids.begin(), ids.end(), inst.obj_id) - ids.begin());
-    colours.push_back(paletteColour(colour_index));
+    colours.push_back(objectColour(ids, inst.obj_id));
     visible.push_back(object_visible_[inst.obj_id]);
   }
   colour_view_->setImage(ImageView::fromBgr(blendInstances(frame_->colour, instance_ids_, colours, visible)));

@@ -40,7 +40,7 @@ int runPreview(const PreviewOptions& options) {
   const std::vector<int> object_ids = dataset->objectIds();
   for (const GtInstance& g : frame.gt) {
     posed.push_back({dataset->model(g.obj_id), g.cam_from_model});
-    colours.push_back(paletteColour(static_cast<int>(std::find(object_ids.begin(), object_ids.end(), g.obj_id) - object_ids.begin())));
+    colours.push_back(objectColour(object_ids, g.obj_id));
   }
   const cv::Mat overlay = blendInstances(frame.colour, renderInstanceIds(frame.camera.intrinsics, posed), colours, {});
   cv::Mat depth = cv::Mat::zeros(frame.colour.size(), CV_8UC3);

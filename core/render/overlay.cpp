@@ -13,6 +13,10 @@ cv::Vec3b paletteColour(int index) {
   return bgr.at<cv::Vec3b>(0, 0);
 }
 
+cv::Vec3b objectColour(const std::vector<int>& object_ids, int obj_id) {
+  return paletteColour(static_cast<int>(std::find(object_ids.begin(), object_ids.end(), obj_id) - object_ids.begin()));
+}
+
 cv::Mat blendInstances(const cv::Mat& bgr, const cv::Mat& instance_id,
                        const std::vector<cv::Vec3b>& colours, const std::vector<bool>& visible,
                        double alpha) {

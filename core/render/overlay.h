@@ -8,6 +8,9 @@ namespace lchf {
 
 // A distinct, stable colour for an index (golden-ratio hue steps), BGR.
 cv::Vec3b paletteColour(int index);
+// An object's colour: the palette colour of its position among the dataset's object ids, so
+// the studio, previews and exports colour each object the same way.
+cv::Vec3b objectColour(const std::vector<int>& object_ids, int obj_id);
 
 // Blends colours[k] over `bgr` where instance_id == k + 1 and visible[k] is true, with `alpha`,
 // and draws a one-pixel outline at full colour. `visible` may be shorter than the id range
