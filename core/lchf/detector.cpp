@@ -53,8 +53,7 @@ class Inference {
  public:
   Inference(const Forest& forest, const Modalities& image, const Intrinsics& k, const DetectorOptions& options,
             const ObjectModel* model)
-      : forest_(forest), image_(image), k_(k), options_(options), model_(model), image_colour_(image.colour),
-        rng_(options.seed) {}
+      : forest_(forest), image_(image), k_(k), options_(options), model_(model), rng_(options.seed) {}
 
   DetectionResult run() {
     const auto start = std::chrono::steady_clock::now();
@@ -95,17 +94,18 @@ class Inference {
           if (std::find(voting.begin(), voting.end(), t) == voting.end()) learners.push_back(t);
         updateLeafProbabilities(learners.empty() ? voting : learners, foreground);
       }
-      if (options_.keep_trace || final_round) {
+      if (final_round) {
+        segment(&hypotheses, foreground_map);
+        if (options_.icp_refine && model_ != nullptr) refine(&hypotheses);
+      }
+      if (options_.keep_trace) {
         IterationTrace trace;
         trace.iteration = it;
         trace.trees = voting;
         trace.vote_map = vote_map;
         trace.foreground_probability = foreground_map;
         trace.hypotheses = hypotheses;
-        if (final_round) segment(&hypotheses, trace.foreground_probability);
-        if (final_round && options_.icp_refine && model_ != nullptr) refine(&hypotheses);
-        if (final_round) trace.hypotheses = hypotheses;
-        if (options_.keep_trace) result.trace.push_back(std::move(trace));
+        result.trace.push_back(std::move(trace));
       }
       previous = hypotheses;
       if (final_round) result.hypotheses = std::move(hypotheses);
@@ -392,12 +392,12 @@ class Inference {
     // are orientation-only (mod 180 degrees), so a box turned half a turn looks the same to
     // them; a red button on the wrong side does not look the same to this.
     long colour_match = 0, colour_total = 0;
-    if (!image_colour_.empty()) {
+    if (!image_.colour.empty()) {
       for (int y = box.y; y < box.y + box.height; y += 2) {
         for (int x = box.x; x < box.x + box.width; x += 2) {
           const float rz = verify_buffer_.depth_mm.at<float>(y, x), mz = image_.depth_mm.at<float>(y, x);
           if (!(rz > 0.0f) || !(mz > 0.0f) || std::abs(mz - rz) > tol) continue;
-          const cv::Vec3b a = verify_buffer_.colour.at<cv::Vec3b>(y, x), b = image_colour_.at<cv::Vec3b>(y, x);
+          const cv::Vec3b a = verify_buffer_.colour.at<cv::Vec3b>(y, x), b = image_.colour.at<cv::Vec3b>(y, x);
           const float sa = 1.0f + a[0] + a[1] + a[2], sb = 1.0f + b[0] + b[1] + b[2];
           const float d = std::abs(a[0] / sa - b[0] / sb) + std::abs(a[1] / sa - b[1] / sb) + std::abs(a[2] / sa - b[2] / sb);
           colour_match += d < 0.08f;
@@ -492,7 +492,6 @@ class Inference {
   const Intrinsics& k_;
   const DetectorOptions& options_;
   const ObjectModel* model_;
-  cv::Mat image_colour_;  // BGR of the frame, for the colour check (empty: no colour check)
   RenderResult verify_buffer_;
   bool verify_now_ = false;
   std::mt19937_64 rng_;
