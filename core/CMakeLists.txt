@@ -17,6 +17,8 @@ add_library(lchf_core STATIC
   render/gt_overlay.cpp
   render/visibility.cpp
   render/viewpoints.cpp
+  render/heat_map.cpp
+  render/hypothesis_overlay.cpp
   synth/mesh_builder.cpp
   synth/bundled_objects.cpp
   synth/scene_generator.cpp
@@ -29,6 +31,10 @@ add_library(lchf_core STATIC
   lchf/detector.cpp
   lchf/trace_io.cpp
   lchf/icp_refine.cpp
+  lchf/train_object.cpp
+  lchf/detect_frame.cpp
+  present/presentation_frame.cpp
+  present/sequence_writer.cpp
   eval/pose_error.cpp
   eval/matching.cpp
   eval/evaluate.cpp
@@ -36,7 +42,7 @@ add_library(lchf_core STATIC
 target_include_directories(lchf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_core
   PUBLIC Eigen3::Eigen opencv_core nlohmann_json::nlohmann_json
-  PRIVATE lchf_warnings opencv_imgproc opencv_imgcodecs assimp::assimp TBB::tbb Threads::Threads
+  PRIVATE lchf_warnings opencv_imgproc opencv_imgcodecs opencv_videoio assimp::assimp TBB::tbb Threads::Threads
           pcl_common pcl_kdtree pcl_search pcl_registration)
 # PCL's ICP templates, instantiated here, trip GCC 12's -Warray-bounds inside Eigen's SSE loads
 # (a false positive on Eigen::Vector3f reads); the warning is not about our code.

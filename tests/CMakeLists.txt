@@ -31,9 +31,11 @@ add_executable(core_tests
   core/patch_test.cpp
   core/forest_test.cpp
   core/detector_e2e_test.cpp
+  core/train_detect_pipeline_test.cpp
+  core/presentation_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
-                      opencv_imgproc opencv_imgcodecs)
+                      opencv_imgproc opencv_imgcodecs opencv_videoio)
 target_compile_definitions(core_tests PRIVATE LCHF_SHARED_DATA="${LCHF_SHARED_DATA}" LCHF_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            LCHF_LCHF_BINARY="$<TARGET_FILE:lchf>")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)

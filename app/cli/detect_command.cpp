@@ -1,12 +1,11 @@
 // `lchf detect`: runs one or more forests on the frames of a dataset and writes BOP results.
-#include <chrono>
 #include <cstdio>
 #include <memory>
 
 #include "commands.h"
 #include "dataset/dataset.h"
 #include "dataset/results_csv.h"
-#include "lchf/detector.h"
+#include "lchf/detect_frame.h"
 #include "lchf/forest_io.h"
 #include "lchf/trace_io.h"
 #include "progress_bar.h"
@@ -31,8 +30,12 @@ int runDetect(DetectOptions& o) {
     return 2;
   }
   const auto dataset = Dataset::open(o.dataset);
-  std::vector<detector::Forest> forests;
-  for (const std::string& f : o.forests) forests.push_back(detector::loadForest(f));
+  std::vector<std::shared_ptr<const detector::Forest>> forests;
+  for (const std::string& f : o.forests) forests.push_back(std::make_shared<detector::Forest>(detector::loadForest(f)));
+  // The mesh for rotation verification, from the dataset's models when it has the object.
+  const detector::ModelLookup models = [&](int obj_id) {
+    return dataset->modelsInfo().count(obj_id) ? dataset->model(obj_id) : nullptr;
+  };
   std::vector<std::pair<int, int>> frames;
   for (int scene_id : o.scenes.empty() ? dataset->sceneIds() : o.scenes) {
     const auto ids = dataset->scene(scene_id)->imageIds();
@@ -53,30 +56,19 @@ int runDetect(DetectOptions& o) {
         std::fprintf(stderr, "\nskipping scene %d image %d: no depth\n", scene_id, im_id);
         continue;
       }
-      const auto start = std::chrono::steady_clock::now();
-      // Modalities once per image and forest settings (the common case: one setting for all).
-      std::vector<detector::Modalities> modalities;
-      for (const auto& forest : forests) {
-        modalities.push_back(detector::computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, forest.modalities));
-      }
-      for (size_t k = 0; k < forests.size(); ++k) {
-        // The mesh for rotation verification, from the dataset's models when it has the object.
-        const auto model = dataset->modelsInfo().count(forests[k].obj_id) ? dataset->model(forests[k].obj_id) : nullptr;
-        const auto result = detector::detect(forests[k], modalities[k], frame.camera.intrinsics, o.detector, model.get());
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        for (const auto& h : result.hypotheses) {
-          if (h.valid || o.all_hypotheses) rows.push_back({scene_id, im_id, h.obj_id, h.score, h.cam_from_model, seconds});
+      const detector::FrameDetection detection = detector::detectInFrame(forests, frame, o.detector, models);
+      // The BOP convention: the time column is the whole image's time for all objects.
+      times.push_back(detection.seconds);
+      for (const detector::ObjectDetection& object : detection.objects) {
+        for (const auto& h : object.result.hypotheses) {
+          if (h.valid || o.all_hypotheses) rows.push_back({scene_id, im_id, h.obj_id, h.score, h.cam_from_model, detection.seconds});
         }
         if (!o.trace_dir.empty()) {
           char name[64];
-          std::snprintf(name, sizeof name, "%06d_%06d_obj%06d", scene_id, im_id, forests[k].obj_id);
-          detector::writeTrace(std::filesystem::path(o.trace_dir) / name, result, frame.colour);
+          std::snprintf(name, sizeof name, "%06d_%06d_obj%06d", scene_id, im_id, object.obj_id);
+          detector::writeTrace(std::filesystem::path(o.trace_dir) / name, object.result, frame.colour);
         }
       }
-      times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-      // The BOP convention: the time column is the whole image's time for all objects.
-      for (auto& row : rows)
-        if (row.scene_id == scene_id && row.im_id == im_id) row.time_s = times.back();
       progress.report("detecting", static_cast<long>(f + 1), static_cast<long>(frames.size()));
     }
   } catch (const Cancelled&) {

@@ -2,21 +2,18 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "dataset/images.h"
 #include "dataset/json_fields.h"
+#include "render/heat_map.h"
 
 namespace lchf::detector {
 namespace {
 
+// The picture the studio's inspector shows at its default opacity: the map over the image.
 cv::Mat heat(const cv::Mat& values, double max_value, const cv::Mat& colour) {
-  cv::Mat scaled;
-  values.convertTo(scaled, CV_8U, max_value > 0 ? 255.0 / max_value : 0.0);
-  cv::Mat coloured;
-  cv::applyColorMap(scaled, coloured, cv::COLORMAP_INFERNO);
-  if (!colour.empty()) cv::addWeighted(coloured, 0.7, colour, 0.3, 0.0, coloured);
-  return coloured;
+  const cv::Mat coloured = colouriseHeat(values, max_value);
+  return colour.empty() ? coloured : blendOver(colour, coloured, 0.7);
 }
 
 nlohmann::json hypothesisJson(const Hypothesis& h) {
@@ -38,8 +35,7 @@ void writeTrace(const std::filesystem::path& dir, const DetectionResult& result,
   for (const IterationTrace& it : result.trace) {
     char name[32];
     std::snprintf(name, sizeof name, "iter_%02d", it.iteration);
-    double vmax = 0.0;
-    cv::minMaxLoc(it.vote_map, nullptr, &vmax);
+    const double vmax = mapMaximum(it.vote_map);
     writeColourImage(dir / (std::string(name) + "_votes.png"), heat(it.vote_map, vmax, colour_bgr));
     writeColourImage(dir / (std::string(name) + "_foreground.png"), heat(it.foreground_probability, 1.0, colour_bgr));
     nlohmann::json hyps = nlohmann::json::array();

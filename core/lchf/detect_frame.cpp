@@ -1,0 +1,42 @@
+#include "lchf/detect_frame.h"
+
+#include <chrono>
+
+#include <stdexcept>
+#include <string>
+
+namespace lchf::detector {
+
+bool sameModalities(const ModalityOptions& a, const ModalityOptions& b) {
+  return a.gradient_threshold == b.gradient_threshold && a.normal_step_px == b.normal_step_px &&
+         a.normal_max_jump_mm == b.normal_max_jump_mm && a.spread_t == b.spread_t;
+}
+
+FrameDetection detectInFrame(const std::vector<std::shared_ptr<const Forest>>& forests, const Frame& frame,
+                             const DetectorOptions& options, const ModelLookup& models, ProgressSink* progress) {
+  if (!frame.hasDepth()) {
+    throw std::invalid_argument("scene " + std::to_string(frame.scene_id) + " image " + std::to_string(frame.im_id) +
+                                " has no depth image; the detector needs RGB-D");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::pair<ModalityOptions, Modalities>> computed;
+  FrameDetection out;
+  for (size_t k = 0; k < forests.size(); ++k) {
+    reportProgress(progress, "detecting objects", static_cast<long>(k), static_cast<long>(forests.size()));
+    const Forest& forest = *forests[k];
+    const Modalities* modalities = nullptr;
+    for (const auto& [settings, m] : computed) {
+      if (sameModalities(settings, forest.modalities)) modalities = &m;
+    }
+    if (modalities == nullptr) {
+      computed.emplace_back(forest.modalities, computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, forest.modalities));
+      modalities = &computed.back().second;
+    }
+    const auto model = models ? models(forest.obj_id) : nullptr;
+    out.objects.push_back({forest.obj_id, detect(forest, *modalities, frame.camera.intrinsics, options, model.get())});
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace lchf::detector

@@ -1,0 +1,35 @@
+#pragma once
+// Every forest on one frame: the modalities computed once per distinct modality setting (the
+// common case is one setting for all forests), each forest's detection with its object's mesh
+// for verification. The one path `lchf detect`, the studio's inspector and the presentation
+// mode take.
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "dataset/dataset.h"
+#include "lchf/detector.h"
+
+namespace lchf::detector {
+
+struct ObjectDetection {
+  int obj_id = 0;
+  DetectionResult result;
+};
+
+struct FrameDetection {
+  std::vector<ObjectDetection> objects;  // one per forest, in the forests' order
+  double seconds = 0.0;                  // the whole frame, all objects (the BOP time column)
+};
+
+// Returns the mesh of an object, or nullptr when it is unknown (then no verification).
+using ModelLookup = std::function<std::shared_ptr<const ObjectModel>(int obj_id)>;
+
+// `frame` must have depth (std::invalid_argument otherwise). Checks `progress` between forests.
+FrameDetection detectInFrame(const std::vector<std::shared_ptr<const Forest>>& forests, const Frame& frame,
+                             const DetectorOptions& options, const ModelLookup& models,
+                             ProgressSink* progress = nullptr);
+
+bool sameModalities(const ModalityOptions& a, const ModalityOptions& b);
+
+}  // namespace lchf::detector

@@ -1,0 +1,51 @@
+#include "lchf/train_object.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "lchf/training_data.h"
+
+namespace lchf::detector {
+
+std::string TrainRequest::validate() const {
+  if (obj_id <= 0) return "obj_id must be a positive object id";
+  if (!std::isfinite(patch_fraction) || patch_fraction <= 0.0 || patch_fraction > 1.0) {
+    return "patch_fraction must be in (0, 1] (the paper uses 1/3, 1/2, 2/3, 4/5 or 1)";
+  }
+  PatchOptions p = patch;
+  p.side_mm = 1.0;  // set from the model later; only the other fields are the user's
+  for (const auto& [prefix, e] : {std::pair<const char*, std::string>{"training.", training.validate()},
+                                  {"forest.", forest.validate()}, {"patch.", p.validate()}}) {
+    if (!e.empty()) return prefix + e;
+  }
+  return {};
+}
+
+Forest trainObjectForest(const ObjectModel& model, const TrainRequest& request, ProgressSink* progress) {
+  if (std::string e = request.validate(); !e.empty()) throw std::invalid_argument(e);
+  PatchOptions patch = request.patch;
+  patch.side_mm = request.patch_fraction * model.bboxSize().maxCoeff();
+  const TrainingData data = buildTrainingData(model, request.training, patch, progress);
+  Forest forest = trainForest(model, request.obj_id, data, request.forest, patch, request.patch_fraction, progress);
+  forest.modalities = request.training.modalities;
+  forest.training = request.training;
+  return forest;
+}
+
+FeatureSet parseFeatureSet(const std::string& name) {
+  if (name == "rgbd") return FeatureSet::kRgbD;
+  if (name == "rgb") return FeatureSet::kRgbOnly;
+  if (name == "depth") return FeatureSet::kDepthOnly;
+  throw std::invalid_argument("feature set must be rgbd, rgb or depth, not '" + name + "'");
+}
+
+std::string featureSetName(FeatureSet set) {
+  switch (set) {
+    case FeatureSet::kRgbOnly: return "rgb";
+    case FeatureSet::kDepthOnly: return "depth";
+    case FeatureSet::kRgbD: break;
+  }
+  return "rgbd";
+}
+
+}  // namespace lchf::detector
