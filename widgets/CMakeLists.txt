@@ -6,6 +6,13 @@ add_library(lchf_widgets STATIC
   frame_view_3d.cpp
   image_view.cpp
   main_window.cpp
+  main_window_detection.cpp
+  background_task.cpp
+  detector_form.cpp
+  train_dialog.cpp
+  hypothesis_table.cpp
+  inspector_view.cpp
+  presentation_window.cpp
 )
 target_include_directories(lchf_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_widgets

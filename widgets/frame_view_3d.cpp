@@ -41,27 +41,45 @@ void FrameView3d::setCloud(const ColouredCloud& cloud) {
 }
 
 void FrameView3d::setMeshes(const std::vector<PlacedMesh>& meshes) {
-  for (vtkActor* actor : mesh_actors_) view_->renderer()->RemoveActor(actor);
-  mesh_actors_.clear();
-  for (const PlacedMesh& placed : meshes) {
+  // Actors are reused where the model is the same: a new mapper would upload its mesh to the
+  // GPU again, which is most of a redraw when stepping through detections.
+  std::vector<vtkActor*> keep;
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    const PlacedMesh& placed = meshes[i];
     auto& poly = mesh_cache_[placed.model];
     if (!poly) poly = toPolyData(*placed.model);
-    vtkNew<vtkPolyDataMapper> mapper;
-    mapper->SetInputData(poly);
-    mapper->ScalarVisibilityOff();
-    // The meshes lie on the measured points they explain: pull their polygons towards the
-    // camera in the depth test so they are not lost in the cloud.
-    mapper->SetRelativeCoincidentTopologyPolygonOffsetParameters(-6.0, -60.0);
-    vtkNew<vtkActor> actor;
-    actor->SetMapper(mapper);
+    vtkActor* actor = nullptr;
+    if (i < mesh_actors_.size() && vtkPolyDataMapper::SafeDownCast(mesh_actors_[i]->GetMapper())->GetInput() == poly) {
+      actor = mesh_actors_[i];
+    } else {
+      vtkNew<vtkPolyDataMapper> mapper;
+      mapper->SetInputData(poly);
+      mapper->ScalarVisibilityOff();
+      // The meshes lie on the measured points they explain: pull their polygons towards the
+      // camera in the depth test so they are not lost in the cloud.
+      mapper->SetRelativeCoincidentTopologyPolygonOffsetParameters(-6.0, -60.0);
+      vtkNew<vtkActor> created;
+      created->SetMapper(mapper);
+      view_->renderer()->AddActor(created);
+      actor = created;
+    }
     actor->SetUserMatrix(toVtkMatrix(placed.cam_from_model));
-    actor->GetProperty()->SetColor(placed.colour_bgr[2] / 255.0, placed.colour_bgr[1] / 255.0,
-                                   placed.colour_bgr[0] / 255.0);
-    actor->GetProperty()->SetOpacity(0.85);
+    actor->GetProperty()->SetColor(placed.colour_bgr[2] / 255.0, placed.colour_bgr[1] / 255.0, placed.colour_bgr[0] / 255.0);
+    actor->GetProperty()->SetOpacity(placed.opacity);
+    if (placed.wireframe) {
+      actor->GetProperty()->SetRepresentationToWireframe();
+      actor->GetProperty()->LightingOff();
+    } else {
+      actor->GetProperty()->SetRepresentationToSurface();
+      actor->GetProperty()->LightingOn();
+    }
     actor->SetVisibility(placed.visible);
-    view_->renderer()->AddActor(actor);
-    mesh_actors_.push_back(actor);
+    keep.push_back(actor);
   }
+  for (vtkActor* actor : mesh_actors_) {
+    if (std::find(keep.begin(), keep.end(), actor) == keep.end()) view_->renderer()->RemoveActor(actor);
+  }
+  mesh_actors_ = keep;
   view_->requestRender();
 }
 

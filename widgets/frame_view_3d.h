@@ -25,6 +25,8 @@ struct PlacedMesh {
   Rigid3d cam_from_model;
   cv::Vec3b colour_bgr;
   bool visible = true;
+  double opacity = 0.85;
+  bool wireframe = false;  // e.g. ground truth beside detections
 };
 
 class FrameView3d : public QWidget {

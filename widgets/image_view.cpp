@@ -1,5 +1,9 @@
 #include "image_view.h"
 
+#include <QContextMenuEvent>
+#include <QFileDialog>
+#include <QMenu>
+#include <QMessageBox>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
@@ -27,7 +31,8 @@ void ImageView::setImage(const QImage& image) {
   update();
 }
 
-void ImageView::setLegend(const QImage& colour_bar, double low, double high, const QString& unit) {
+void ImageView::setLegend(const QImage& colour_bar, double low, double high, const QString& unit, int decimals) {
+  legend_decimals_ = decimals;
   legend_ = colour_bar;
   legend_low_ = low;
   legend_high_ = high;
@@ -48,6 +53,39 @@ void ImageView::fitToView() {
   scale_ = std::min(width() / double(image_.width()), height() / double(image_.height()));
   offset_ = QPointF((width() - scale_ * image_.width()) / 2.0, (height() - scale_ * image_.height()) / 2.0);
   update();
+  emit viewChanged(scale_, offset_, true);
+}
+
+void ImageView::setViewTransform(double scale, QPointF offset, bool fitted) {
+  if (fitted) {
+    if (!fitted_ || image_.isNull()) fitToView();  // each view fits its own size
+    fitted_ = true;
+    return;
+  }
+  if (scale == scale_ && offset == offset_ && !fitted_) return;
+  scale_ = scale;
+  offset_ = offset;
+  fitted_ = false;
+  update();
+}
+
+QPoint ImageView::imagePixelAt(QPointF widget_pos) const {
+  const QPointF p = toImage(widget_pos);
+  return QPoint(static_cast<int>(std::floor(p.x())), static_cast<int>(std::floor(p.y())));
+}
+
+QPointF ImageView::widgetPosOf(QPointF image_pixel) const { return offset_ + (image_pixel + QPointF(0.5, 0.5)) * scale_; }
+
+void ImageView::contextMenuEvent(QContextMenuEvent* event) {
+  if (image_.isNull()) return;
+  QMenu menu(this);
+  menu.addAction("Save Image as PNG...", this, [this] {
+    QString file = QFileDialog::getSaveFileName(this, "Save Image", "view.png", "PNG images (*.png)");
+    if (file.isEmpty()) return;
+    if (!file.endsWith(".png", Qt::CaseInsensitive)) file += ".png";
+    if (!image_.save(file, "PNG")) QMessageBox::warning(this, "LCHF Studio", "Could not write " + file);
+  });
+  menu.exec(event->globalPos());
 }
 
 QPointF ImageView::toImage(const QPointF& p) const { return (p - offset_) / scale_; }
@@ -76,7 +114,7 @@ void ImageView::paintEvent(QPaintEvent*) {
       const double v = legend_low_ + (legend_high_ - legend_low_) * i / 4.0;
       const int y = bar.bottom() - (bar.height() - 1) * i / 4;
       painter.drawLine(bar.right() + 1, y, bar.right() + 4, y);
-      painter.drawText(bar.right() + 6, y + 4, QString::number(v, 'f', 0));
+      painter.drawText(bar.right() + 6, y + 4, QString::number(v, 'f', legend_decimals_));
     }
     painter.drawText(bar.left() - 2, bar.top() - 6, legend_unit_);
   }
@@ -91,6 +129,7 @@ void ImageView::wheelEvent(QWheelEvent* event) {
   offset_ = anchor - at * scale_;
   fitted_ = false;
   update();
+  emit viewChanged(scale_, offset_, false);
 }
 
 void ImageView::mousePressEvent(QMouseEvent* event) {
@@ -103,10 +142,13 @@ void ImageView::mouseMoveEvent(QMouseEvent* event) {
     offset_ = drag_offset_ + (event->position() - drag_start_);
     fitted_ = false;
     update();
+    emit viewChanged(scale_, offset_, false);
   }
-  const QPointF p = toImage(event->position());
-  // Pixel u covers [u, u + 1) in these coordinates.
-  emit hovered(QPoint(static_cast<int>(std::floor(p.x())), static_cast<int>(std::floor(p.y()))));
+  emit hovered(imagePixelAt(event->position()));
+}
+
+void ImageView::mouseReleaseEvent(QMouseEvent* event) {
+  if ((event->position() - drag_start_).manhattanLength() < 3.0) emit clicked(imagePixelAt(event->position()), event->button());
 }
 
 void ImageView::mouseDoubleClickEvent(QMouseEvent*) { fitToView(); }

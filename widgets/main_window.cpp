@@ -1,6 +1,7 @@
 #include "main_window.h"
 
 #include <QAction>
+#include <QCloseEvent>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QFileDialog>
@@ -13,11 +14,13 @@
 #include <QSlider>
 #include <QSplitter>
 #include <QStatusBar>
+#include <QTabWidget>
 #include <QVBoxLayout>
 
 #include "frame_view_3d.h"
 #include "geometry/depth_cloud.h"
 #include "image_view.h"
+#include "inspector_view.h"
 #include "render/gt_overlay.h"
 #include "render/overlay.h"
 #include "util/error.h"
@@ -26,6 +29,8 @@ namespace lchf::widgets {
 namespace {
 
 constexpr const char* kRecentKey = "recentDatasets";
+constexpr const char* kGeometryKey = "window/geometry";
+constexpr const char* kStateKey = "window/state";
 
 QIcon swatch(const cv::Vec3b& bgr) {
   QPixmap pixmap(14, 14);
@@ -47,22 +52,40 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   colour_view_ = new ImageView;
   depth_view_ = new ImageView;
   view_3d_ = new FrameView3d;
+  inspector_ = new InspectorView;
   colour_view_->setPlaceholder("Open a BOP dataset (File > Open Dataset...)");
   depth_view_->setPlaceholder("Depth");
-  auto* top = new QSplitter(Qt::Horizontal);
-  top->addWidget(colour_view_);
-  top->addWidget(depth_view_);
-  auto* central = new QSplitter(Qt::Vertical);
-  central->addWidget(top);
-  central->addWidget(view_3d_);
-  central->setSizes({520, 380});  // the images get the larger share at start
-  setCentralWidget(central);
+  auto* images = new QSplitter(Qt::Horizontal);
+  images->addWidget(colour_view_);
+  images->addWidget(depth_view_);
+  tabs_ = new QTabWidget;
+  tabs_->addTab(images, "Frame");
+  tabs_->addTab(inspector_, "Inspector");
+  tabs_->setTabToolTip(0, "Colour image with ground-truth overlays and the depth (Ctrl+1)");
+  tabs_->setTabToolTip(1, "The detection of this frame, iteration by iteration (Ctrl+2)");
+  setCentralWidget(tabs_);
   hover_label_ = new QLabel;
   statusBar()->addPermanentWidget(hover_label_);
   connect(colour_view_, &ImageView::hovered, this, &MainWindow::showHoverInfo);
   connect(depth_view_, &ImageView::hovered, this, &MainWindow::showHoverInfo);
+  connect(inspector_, &InspectorView::hovered, this, [this](QPoint p) { hover_label_->setText(inspector_->describePixel(p)); });
+  connect(tabs_, &QTabWidget::currentChanged, this, [this] { update3dMeshes(); });
   buildDocks();
+  buildDetectorDock();
   buildMenus();
+  buildDetectorMenu();
+  // The dock layout of the last session, when there was one.
+  QSettings settings;
+  restoreGeometry(settings.value(kGeometryKey).toByteArray());
+  restored_layout_ = restoreState(settings.value(kStateKey).toByteArray());
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (shown_once_) return;
+  shown_once_ = true;
+  // The default layout: the 3D view gets about 40% of the height (dock sizes apply once shown).
+  if (!restored_layout_) resizeDocks({view_3d_dock_}, {height() * 2 / 5}, Qt::Vertical);
 }
 
 MainWindow::~MainWindow() = default;
@@ -119,6 +142,18 @@ void MainWindow::buildDocks() {
   connect(object_list_, &QListWidget::itemChanged, this, [this](QListWidgetItem* item) {
     setObjectVisible(item->data(Qt::UserRole).toInt(), item->checkState() == Qt::Checked);
   });
+
+  view_3d_dock_ = new QDockWidget("3D View");
+  view_3d_dock_->setObjectName("view3dDock");
+  view_3d_dock_->setWidget(view_3d_);
+  addDockWidget(Qt::BottomDockWidgetArea, view_3d_dock_);
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  QSettings settings;
+  settings.setValue(kGeometryKey, saveGeometry());
+  settings.setValue(kStateKey, saveState());
+  QMainWindow::closeEvent(event);
 }
 
 void MainWindow::chooseAndOpenDataset() {
@@ -134,6 +169,8 @@ bool MainWindow::openDataset(const QString& path) {
     return false;
   }
   rememberRecent(path);
+  cloud_key_ = {-1, -1, -1, -1};
+  detections_.clear();
   setWindowTitle("LCHF Studio - " + path);
   object_visible_.clear();
   object_list_->blockSignals(true);
@@ -219,18 +256,10 @@ void MainWindow::showFrameIndex(int index) {
     const auto [low, high] = robustDepthRange(frame_->depth_mm);
     depth_view_->setImage(ImageView::fromBgr(colouriseDepth(frame_->depth_mm, low, high)));
     depth_view_->setLegend(turboBar(256), low, high, "mm");
-    view_3d_->setCloud(backProjectDepth(frame_->depth_mm, frame_->camera.intrinsics, frame_->colour));
   } else {
     depth_view_->setPlaceholder("This frame has no depth image");
-    view_3d_->setCloud({});
   }
-  std::vector<PlacedMesh> meshes;
-  const std::vector<int> ids = dataset_->objectIds();
-  for (size_t i = 0; i < posed.size(); ++i) {
-    const int obj_id = frame_->gt[i].obj_id;
-    meshes.push_back({posed[i].model, posed[i].cam_from_model, objectColour(ids, obj_id), object_visible_[obj_id]});
-  }
-  view_3d_->setMeshes(meshes);
+  showDetectionOfCurrentFrame();  // also fills the 3D view
   statusBar()->showMessage(QString("scene %1, image %2: %3 ground-truth instance(s)%4")
                                .arg(scene_id_).arg(im_id).arg(frame_->gt.size())
                                .arg(frame_->hasDepth() ? "" : ", no depth"));
@@ -259,9 +288,7 @@ void MainWindow::setObjectVisible(int obj_id, bool visible) {
   }
   if (!frame_) return;
   updateColourView();
-  for (size_t i = 0; i < frame_->gt.size(); ++i) {
-    if (frame_->gt[i].obj_id == obj_id) view_3d_->setMeshVisible(i, visible);
-  }
+  update3dMeshes();
 }
 
 void MainWindow::showHoverInfo(QPoint p) {

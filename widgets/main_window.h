@@ -1,16 +1,30 @@
 #pragma once
 // The studio's main window: open a BOP dataset, browse scenes and frames, see the colour image
-// with ground-truth overlays, the colour-mapped depth and the 3D point cloud with meshes.
+// with ground-truth overlays, the colour-mapped depth and the 3D point cloud with meshes; train
+// and load forests, detect (in the background) and inspect the detection iteration by
+// iteration; present a sequence full screen or export it as a video.
+// main_window.cpp holds the dataset browsing, main_window_detection.cpp the detector side.
 #include <QMainWindow>
 #include <QString>
+#include <array>
 #include <map>
 #include <memory>
 #include <optional>
 
 #include "dataset/dataset.h"
+#include "lchf/detect_frame.h"
+#include "lchf/train_object.h"
+#include "present/presentation_frame.h"
 
+class QCheckBox;
+class QDockWidget;
 class QComboBox;
+class QDoubleSpinBox;
 class QLabel;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+class QTabWidget;
 class QListWidget;
 class QListWidgetItem;
 class QMenu;
@@ -18,8 +32,12 @@ class QSlider;
 
 namespace lchf::widgets {
 
+class BackgroundTask;
+class DetectorForm;
 class FrameView3d;
 class ImageView;
+class InspectorView;
+class PresentationWindow;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -42,11 +60,37 @@ class MainWindow : public QMainWindow {
   const cv::Mat& instanceIds() const { return instance_ids_; }
   const std::optional<Frame>& currentFrame() const { return frame_; }
   QString lastError() const { return last_error_; }
+  InspectorView* inspector() const { return inspector_; }
+  DetectorForm* detectorForm() const { return detector_form_; }
+  BackgroundTask* task() const { return task_; }
+  QTabWidget* tabs() const { return tabs_; }
+  PresentationWindow* presentation() const { return presentation_; }
+
+  // Detector side (main_window_detection.cpp). All long work runs on task(); these return
+  // false when they could not start (error shown in the window).
+  bool loadForest(const QString& path);
+  bool startTraining(const detector::TrainRequest& request, const QString& out_path);
+  bool detectCurrentFrame();
+  bool detectFrames(int first_index, int last_index);
+  void cancelTask();
+  void showTrainDialog();
+  bool startPresentation();
+  bool exportPresentation(const QString& path);
+  bool exportTrace(const QString& dir);
+  int forestCount() const { return static_cast<int>(forests_.size()); }
+  // Cached detection of a frame of the current scene (nullptr when not detected yet).
+  std::shared_ptr<const detector::FrameDetection> cachedDetection(int im_id) const;
+  // Milliseconds from pressing Detect to the first drawn result, and of the last iteration
+  // switch (slider move to views redrawn); -1 before the first.
+  double detectToDrawMs() const { return detect_to_draw_ms_; }
+  double iterationSwitchMs() const { return iteration_switch_ms_; }
 
   static constexpr int kMaxRecentDatasets = 8;
 
  signals:
   void frameShown(int scene_id, int im_id);
+  void detectionShown(int scene_id, int im_id);
+  void taskFinished(bool ok, bool cancelled);
 
  private:
   void buildMenus();
@@ -58,6 +102,21 @@ class MainWindow : public QMainWindow {
   void updateColourView();
   void showError(const QString& message);
   void showHoverInfo(QPoint pixel);
+  void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
+
+  // Detector side.
+  void buildDetectorDock();
+  void buildDetectorMenu();
+  void forestsChanged();
+  void updateForestList();
+  void showDetectionOfCurrentFrame();
+  void update3dMeshes();
+  std::vector<std::shared_ptr<const detector::Forest>> votingForests() const;
+  detector::ModelLookup modelLookup() const;
+  bool startTask(const QString& name, std::function<void(ProgressSink*)> work, std::function<void()> done);
+  void onTaskFinished(bool ok, bool cancelled, const QString& error);
+  PresentationOptions presentationOptions() const;
 
   std::shared_ptr<Dataset> dataset_;
   std::vector<int> image_ids_;  // of the current scene
@@ -76,6 +135,33 @@ class MainWindow : public QMainWindow {
   QListWidget* object_list_ = nullptr;
   QMenu* recent_menu_ = nullptr;
   QLabel* hover_label_ = nullptr;
+  QTabWidget* tabs_ = nullptr;
+  QDockWidget* view_3d_dock_ = nullptr;
+  bool restored_layout_ = false;  // a remembered dock layout was applied
+  bool shown_once_ = false;
+
+  // Detector side.
+  struct LoadedForest {
+    std::shared_ptr<const detector::Forest> forest;
+    QString path;
+  };
+  std::vector<LoadedForest> forests_;
+  std::map<std::pair<int, int>, std::shared_ptr<const detector::FrameDetection>> detections_;  // (scene, im)
+  BackgroundTask* task_ = nullptr;
+  InspectorView* inspector_ = nullptr;
+  DetectorForm* detector_form_ = nullptr;
+  QListWidget* forest_list_ = nullptr;
+  QCheckBox* auto_detect_ = nullptr;
+  QCheckBox* colour_by_foreground_ = nullptr;
+  QComboBox* present_layout_ = nullptr;
+  QDoubleSpinBox* present_fps_ = nullptr;
+  QProgressBar* task_progress_ = nullptr;
+  QPushButton* task_cancel_ = nullptr;
+  QLabel* task_label_ = nullptr;
+  PresentationWindow* presentation_ = nullptr;
+  std::array<int, 4> cloud_key_ = {-1, -1, -1, -1};  // what the 3D view's cloud shows
+  double detect_to_draw_ms_ = -1.0;
+  double iteration_switch_ms_ = -1.0;
 };
 
 }  // namespace lchf::widgets

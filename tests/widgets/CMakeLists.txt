@@ -3,10 +3,11 @@ set(CMAKE_AUTOMOC ON)
 add_executable(widget_tests
   widget_test_main.cpp
   main_window_test.cpp
+  inspector_test.cpp
   no_qt5_test.cpp
 )
 target_link_libraries(widget_tests PRIVATE lchf_widgets lchf_test_support lchf_warnings Qt6::Test GTest::gtest
-                      VTK::RenderingCore)
+                      VTK::RenderingCore opencv_imgproc opencv_videoio)
 target_compile_definitions(widget_tests PRIVATE LCHF_SHARED_DATA="${LCHF_SHARED_DATA}"
                            LCHF_STUDIO_BINARY="$<TARGET_FILE:lchf-studio>")
 # PRE_TEST: listing the tests runs the binary, which needs the X server ctest runs under.

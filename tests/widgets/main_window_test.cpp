@@ -89,11 +89,12 @@ TEST(MainWindow, ShowsLmoFrameWithOverlayAnd3dMeshes) {
   EXPECT_GT(differingPixels(shown, hidden), 100);
   window.setObjectVisible(frame.gt[0].obj_id, true);
 
-  // The 3D view draws the meshes: pixels differ from the empty view.
+  // The 3D view draws the meshes: pixels differ from the empty view. The reset frames the
+  // meshes by the view's height, and the docked view is wide: they cover a few percent of it.
   window.view3d()->resetView();
   const QImage with_meshes = grab3d(window.view3d());
   ASSERT_EQ(with_meshes.size(), empty_3d.size());
-  EXPECT_GT(differingPixels(with_meshes, empty_3d), with_meshes.width() * with_meshes.height() / 50);
+  EXPECT_GT(differingPixels(with_meshes, empty_3d), with_meshes.width() * with_meshes.height() / 100);
 
   // A mouse drag orbits the camera and changes the picture.
   VtkView* vtk = window.view3d()->vtkView();

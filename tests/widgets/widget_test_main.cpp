@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QSettings>
 #include <QStandardPaths>
 
 #include "vtk_view.h"
@@ -13,5 +14,6 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName("LCHF Studio Tests");
   QApplication::setApplicationName("widget_tests");
+  QSettings().clear();  // every run starts from the default layout
   return RUN_ALL_TESTS();
 }

@@ -1,0 +1,94 @@
+#include "detector_form.h"
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QSpinBox>
+
+namespace lchf::widgets {
+namespace {
+
+QSpinBox* intField(int low, int high, const QString& tip) {
+  auto* box = new QSpinBox;
+  box->setRange(low, high);
+  box->setToolTip(tip);
+  return box;
+}
+
+QDoubleSpinBox* realField(double low, double high, double step, int decimals, const QString& tip) {
+  auto* box = new QDoubleSpinBox;
+  box->setRange(low, high);
+  box->setSingleStep(step);
+  box->setDecimals(decimals);
+  box->setToolTip(tip);
+  return box;
+}
+
+}  // namespace
+
+DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
+  auto* form = new QFormLayout(this);
+  form->setContentsMargins(0, 0, 0, 0);
+  iterations_ = intField(0, 20, "Latent-class iterations before the final vote (Algorithm 1); 0 = plain Hough forest");
+  trees_ = intField(0, 100, "Trees of each forest that vote: the first n (0 = all)");
+  trees_per_iteration_ = intField(0, 100, "Trees voting per iteration: 0 splits the forest in two halves that alternate "
+                                          "(co-training); k draws k trees at random (bagging)");
+  hypotheses_ = intField(1, 100, "N: vote peaks kept per object (non-maximum suppression in the 2D vote map)");
+  stride_ = intField(1, 32, "Patch centres every n pixels (only pixels with valid depth)");
+  min_score_ = realField(0.0, 1.0, 0.01, 3, "Vote score a hypothesis needs to be valid during the iterations "
+                                            "(about the fraction of the object's patches agreeing on the pose)");
+  verify_ = intField(0, 20, "Rotation modes per hypothesis verified by rendering against the depth (0 = the "
+                            "paper's single rotation mode)");
+  min_verification_ = realField(0.0, 1.0, 0.05, 2, "With verification: score a final hypothesis needs to be valid");
+  icp_ = new QCheckBox;
+  icp_->setToolTip("Refine final hypotheses with ICP (PCL) on the scene points of their occlusion-aware masks");
+  seed_ = intField(0, 1 << 30, "Random seed of the tree bagging");
+  form->addRow("Iterations", iterations_);
+  form->addRow("Trees", trees_);
+  form->addRow("Trees per iteration", trees_per_iteration_);
+  form->addRow("Hypotheses", hypotheses_);
+  form->addRow("Stride (px)", stride_);
+  form->addRow("Min score", min_score_);
+  form->addRow("Verified rotations", verify_);
+  form->addRow("Min verification", min_verification_);
+  form->addRow("ICP refinement", icp_);
+  form->addRow("Seed", seed_);
+  setOptions({});
+  for (QSpinBox* box : {iterations_, trees_, trees_per_iteration_, hypotheses_, stride_, verify_, seed_}) {
+    connect(box, &QSpinBox::valueChanged, this, &DetectorForm::changed);
+  }
+  for (QDoubleSpinBox* box : {min_score_, min_verification_}) connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
+  connect(icp_, &QCheckBox::toggled, this, &DetectorForm::changed);
+}
+
+detector::DetectorOptions DetectorForm::options() const {
+  detector::DetectorOptions o;
+  o.iterations = iterations_->value();
+  o.trees_per_iteration = trees_per_iteration_->value();
+  o.max_hypotheses = hypotheses_->value();
+  o.stride_px = stride_->value();
+  o.min_score = min_score_->value();
+  o.verify_rotations = verify_->value();
+  o.min_verification = min_verification_->value();
+  o.icp_refine = icp_->isChecked();
+  o.seed = static_cast<uint64_t>(seed_->value());
+  o.keep_trace = true;  // the inspector shows it
+  return o;
+}
+
+void DetectorForm::setOptions(const detector::DetectorOptions& o) {
+  iterations_->setValue(o.iterations);
+  trees_per_iteration_->setValue(o.trees_per_iteration);
+  hypotheses_->setValue(o.max_hypotheses);
+  stride_->setValue(o.stride_px);
+  min_score_->setValue(o.min_score);
+  verify_->setValue(o.verify_rotations);
+  min_verification_->setValue(o.min_verification);
+  icp_->setChecked(o.icp_refine);
+  seed_->setValue(static_cast<int>(o.seed));
+}
+
+int DetectorForm::maxTrees() const { return trees_->value(); }
+void DetectorForm::setIterations(int iterations) { iterations_->setValue(iterations); }
+
+}  // namespace lchf::widgets

@@ -1,0 +1,40 @@
+#pragma once
+// The detector's parameters as a form: one field per DetectorOptions member a user tunes, with
+// its meaning as tooltip; validated by the core's own DetectorOptions::validate().
+#include <QWidget>
+
+#include "lchf/detector.h"
+
+class QCheckBox;
+class QDoubleSpinBox;
+class QSpinBox;
+
+namespace lchf::widgets {
+
+class DetectorForm : public QWidget {
+  Q_OBJECT
+ public:
+  explicit DetectorForm(QWidget* parent = nullptr);
+  detector::DetectorOptions options() const;
+  void setOptions(const detector::DetectorOptions& options);
+  // Trees of each forest that vote (the first n; 0: all).
+  int maxTrees() const;
+  void setIterations(int iterations);
+
+ signals:
+  void changed();
+
+ private:
+  QSpinBox* iterations_ = nullptr;
+  QSpinBox* trees_ = nullptr;
+  QSpinBox* trees_per_iteration_ = nullptr;
+  QSpinBox* hypotheses_ = nullptr;
+  QSpinBox* stride_ = nullptr;
+  QDoubleSpinBox* min_score_ = nullptr;
+  QSpinBox* verify_ = nullptr;
+  QDoubleSpinBox* min_verification_ = nullptr;
+  QCheckBox* icp_ = nullptr;
+  QSpinBox* seed_ = nullptr;
+};
+
+}  // namespace lchf::widgets
