@@ -30,3 +30,10 @@ trace=$(ls -d "$tmp"/trace/*obj000004 | head -n 1)
 cp "$trace/iter_00_votes.png" "$images/trace-votes-iter0.png"
 cp "$trace/iter_04_foreground.png" "$images/trace-foreground-iter4.png"
 echo "trace pictures written"
+# The studio's inspector on the same frame and forest at iterations 0, 5 and 10 (like the
+# paper's Fig. 1): hypotheses, Hough votes, foreground probability, masks, the 3D view.
+for k in 0 5 10; do
+  run "$tmp/joy" --forest "$tmp/joy.lchf" --detect --iterations 10 --iteration "$k" --select 0 --size 1600x1000 \
+    --screenshot "$images/inspector-iter$(printf %02d "$k").png"
+done
+echo "inspector pictures written"

@@ -79,16 +79,16 @@ InspectorView::InspectorView(QWidget* parent) : QWidget(parent) {
   controls->addWidget(slider_, 1);
   controls->addWidget(iteration_label_);
   controls->addWidget(play_);
-  controls->addSpacing(12);
-  controls->addWidget(new QLabel("Maps of"));
-  controls->addWidget(object_);
-  controls->addWidget(new QLabel("Votes"));
-  controls->addWidget(opacity_[0]);
-  controls->addWidget(new QLabel("Foreground"));
-  controls->addWidget(opacity_[1]);
-  controls->addWidget(new QLabel("Masks"));
-  controls->addWidget(opacity_[2]);
-  controls->addWidget(show_rejected_);
+  auto* looks = new QHBoxLayout;
+  looks->addWidget(new QLabel("Maps of"));
+  looks->addWidget(object_);
+  looks->addWidget(new QLabel("Votes"));
+  looks->addWidget(opacity_[0]);
+  looks->addWidget(new QLabel("Foreground"));
+  looks->addWidget(opacity_[1]);
+  looks->addWidget(new QLabel("Masks"));
+  looks->addWidget(opacity_[2]);
+  looks->addWidget(show_rejected_);
 
   auto* grid_widget = new QWidget;
   auto* grid = new QGridLayout(grid_widget);
@@ -104,7 +104,9 @@ InspectorView::InspectorView(QWidget* parent) : QWidget(parent) {
   split->setSizes({700, 180});
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
+  looks->addStretch(1);
   layout->addLayout(controls);
+  layout->addLayout(looks);
   layout->addWidget(split, 1);
 
   // Same zoom and pan everywhere: a change in one view is pushed to the others.
