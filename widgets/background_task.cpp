@@ -69,7 +69,7 @@ bool BackgroundTask::start(const QString& name, Work work, std::function<void()>
       }, Qt::QueuedConnection);
     }
   });
-  thread_->start();
+  thread_->start(QThread::LowPriority);  // the window's thread comes first
   return true;
 }
 

@@ -10,5 +10,6 @@ target_link_libraries(widget_tests PRIVATE lchf_widgets lchf_test_support lchf_w
                       VTK::RenderingCore opencv_imgproc opencv_videoio)
 target_compile_definitions(widget_tests PRIVATE LCHF_SHARED_DATA="${LCHF_SHARED_DATA}"
                            LCHF_STUDIO_BINARY="$<TARGET_FILE:lchf-studio>")
+# RUN_SERIAL: the GUI tests share one X server and time their own responsiveness.
 # PRE_TEST: listing the tests runs the binary, which needs the X server ctest runs under.
-gtest_discover_tests(widget_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui)
+gtest_discover_tests(widget_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gui RUN_SERIAL TRUE)

@@ -227,22 +227,22 @@ TEST(Inspector, CancelledTrainingLeavesNoFileAndTheWindowResponsive) {
   QSignalSpy progress(window.task(), &BackgroundTask::progress);
   ASSERT_TRUE(window.startTraining(joystickRequest(10), QString::fromStdString(out)));
   ASSERT_TRUE(progress.wait(60000));
-  // The event loop keeps running while the worker trains: a 10 ms timer keeps firing, never
-  // with a long gap (the machine is shared: the bound is loose, a frozen loop misses it by far).
-  int ticks = 0;
-  qint64 last = 0, longest_gap = 0;
-  QElapsedTimer clock;
-  clock.start();
-  QTimer timer;
-  QObject::connect(&timer, &QTimer::timeout, [&] {
-    ++ticks;
-    longest_gap = std::max(longest_gap, clock.elapsed() - last);
-    last = clock.elapsed();
-  });
-  timer.start(10);
-  while (clock.elapsed() < 1000) QApplication::processEvents(QEventLoop::AllEvents, 20);
-  EXPECT_GE(ticks, 10) << "the window froze while training";
-  EXPECT_LT(longest_gap, 300) << "the event loop stalled while training";
+  // The event loop keeps running while the worker trains: a queued call gets through at once.
+  // Median of 15 samples, as the machine is shared (one stall is noise, a frozen loop is not).
+  std::vector<double> latency_ms;
+  for (int i = 0; i < 15; ++i) {
+    QElapsedTimer clock;
+    clock.start();
+    bool ran = false;
+    QTimer::singleShot(0, &window, [&] { ran = true; });
+    while (!ran && clock.elapsed() < 5000) QApplication::processEvents(QEventLoop::AllEvents, 5);
+    latency_ms.push_back(clock.nsecsElapsed() / 1e6);
+    QTest::qWait(30);
+  }
+  std::sort(latency_ms.begin(), latency_ms.end());
+  EXPECT_LT(latency_ms[latency_ms.size() / 2], 50.0) << "the window is not responsive while training";
+  std::printf("[ timing ] event-loop latency while training: median %.1f ms, max %.1f ms\n", latency_ms[latency_ms.size() / 2],
+              latency_ms.back());
   EXPECT_TRUE(window.task()->isRunning());
   QSignalSpy finished(&window, &MainWindow::taskFinished);
   QTest::keyClick(&window, Qt::Key_Escape);  // Detect > Cancel
