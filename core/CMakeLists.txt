@@ -35,6 +35,9 @@ add_library(lchf_core STATIC
   lchf/detect_frame.cpp
   present/presentation_frame.cpp
   present/sequence_writer.cpp
+  baselines/depth_consistency.cpp
+  baselines/linemod_baseline.cpp
+  baselines/ppf_baseline.cpp
   eval/pose_error.cpp
   eval/matching.cpp
   eval/evaluate.cpp
@@ -42,7 +45,7 @@ add_library(lchf_core STATIC
 target_include_directories(lchf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_core
   PUBLIC Eigen3::Eigen opencv_core nlohmann_json::nlohmann_json
-  PRIVATE lchf_warnings opencv_imgproc opencv_imgcodecs opencv_videoio assimp::assimp TBB::tbb Threads::Threads
+  PRIVATE lchf_warnings opencv_imgproc opencv_imgcodecs opencv_videoio opencv_rgbd opencv_surface_matching assimp::assimp TBB::tbb Threads::Threads
           pcl_common pcl_kdtree pcl_search pcl_registration)
 # PCL's ICP templates, instantiated here, trip GCC 12's -Warray-bounds inside Eigen's SSE loads
 # (a false positive on Eigen::Vector3f reads); the warning is not about our code.
