@@ -14,5 +14,6 @@ std::function<int()> addTrainCommand(CLI::App& app);
 std::function<int()> addDetectCommand(CLI::App& app);
 std::function<int()> addEvalCommand(CLI::App& app);
 std::function<int()> addModelsCommand(CLI::App& app);
+std::function<int()> addBaselineCommand(CLI::App& app);
 
 }  // namespace lchf::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   actions.push_back(lchf::cli::addDetectCommand(app));
   actions.push_back(lchf::cli::addEvalCommand(app));
   actions.push_back(lchf::cli::addModelsCommand(app));
+  actions.push_back(lchf::cli::addBaselineCommand(app));
   CLI11_PARSE(app, argc, argv);
   try {
     for (const auto& action : actions) {
