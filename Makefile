@@ -9,7 +9,7 @@ JOBS       ?= $(shell nproc)
 XVFB       := xvfb-run -a -s '-screen 0 1600x1000x24'
 CMAKE_ARGS ?=
 
-.PHONY: deps configure build sample run test test-release test-asan screenshots bench clean
+.PHONY: deps configure build sample run test test-release test-asan screenshots bench results clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -50,6 +50,11 @@ screenshots: sample
 bench: build
 	$(BUILD_DIR)/bin/render_bench
 	$(BUILD_DIR)/bin/detect_bench
+
+# The paper-style tables: LCHF variants, LINEMOD and PPF on generated benchmark sets (slow:
+# trains 18 forests; tens of minutes on 2 cores). Writes docs/results/.
+results: build
+	bash bench/paper_tables.sh $(BUILD_DIR) build/bench-sets
 
 clean:
 	rm -rf build

@@ -41,6 +41,8 @@ add_library(lchf_core STATIC
   eval/pose_error.cpp
   eval/matching.cpp
   eval/evaluate.cpp
+  eval/plots.cpp
+  eval/report_writer.cpp
 )
 target_include_directories(lchf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_core

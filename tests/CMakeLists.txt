@@ -34,6 +34,7 @@ add_executable(core_tests
   core/train_detect_pipeline_test.cpp
   core/presentation_test.cpp
   core/baselines_test.cpp
+  core/report_writer_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs opencv_videoio)

@@ -6,12 +6,14 @@
 #include "dataset/dataset.h"
 #include "dataset/results_csv.h"
 #include "eval/evaluate.h"
+#include "eval/report_writer.h"
 
 namespace lchf::cli {
 namespace {
 
 struct EvalOptions {
-  std::string dataset;
+  std::string dataset, out;
+  std::vector<std::string> names;
   std::vector<std::string> results;
   eval::MatchOptions match;
   bool all_gt_images = false;
@@ -19,9 +21,16 @@ struct EvalOptions {
 
 int runEval(const EvalOptions& o) {
   const auto dataset = Dataset::open(o.dataset);
-  for (const std::string& file : o.results) {
+  if (!o.names.empty() && o.names.size() != o.results.size()) {
+    std::fprintf(stderr, "error: --names needs one name per results file (%zu names, %zu files)\n", o.names.size(), o.results.size());
+    return 2;
+  }
+  std::vector<eval::NamedReport> reports;
+  for (size_t i = 0; i < o.results.size(); ++i) {
+    const std::string& file = o.results[i];
     const auto rows = readResultsCsv(file);
     const eval::EvaluationReport report = eval::evaluate(*dataset, rows, o.match, o.all_gt_images);
+    reports.push_back({o.names.empty() ? std::filesystem::path(file).stem().string() : o.names[i], report});
     std::printf("%s: %d images, k_m %.2f, median %.3f s per image (p90 %.3f)\n", file.c_str(), report.images, o.match.k_m,
                 report.median_time_s, report.p90_time_s);
     std::printf("  %-6s %9s %9s %6s %10s %8s %12s\n", "obj", "precision", "recall", "F1", "threshold", "top-1 %",
@@ -31,6 +40,10 @@ int runEval(const EvalOptions& o) {
                   r.pr.best_f1, r.pr.best_threshold, 100.0 * r.top1Rate(), r.mean_tp_error_mm, r.symmetric ? "  (ADI)" : "");
     }
     std::printf("  mean F1 %.3f\n", report.meanF1());
+  }
+  if (!o.out.empty()) {
+    eval::writeComparisonReport(o.out, reports, o.match, std::filesystem::path(o.dataset).filename().string());
+    std::printf("report (Markdown, CSV, JSON, PR curves, F1 bars) written to %s\n", o.out.c_str());
   }
   return 0;
 }
@@ -44,6 +57,8 @@ std::function<int()> addEvalCommand(CLI::App& app) {
   cmd->add_option("--results", o->results, "results CSV file(s)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--k-m", o->match.k_m, "correct if error <= k_m x diameter")->capture_default_str();
   cmd->add_option("--min-visib", o->match.min_visib_fract, "ground truth less visible than this is don't-care")->capture_default_str();
+  cmd->add_option("--out", o->out, "report folder: report.md/.csv/.json, pr_obj_<id>.png, f1.png");
+  cmd->add_option("--names", o->names, "method names for the results files (default: their file names)");
   cmd->add_flag("--all-images", o->all_gt_images, "count every image with ground truth, not only those in the results");
   return [cmd, o]() { return cmd->parsed() ? runEval(*o) : -1; };
 }

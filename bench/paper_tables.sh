@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The paper-style comparison in one run (issue 5): generates the fixed benchmark sets with the
+# synthetic engine, trains the forests, runs LCHF (without and with iterations, and each
+# modality) and the LINEMOD and PPF baselines on the same frames, and writes the evaluation
+# (Markdown/CSV/JSON tables, PR curves, F1 bars) to docs/results/<set>/.
+# Usage: bench/paper_tables.sh [BUILD_DIR] [WORK_DIR]      (make results)
+set -euo pipefail
+build=${1:-build/release}
+work=${2:-build/bench-sets}
+here=$(cd "$(dirname "$0")/.." && pwd)
+lchf="$build/bin/lchf"
+out="$here/docs/results"
+mkdir -p "$work" "$out"
+
+run_set() {  # name, synth args..., then -- objects
+  local name=$1; shift
+  local synth=() objects=()
+  while [ "$1" != "--" ]; do synth+=("$1"); shift; done; shift
+  objects=("$@")
+  local set="$work/$name"
+  [ -f "$set/models/models_info.json" ] || "$lchf" synth --out "$set" "${synth[@]}" >/dev/null
+  local forests_rgbd=() forests_rgb=() forests_depth=()
+  for obj in "${objects[@]}"; do
+    for features in rgbd rgb depth; do
+      local f="$work/${name}_obj${obj}_${features}.lchf"
+      [ -f "$f" ] || "$lchf" train --dataset "$set" --obj-id "$obj" --features "$features" --out "$f" >/dev/null
+    done
+    forests_rgbd+=(--forest "$work/${name}_obj${obj}_rgbd.lchf")
+    forests_rgb+=(--forest "$work/${name}_obj${obj}_rgb.lchf")
+    forests_depth+=(--forest "$work/${name}_obj${obj}_depth.lchf")
+  done
+  local r="$work/$name-results"
+  mkdir -p "$r"
+  "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 0 --out "$r/lchf-no-iterations.csv" >/dev/null
+  "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --out "$r/lchf.csv" >/dev/null
+  "$lchf" detect --dataset "$set" "${forests_rgb[@]}" --iterations 10 --out "$r/lchf-rgb.csv" >/dev/null
+  "$lchf" detect --dataset "$set" "${forests_depth[@]}" --iterations 10 --out "$r/lchf-depth.csv" >/dev/null
+  "$lchf" baseline --method linemod --dataset "$set" --obj-id "${objects[@]}" --out "$r/linemod.csv" >/dev/null
+  "$lchf" baseline --method ppf --dataset "$set" --obj-id "${objects[@]}" --out "$r/ppf.csv" >/dev/null
+  echo "== $name"
+  "$lchf" eval --dataset "$set" --all-images --out "$out/$name" \
+    --results "$r/lchf.csv" "$r/lchf-no-iterations.csv" "$r/lchf-rgb.csv" "$r/lchf-depth.csv" "$r/linemod.csv" "$r/ppf.csv"
+}
+
+# Bin picking: coffee cups and juice cartons piled in a bin, heavy occlusion.
+run_set bin-picking --container bin --objects 1 2 --instances 5 --scenes 2 --frames 5 --seed 99 -- 1 2
+# Household: several objects on a table with clutter.
+run_set household --objects 3 4 5 6 --instances 1 --distractors 5 --scenes 2 --frames 5 --seed 5 -- 3 4 5 6
+echo "tables and charts written to docs/results/"

@@ -1,0 +1,74 @@
+// lchf eval's report: tables, CSV, JSON and charts for several methods.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "eval/plots.h"
+#include "eval/report_writer.h"
+#include "test_support.h"
+#include "util/atomic_file.h"
+
+namespace lchf::eval {
+namespace {
+
+EvaluationReport reportWith(double f1, double time_s) {
+  EvaluationReport r;
+  ObjectReport o;
+  o.obj_id = 1;
+  o.pr.best_f1 = f1;
+  o.pr.precision_at_best = 0.8;
+  o.pr.recall_at_best = 0.5;
+  o.pr.curve = {{0.9, 1.0, 0.2}, {0.5, 0.8, 0.5}, {0.1, 0.4, 0.7}};
+  o.images = 4;
+  o.top1_correct = 3;
+  r.objects[1] = o;
+  r.images = 4;
+  r.median_time_s = time_s;
+  r.p90_time_s = 2 * time_s;
+  return r;
+}
+
+TEST(ReportWriter, WritesTablesDataAndCharts) {
+  test::TempDir dir;
+  const std::vector<NamedReport> reports = {{"lchf", reportWith(0.6, 0.5)}, {"linemod", reportWith(0.4, 1.0)}};
+  writeComparisonReport(dir / "report", reports, MatchOptions{}, "bp");
+  const std::string md = readFile(dir / "report" / "report.md");
+  EXPECT_NE(md.find("| lchf | 1 | 0.800 | 0.500 | 0.600 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| linemod | 0.400 | 4 | 1.000 | 2.000 | 2.00 |"), std::string::npos) << md;  // runtime ratio to lchf
+  const std::string csv = readFile(dir / "report" / "report.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
+  const auto json = nlohmann::json::parse(readFile(dir / "report" / "report.json"));
+  ASSERT_EQ(json["methods"].size(), 2u);
+  EXPECT_EQ(json["methods"][1]["objects"][0]["pr_curve"].size(), 3u);
+  EXPECT_DOUBLE_EQ(json["methods"][0]["objects"][0]["top1_rate"].get<double>(), 0.75);
+  const cv::Mat pr = cv::imread((dir / "report" / "pr_obj_000001.png").string());
+  const cv::Mat bars = cv::imread((dir / "report" / "f1.png").string());
+  ASSERT_FALSE(pr.empty());
+  ASSERT_FALSE(bars.empty());
+  // Each method's colour appears on both charts.
+  for (int k = 0; k < 2; ++k) {
+    const cv::Scalar c = seriesColour(k);
+    for (const cv::Mat* img : {&pr, &bars}) {
+      cv::Mat hits;
+      cv::inRange(*img, c - cv::Scalar(2, 2, 2), c + cv::Scalar(2, 2, 2), hits);
+      EXPECT_GT(cv::countNonZero(hits), 50) << "method " << k;
+    }
+  }
+}
+
+TEST(Plots, BarHeightsFollowTheValues) {
+  const cv::Mat bars = drawGroupedBars("t", {"a"}, {"m0", "m1"}, {{1.0}, {0.25}});
+  auto height = [&](int k) {
+    cv::Mat hits;
+    const cv::Scalar c = seriesColour(k);
+    cv::inRange(bars, c, c, hits);
+    cv::Mat rows;
+    cv::reduce(hits, rows, 1, cv::REDUCE_MAX);
+    return cv::countNonZero(rows) - 10;  // minus the legend swatch
+  };
+  EXPECT_NEAR(height(1) / static_cast<double>(height(0)), 0.25, 0.05);
+}
+
+}  // namespace
+}  // namespace lchf::eval
