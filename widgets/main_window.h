@@ -5,6 +5,7 @@
 // iteration; present a sequence full screen or export it as a video.
 // main_window.cpp holds the dataset browsing, main_window_detection.cpp the detector side.
 #include <QMainWindow>
+#include <QPointer>
 #include <QString>
 #include <array>
 #include <map>
@@ -64,7 +65,7 @@ class MainWindow : public QMainWindow {
   DetectorForm* detectorForm() const { return detector_form_; }
   BackgroundTask* task() const { return task_; }
   QTabWidget* tabs() const { return tabs_; }
-  PresentationWindow* presentation() const { return presentation_; }
+  PresentationWindow* presentation() const;
 
   // Detector side (main_window_detection.cpp). All long work runs on task(); these return
   // false when they could not start (error shown in the window).
@@ -117,6 +118,8 @@ class MainWindow : public QMainWindow {
   bool startTask(const QString& name, std::function<void(ProgressSink*)> work, std::function<void()> done);
   void onTaskFinished(bool ok, bool cancelled, const QString& error);
   PresentationOptions presentationOptions() const;
+  struct SceneJob;
+  std::optional<SceneJob> sceneJob(const QString& purpose);
 
   std::shared_ptr<Dataset> dataset_;
   std::vector<int> image_ids_;  // of the current scene
@@ -158,7 +161,7 @@ class MainWindow : public QMainWindow {
   QProgressBar* task_progress_ = nullptr;
   QPushButton* task_cancel_ = nullptr;
   QLabel* task_label_ = nullptr;
-  PresentationWindow* presentation_ = nullptr;
+  QPointer<PresentationWindow> presentation_;  // deletes itself when closed
   std::array<int, 4> cloud_key_ = {-1, -1, -1, -1};  // what the 3D view's cloud shows
   double detect_to_draw_ms_ = -1.0;
   double iteration_switch_ms_ = -1.0;

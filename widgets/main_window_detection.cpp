@@ -440,43 +440,65 @@ void MainWindow::onTaskFinished(bool ok, bool cancelled, const QString& error) {
   emit taskFinished(ok, cancelled);
 }
 
+PresentationWindow* MainWindow::presentation() const { return presentation_.data(); }
+
 PresentationOptions MainWindow::presentationOptions() const {
   PresentationOptions o;
   o.layout = parseLayout(present_layout_->currentData().toString().toStdString());
   return o;
 }
 
-bool MainWindow::startPresentation() {
-  if (!dataset_ || image_ids_.empty() || forests_.empty()) {
-    showError("Presentation needs a dataset and at least one forest");
-    return false;
-  }
-  auto dataset = dataset_;
-  const int scene_id = scene_id_;
-  const auto im_ids = image_ids_;
-  const auto cached = detections_;
-  const auto forests = votingForests();
-  const auto models = modelLookup();
-  const detector::DetectorOptions options = detector_form_->options();
-  auto items = std::make_shared<std::vector<PresentationItem>>();
-  QPointer<MainWindow> self = this;
-  return startTask("Preparing presentation", [=](ProgressSink* sink) {
+// The frames of the current scene with their detections, taken from the cache or computed,
+// for the presentation and its export. A snapshot: it runs on the worker thread.
+struct MainWindow::SceneJob {
+  std::shared_ptr<Dataset> dataset;
+  int scene_id = 0;
+  std::vector<int> im_ids;
+  std::map<std::pair<int, int>, std::shared_ptr<const detector::FrameDetection>> cached;
+  std::vector<std::shared_ptr<const detector::Forest>> forests;
+  detector::ModelLookup models;
+  detector::DetectorOptions options;
+  QPointer<MainWindow> window;
+
+  // Calls use(frame, detection) for every frame with depth; new detections go to the window's
+  // cache too.
+  template <typename Use>
+  void forEachFrame(ProgressSink* sink, Use&& use) const {
     for (size_t i = 0; i < im_ids.size(); ++i) {
       reportProgress(sink, "frame " + std::to_string(i + 1) + " of " + std::to_string(im_ids.size()), static_cast<long>(i),
                      static_cast<long>(im_ids.size()));
       Frame frame = dataset->loadFrame(scene_id, im_ids[i]);
       if (!frame.hasDepth()) continue;
       const auto it = cached.find({scene_id, im_ids[i]});
-      std::shared_ptr<const detector::FrameDetection> detection =
-          it != cached.end() ? it->second : std::make_shared<const detector::FrameDetection>(detector::detectInFrame(forests, frame, options, models, sink));
-      if (it == cached.end()) {
-        QMetaObject::invokeMethod(self, [self, scene_id, im_id = im_ids[i], detection] {
-          if (self) self->detections_[{scene_id, im_id}] = detection;
+      std::shared_ptr<const detector::FrameDetection> detection = it != cached.end() ? it->second : nullptr;
+      if (!detection) {
+        detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(forests, frame, options, models, sink));
+        QMetaObject::invokeMethod(window, [w = window, key = std::make_pair(scene_id, im_ids[i]), detection] {
+          if (w) w->detections_[key] = detection;
         }, Qt::QueuedConnection);
       }
-      items->push_back({std::move(frame), detection});
+      use(std::move(frame), detection);
     }
-  }, [this, items, models] {
+  }
+};
+
+std::optional<MainWindow::SceneJob> MainWindow::sceneJob(const QString& purpose) {
+  if (!dataset_ || image_ids_.empty() || forests_.empty()) {
+    showError(purpose + " needs a dataset and at least one forest");
+    return std::nullopt;
+  }
+  return SceneJob{dataset_, scene_id_, image_ids_, detections_, votingForests(), modelLookup(), detector_form_->options(), this};
+}
+
+bool MainWindow::startPresentation() {
+  const auto job = sceneJob("Presentation");
+  if (!job) return false;
+  auto items = std::make_shared<std::vector<PresentationItem>>();
+  return startTask("Preparing presentation", [job = *job, items](ProgressSink* sink) {
+    job.forEachFrame(sink, [&](Frame frame, std::shared_ptr<const detector::FrameDetection> detection) {
+      items->push_back({std::move(frame), std::move(detection)});
+    });
+  }, [this, items, models = job->models] {
     if (presentation_) presentation_->close();
     presentation_ = new PresentationWindow(std::move(*items), models, dataset_->objectIds(), presentationOptions(), present_fps_->value());
     presentation_->showFullScreen();
@@ -485,32 +507,17 @@ bool MainWindow::startPresentation() {
 }
 
 bool MainWindow::exportPresentation(const QString& path) {
-  if (!dataset_ || image_ids_.empty() || forests_.empty()) {
-    showError("Export needs a dataset and at least one forest");
-    return false;
-  }
-  auto dataset = dataset_;
-  const int scene_id = scene_id_;
-  const auto im_ids = image_ids_;
-  const auto cached = detections_;
-  const auto forests = votingForests();
-  const auto models = modelLookup();
+  const auto job = sceneJob("Export");
+  if (!job) return false;
   const auto ids = dataset_->objectIds();
-  const detector::DetectorOptions options = detector_form_->options();
   const PresentationOptions look = presentationOptions();
   const double fps = present_fps_->value();
   const std::string out = path.toStdString();
-  return startTask("Exporting " + QFileInfo(path).fileName(), [=](ProgressSink* sink) {
+  return startTask("Exporting " + QFileInfo(path).fileName(), [job = *job, ids, look, fps, out](ProgressSink* sink) {
     SequenceWriter writer(out, fps);  // removes its temporary unless finished
-    for (size_t i = 0; i < im_ids.size(); ++i) {
-      reportProgress(sink, "frame " + std::to_string(i + 1) + " of " + std::to_string(im_ids.size()), static_cast<long>(i),
-                     static_cast<long>(im_ids.size()));
-      const Frame frame = dataset->loadFrame(scene_id, im_ids[i]);
-      if (!frame.hasDepth()) continue;
-      const auto it = cached.find({scene_id, im_ids[i]});
-      const detector::FrameDetection detection = it != cached.end() ? *it->second : detector::detectInFrame(forests, frame, options, models, sink);
-      writer.write(composePresentationFrame(frame, detection, models, ids, look));
-    }
+    job.forEachFrame(sink, [&](const Frame& frame, const std::shared_ptr<const detector::FrameDetection>& detection) {
+      writer.write(composePresentationFrame(frame, *detection, job.models, ids, look));
+    });
     writer.finish();
   }, [this, path] { statusBar()->showMessage("Wrote " + path); });
 }
