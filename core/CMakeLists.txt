@@ -32,12 +32,21 @@ add_library(lchf_core STATIC
   eval/pose_error.cpp
   eval/matching.cpp
   eval/evaluate.cpp
+  annotation/keypoint_lift.cpp
+  annotation/rigid_fit.cpp
+  annotation/sequence_registration.cpp
+  annotation/point_icp.cpp
+  annotation/fused_cloud.cpp
+  annotation/instance_placement.cpp
+  annotation/project_io.cpp
+  annotation/project_registration.cpp
+  annotation/bop_export.cpp
 )
 target_include_directories(lchf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_core
   PUBLIC Eigen3::Eigen opencv_core nlohmann_json::nlohmann_json
-  PRIVATE lchf_warnings opencv_imgproc opencv_imgcodecs assimp::assimp TBB::tbb Threads::Threads
+  PRIVATE lchf_warnings opencv_imgproc opencv_imgcodecs opencv_calib3d assimp::assimp TBB::tbb Threads::Threads
           pcl_common pcl_kdtree pcl_search pcl_registration)
 # PCL's ICP templates, instantiated here, trip GCC 12's -Warray-bounds inside Eigen's SSE loads
 # (a false positive on Eigen::Vector3f reads); the warning is not about our code.
-set_source_files_properties(lchf/icp_refine.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
+set_source_files_properties(lchf/icp_refine.cpp annotation/point_icp.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")

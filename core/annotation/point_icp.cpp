@@ -1,0 +1,100 @@
+#include "annotation/point_icp.h"
+
+#include <pcl/common/transforms.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/registration/icp.h>
+
+#include "geometry/depth_cloud.h"
+
+namespace lchf::annotation {
+namespace {
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const std::vector<Eigen::Vector3f>& points) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->reserve(points.size());
+  for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  return cloud;
+}
+
+}  // namespace
+
+PointIcpResult alignPoints(const std::vector<Eigen::Vector3f>& source, const std::vector<Eigen::Vector3f>& target,
+                           const Rigid3d& initial, const PointIcpOptions& options) {
+  PointIcpResult result;
+  result.target_from_source = initial;
+  if (source.size() < 10 || target.size() < 10) {
+    result.failure = "too few points for ICP (" + std::to_string(source.size()) + " model/source, " +
+                     std::to_string(target.size()) + " scene/target; need 10 each)";
+    return result;
+  }
+  // PCL works in float: express both sets about the target's centroid so that large world
+  // coordinates do not eat the precision of the increments.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& p : target) centre += p.cast<double>();
+  centre /= static_cast<double>(target.size());
+  std::vector<Eigen::Vector3f> moved, shifted_target;
+  moved.reserve(source.size());
+  for (const auto& p : source) moved.push_back((initial * p.cast<double>() - centre).cast<float>());
+  for (const auto& p : target) shifted_target.push_back((p.cast<double>() - centre).cast<float>());
+  const auto source_cloud = toPcl(moved);
+  const auto target_cloud = toPcl(shifted_target);
+  Eigen::Matrix4f total = Eigen::Matrix4f::Identity();
+  double rmse = -1.0;
+  for (double distance : options.max_correspondence_mm) {
+    pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+    pcl::PointCloud<pcl::PointXYZ>::Ptr start(new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::transformPointCloud(*source_cloud, *start, total);
+    icp.setInputSource(start);
+    icp.setInputTarget(target_cloud);
+    icp.setMaxCorrespondenceDistance(distance);
+    icp.setMaximumIterations(options.max_iterations);
+    icp.setTransformationEpsilon(1e-10);
+    icp.setEuclideanFitnessEpsilon(1e-10);
+    pcl::PointCloud<pcl::PointXYZ> aligned;
+    icp.align(aligned);
+    if (!icp.hasConverged()) break;
+    total = icp.getFinalTransformation() * total;
+    rmse = std::sqrt(icp.getFitnessScore(distance));
+    result.converged = true;
+  }
+  if (!result.converged) {
+    result.failure = "ICP did not converge (no correspondences within " +
+                     std::to_string(options.max_correspondence_mm.front()) + " mm?)";
+    return result;
+  }
+  pcl::PointCloud<pcl::PointXYZ> final_source;
+  pcl::transformPointCloud(*source_cloud, final_source, total);
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(target_cloud);
+  std::vector<int> index(1);
+  std::vector<float> d2(1);
+  const float inlier_sq = static_cast<float>(options.inlier_distance_mm * options.inlier_distance_mm);
+  long inliers = 0;
+  for (const auto& p : final_source.points) inliers += tree.nearestKSearch(p, 1, index, d2) > 0 && d2[0] < inlier_sq;
+  // delta acts in the shifted frame: x' = delta (x - c) + c.
+  const Eigen::Matrix4d d = total.cast<double>();
+  const Rigid3d delta_shifted(d.topLeftCorner<3, 3>(), d.topRightCorner<3, 1>());
+  const Rigid3d to_centre(Eigen::Matrix3d::Identity(), -centre), from_centre(Eigen::Matrix3d::Identity(), centre);
+  result.target_from_source = from_centre * delta_shifted * to_centre * initial;
+  result.target_from_source.rotation = nearestRotation(result.target_from_source.rotation);
+  result.rmse_mm = rmse;
+  result.inlier_fraction = static_cast<double>(inliers) / static_cast<double>(final_source.size());
+  return result;
+}
+
+PointIcpResult refineFramePairWithIcp(const cv::Mat& depth_a, const Intrinsics& k_a, const cv::Mat& depth_b,
+                                      const Intrinsics& k_b, const Rigid3d& initial, int stride_px,
+                                      const PointIcpOptions& options) {
+  if (depth_a.empty() || depth_b.empty() || depth_a.type() != CV_32FC1 || depth_b.type() != CV_32FC1) {
+    PointIcpResult result;
+    result.target_from_source = initial;
+    result.failure = "both frames need a CV_32F depth image";
+    return result;
+  }
+  return alignPoints(backProjectDepth(depth_b, k_b, cv::Mat(), stride_px).points,
+                     backProjectDepth(depth_a, k_a, cv::Mat(), stride_px).points, initial, options);
+}
+
+}  // namespace lchf::annotation

@@ -1,0 +1,26 @@
+#include "annotation/project_registration.h"
+
+namespace lchf::annotation {
+
+std::vector<KeypointSighting> sightingsOf(const AnnotationProject& project) {
+  std::vector<KeypointSighting> sightings;
+  for (const auto& [id, keypoint] : project.keypoints) {
+    for (const auto& [im_id, o] : keypoint.observations) {
+      if (o.point_in_cam) sightings.push_back({id, im_id, o.pixel, *o.point_in_cam});
+    }
+  }
+  return sightings;
+}
+
+void applyRegistration(AnnotationProject* project, const RegistrationResult& result, const std::string& timestamp) {
+  Rigid3d world_from_reference;
+  if (const auto it = project->cameras.find(project->reference_im_id); it != project->cameras.end()) {
+    world_from_reference = it->second.world_from_cam;
+  }
+  for (const auto& [im_id, reference_from_cam] : result.world_from_cam) {
+    const Provenance provenance = im_id == project->reference_im_id ? Provenance::kReference : Provenance::kKeypoints;
+    project->cameras[im_id] = {world_from_reference * reference_from_cam, provenance, timestamp};
+  }
+}
+
+}  // namespace lchf::annotation
