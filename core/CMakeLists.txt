@@ -36,6 +36,7 @@ add_library(lchf_core STATIC
   annotation/rigid_fit.cpp
   annotation/sequence_registration.cpp
   annotation/point_icp.cpp
+  annotation/registration_icp.cpp
   annotation/fused_cloud.cpp
   annotation/instance_placement.cpp
   annotation/project_io.cpp

@@ -31,6 +31,7 @@ add_executable(core_tests
   core/patch_test.cpp
   core/forest_test.cpp
   core/detector_e2e_test.cpp
+  core/annotation_e2e_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs)

@@ -35,7 +35,7 @@ double medianDepth(std::vector<Sample> samples) {
 // Least-squares plane in inverse depth, 1/z = a + b du + c dv, evaluated at the click (a).
 // Samples farther than the residual bound from the plane are dropped and the plane refitted.
 bool fitInverseDepthPlane(std::vector<Sample> samples, const LiftOptions& options, double* z_at_click,
-                          double* rmse_mm, int* used) {
+                          Eigen::Vector2d* gradient, double* rmse_mm, int* used) {
   for (int round = 0; round < 3; ++round) {
     if (samples.size() < 3) return false;
     Eigen::MatrixXd a(static_cast<long>(samples.size()), 3);
@@ -58,6 +58,8 @@ bool fitInverseDepthPlane(std::vector<Sample> samples, const LiftOptions& option
     }
     if (kept.size() == samples.size() || round == 2) {
       *z_at_click = 1.0 / plane(0);
+      // z = 1/w, so dz/du = -(dw/du) z^2.
+      *gradient = -Eigen::Vector2d(plane(1), plane(2)) * (*z_at_click) * (*z_at_click);
       *rmse_mm = kept.empty() ? 0.0 : std::sqrt(sum_sq / static_cast<double>(kept.size()));
       *used = static_cast<int>(kept.size());
       return kept.size() >= 3;
@@ -117,19 +119,22 @@ LiftResult liftKeypoint(const cv::Mat& depth_mm, const Intrinsics& k, const Eige
       return result;
     }
     double z = 0.0, rmse = 0.0;
+    Eigen::Vector2d gradient = Eigen::Vector2d::Zero();
     int used = 0;
     const double z_min = chosen->front().z, z_max = chosen->back().z;
     // A plane evaluated outside the depths it was fitted to is an extrapolation over a hole:
     // the median is the safer answer then.
-    if (!fitInverseDepthPlane(*chosen, options, &z, &rmse, &used) || z < z_min - options.surface_gap_mm ||
+    if (!fitInverseDepthPlane(*chosen, options, &z, &gradient, &rmse, &used) || z < z_min - options.surface_gap_mm ||
         z > z_max + options.surface_gap_mm) {
       z = medianDepth(*chosen);
       used = static_cast<int>(chosen->size());
       rmse = 0.0;
+      gradient.setZero();
     }
     result.point_in_cam = k.backProject(pixel.x(), pixel.y(), z);
     result.depth_mm = z;
     result.plane_rmse_mm = rmse;
+    result.depth_gradient = gradient;
     result.samples = used;
     return result;
   }

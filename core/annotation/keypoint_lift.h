@@ -33,6 +33,10 @@ struct LiftOptions {
 struct LiftResult {
   std::optional<Eigen::Vector3d> point_in_cam;  // camera frame, mm; empty on failure
   double depth_mm = 0.0;                        // z of point_in_cam
+  // How the surface's depth changes across the image at the click (dz/du, dz/dv, mm per
+  // pixel). A click that is off by a pixel lands on another point of the surface: the depth
+  // error this causes is along the gradient, which registration uses to model it.
+  Eigen::Vector2d depth_gradient = Eigen::Vector2d::Zero();
   double plane_rmse_mm = 0.0;                   // residual of the surface fit
   int samples = 0;                              // depths used
   std::string failure;                          // why there is no point; empty on success

@@ -42,20 +42,19 @@ PointIcpResult alignPoints(const std::vector<Eigen::Vector3f>& source, const std
   const auto target_cloud = toPcl(shifted_target);
   Eigen::Matrix4f total = Eigen::Matrix4f::Identity();
   double rmse = -1.0;
+  // One ICP object for all distances: its kd-tree over the target is built once.
+  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+  icp.setInputSource(source_cloud);
+  icp.setInputTarget(target_cloud);
+  icp.setMaximumIterations(options.max_iterations);
+  icp.setTransformationEpsilon(1e-9);
+  icp.setEuclideanFitnessEpsilon(1e-9);
   for (double distance : options.max_correspondence_mm) {
-    pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-    pcl::PointCloud<pcl::PointXYZ>::Ptr start(new pcl::PointCloud<pcl::PointXYZ>);
-    pcl::transformPointCloud(*source_cloud, *start, total);
-    icp.setInputSource(start);
-    icp.setInputTarget(target_cloud);
     icp.setMaxCorrespondenceDistance(distance);
-    icp.setMaximumIterations(options.max_iterations);
-    icp.setTransformationEpsilon(1e-10);
-    icp.setEuclideanFitnessEpsilon(1e-10);
     pcl::PointCloud<pcl::PointXYZ> aligned;
-    icp.align(aligned);
+    icp.align(aligned, total);
     if (!icp.hasConverged()) break;
-    total = icp.getFinalTransformation() * total;
+    total = icp.getFinalTransformation();
     rmse = std::sqrt(icp.getFitnessScore(distance));
     result.converged = true;
   }
@@ -66,13 +65,12 @@ PointIcpResult alignPoints(const std::vector<Eigen::Vector3f>& source, const std
   }
   pcl::PointCloud<pcl::PointXYZ> final_source;
   pcl::transformPointCloud(*source_cloud, final_source, total);
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(target_cloud);
-  std::vector<int> index(1);
+  const auto tree = icp.getSearchMethodTarget();
+  pcl::Indices index(1);
   std::vector<float> d2(1);
   const float inlier_sq = static_cast<float>(options.inlier_distance_mm * options.inlier_distance_mm);
   long inliers = 0;
-  for (const auto& p : final_source.points) inliers += tree.nearestKSearch(p, 1, index, d2) > 0 && d2[0] < inlier_sq;
+  for (const auto& p : final_source.points) inliers += tree->nearestKSearch(p, 1, index, d2) > 0 && d2[0] < inlier_sq;
   // delta acts in the shifted frame: x' = delta (x - c) + c.
   const Eigen::Matrix4d d = total.cast<double>();
   const Rigid3d delta_shifted(d.topLeftCorner<3, 3>(), d.topRightCorner<3, 1>());

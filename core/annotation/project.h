@@ -31,13 +31,20 @@ inline bool sameTransform(const Rigid3d& a, const Rigid3d& b) {
   return a.rotation == b.rotation && a.translation == b.translation;
 }
 
-struct KeypointObservation {
-  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();     // sub-pixel click, OpenCV convention
-  std::optional<Eigen::Vector3d> point_in_cam;         // lifted from depth; empty when there was none
-  bool operator==(const KeypointObservation& o) const {
-    return pixel == o.pixel && point_in_cam.has_value() == o.point_in_cam.has_value() &&
-           (!point_in_cam || *point_in_cam == *o.point_in_cam);
+// What the depth around a click said (see LiftResult); registration weighs the point by it.
+struct LiftedPoint {
+  Eigen::Vector3d point_in_cam = Eigen::Vector3d::Zero();    // mm
+  Eigen::Vector2d depth_gradient = Eigen::Vector2d::Zero();  // dz/du, dz/dv, mm per pixel
+  double plane_rmse_mm = 0.0;
+  bool operator==(const LiftedPoint& o) const {
+    return point_in_cam == o.point_in_cam && depth_gradient == o.depth_gradient && plane_rmse_mm == o.plane_rmse_mm;
   }
+};
+
+struct KeypointObservation {
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // sub-pixel click, OpenCV convention
+  std::optional<LiftedPoint> lifted;                // empty when there was no depth under the click
+  bool operator==(const KeypointObservation& o) const { return pixel == o.pixel && lifted == o.lifted; }
 };
 
 struct Keypoint {

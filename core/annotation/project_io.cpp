@@ -107,7 +107,12 @@ void saveProject(const fs::path& path, const AnnotationProject& p) {
     json observations = json::array();
     for (const auto& [im_id, o] : k.observations) {
       json entry = {{"im_id", im_id}, {"pixel", {o.pixel.x(), o.pixel.y()}}};
-      entry["point_in_cam"] = o.point_in_cam ? json_fields::vectorToJson(*o.point_in_cam) : json(nullptr);
+      entry["lifted"] = nullptr;
+      if (o.lifted) {
+        entry["lifted"] = {{"point_in_cam", json_fields::vectorToJson(o.lifted->point_in_cam)},
+                           {"depth_gradient", {o.lifted->depth_gradient.x(), o.lifted->depth_gradient.y()}},
+                           {"plane_rmse_mm", o.lifted->plane_rmse_mm}};
+      }
       observations.push_back(std::move(entry));
     }
     keypoints.push_back({{"id", id}, {"label", k.label}, {"observations", std::move(observations)}});
@@ -180,8 +185,14 @@ AnnotationProject loadProject(const fs::path& path) {
       }
       KeypointObservation observation;
       observation.pixel = readVector2(o.field("pixel"));
-      if (o.has("point_in_cam") && !o.field("point_in_cam").node().is_null()) {
-        observation.point_in_cam = o.field("point_in_cam").vector3();
+      if (o.has("lifted") && !o.field("lifted").node().is_null()) {
+        const Cursor l = o.field("lifted");
+        l.requireObject();
+        const Eigen::Vector3d p = l.field("point_in_cam").vector3();
+        if (!(p.z() > 0.0)) l.field("point_in_cam").fail(ErrorKind::kInvalidValue, "point must be in front of the camera (z > 0)");
+        const double rmse = l.field("plane_rmse_mm").number();
+        if (rmse < 0.0) l.field("plane_rmse_mm").fail(ErrorKind::kInvalidValue, "must not be negative");
+        observation.lifted = LiftedPoint{p, readVector2(l.field("depth_gradient")), rmse};
       }
       keypoint.observations[im_id] = observation;
     }

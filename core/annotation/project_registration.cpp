@@ -6,7 +6,9 @@ std::vector<KeypointSighting> sightingsOf(const AnnotationProject& project) {
   std::vector<KeypointSighting> sightings;
   for (const auto& [id, keypoint] : project.keypoints) {
     for (const auto& [im_id, o] : keypoint.observations) {
-      if (o.point_in_cam) sightings.push_back({id, im_id, o.pixel, *o.point_in_cam});
+      if (o.lifted) {
+        sightings.push_back({id, im_id, o.pixel, o.lifted->point_in_cam, o.lifted->depth_gradient, o.lifted->plane_rmse_mm});
+      }
     }
   }
   return sightings;

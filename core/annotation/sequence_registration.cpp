@@ -151,6 +151,10 @@ class Solver {
       size_t sighting;
       int pose = -1, point = -1;
     };
+    std::vector<double> depth_sigma(s_.size());
+    for (size_t i = 0; i < s_.size(); ++i) {
+      depth_sigma[i] = std::max(1e-3, std::hypot(o_.depth_sigma_mm, o_.plane_rmse_weight * s_[i].plane_rmse_mm));
+    }
     std::vector<Term> terms;
     for (size_t i = 0; i < s_.size(); ++i) {
       if (!inlier_[i] || !point_index.count(s_[i].keypoint_id)) continue;
@@ -164,15 +168,17 @@ class Solver {
       const Eigen::Vector3d xc = cfw.at(s.im_id) * pts.at(s.keypoint_id);
       if (cam_point != nullptr) *cam_point = xc;
       const double z = std::max(xc.z(), 1e-3);
+      const Eigen::Vector2d projected(k.fx * xc.x() / z + k.cx, k.fy * xc.y() / z + k.cy);
+      // Depth term: predicted z against the measured surface's depth where X projects.
+      const double surface_z = s.point_in_cam.z() + s.depth_gradient.dot(projected - s.pixel);
       if (d_cam != nullptr) {
-        *d_cam << k.fx / z, 0, -k.fx * xc.x() / (z * z), 0, k.fy / z, -k.fy * xc.y() / (z * z), 0, 0, 1;
-        d_cam->row(0) /= o_.pixel_sigma_px;
-        d_cam->row(1) /= o_.pixel_sigma_px;
-        d_cam->row(2) /= o_.depth_sigma_mm;
+        Eigen::Matrix<double, 2, 3> d_pixel;
+        d_pixel << k.fx / z, 0, -k.fx * xc.x() / (z * z), 0, k.fy / z, -k.fy * xc.y() / (z * z);
+        d_cam->topRows<2>() = d_pixel / o_.pixel_sigma_px;
+        d_cam->row(2) = (Eigen::RowVector3d(0, 0, 1) - s.depth_gradient.transpose() * d_pixel) / depth_sigma[term.sighting];
       }
-      return Eigen::Vector3d((k.fx * xc.x() / z + k.cx - s.pixel.x()) / o_.pixel_sigma_px,
-                             (k.fy * xc.y() / z + k.cy - s.pixel.y()) / o_.pixel_sigma_px,
-                             (xc.z() - s.point_in_cam.z()) / o_.depth_sigma_mm);
+      return Eigen::Vector3d((projected.x() - s.pixel.x()) / o_.pixel_sigma_px,
+                             (projected.y() - s.pixel.y()) / o_.pixel_sigma_px, (xc.z() - surface_z) / depth_sigma[term.sighting]);
     };
     auto totalCost = [&](const std::map<int, Rigid3d>& cfw, const std::map<int, Eigen::Vector3d>& pts) {
       double cost = 0.0;

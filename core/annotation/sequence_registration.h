@@ -10,9 +10,12 @@
 //      keypoint = mean of its transformed observations, each pose = least-squares fit of its
 //      observations to the world keypoints; observations far from their keypoint are outliers;
 //   3. a bundle adjustment that minimises the pixel reprojection error plus the depth error of
-//      every observation, each weighted by its own noise. Lifted 3D points are much worse along
-//      the optical axis (structured-light depth noise and quantisation) than across it (a click
-//      is good to about a pixel), and step 2 weighs all three axes alike; step 3 does not.
+//      every observation, each weighted by its own noise. A click a pixel off lands on another
+//      point of the surface, so on a slanted surface the lifted depth is off by the depth
+//      gradient times the click error (2 mm rms on the table of the scripted test, more than the
+//      sensor noise); step 2 takes that as 3D noise. Step 3 compares the predicted depth with
+//      the measured depth moved along the gradient to where the keypoint projects, which leaves
+//      only the sensor's noise in the depth term, and the click's in the pixel term.
 #include <Eigen/Core>
 #include <map>
 #include <optional>
@@ -31,6 +34,8 @@ struct KeypointSighting {
   int im_id = 0;
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
   Eigen::Vector3d point_in_cam = Eigen::Vector3d::Zero();  // mm
+  Eigen::Vector2d depth_gradient = Eigen::Vector2d::Zero();  // dz/du, dz/dv at the click (LiftResult)
+  double plane_rmse_mm = 0.0;  // of the lift: large where the click is on a corner or a curved patch
 };
 
 struct RegistrationOptions {
@@ -39,7 +44,13 @@ struct RegistrationOptions {
   double outlier_threshold_mm = 15.0;  // sightings farther than this from their keypoint are dropped
   bool bundle_adjust = true;
   double pixel_sigma_px = 1.0;  // noise of a click
-  double depth_sigma_mm = 2.0;  // noise of a lifted depth (Kinect-like sensor at ~0.8 m)
+  // Noise of a lifted depth once the gradient is accounted for: sqrt(depth_sigma_mm^2 +
+  // (plane_rmse_weight * plane_rmse_mm)^2). A plane fitted to a 7x7 window on a flat patch is
+  // good to a fraction of a millimetre (0.25 mm rms on the table of the scripted test); on a
+  // corner or a curved patch the plane is the wrong model and its residual says so (3.7 mm rms
+  // on the object vertices of that test).
+  double depth_sigma_mm = 0.3;
+  double plane_rmse_weight = 1.0;
   int bundle_iterations = 50;
   // Badly constrained frames are flagged, not dropped: fewer shared keypoints than this, ...
   int min_shared_keypoints = 3;
