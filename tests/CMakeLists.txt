@@ -31,6 +31,12 @@ add_executable(core_tests
   core/patch_test.cpp
   core/forest_test.cpp
   core/detector_e2e_test.cpp
+  core/keypoint_lift_test.cpp
+  core/rigid_fit_test.cpp
+  core/sequence_registration_test.cpp
+  core/instance_placement_test.cpp
+  core/annotation_project_test.cpp
+  core/annotation_bop_export_test.cpp
   core/annotation_e2e_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
