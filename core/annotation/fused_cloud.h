@@ -21,10 +21,27 @@ struct RegisteredDepth {
 // empty or not CV_32F are skipped.
 std::vector<Eigen::Vector3f> fuseRegisteredClouds(const std::vector<RegisteredDepth>& frames, int stride_px = 2);
 
+// Points with unit surface normals (pointing towards the camera that saw them).
+struct OrientedCloud {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<Eigen::Vector3f> normals;  // one per point
+};
+
+// Camera-frame points and normals of a depth image (CV_32FC3 each, NaN where undefined: no
+// depth, or a depth jump within the +-step_px central differences, i.e. an edge).
+void depthSurfaceMaps(const cv::Mat& depth_mm, const Intrinsics& intrinsics, int step_px, cv::Mat* points,
+                      cv::Mat* normals);
+
+// As fuseRegisteredClouds, with normals; pixels without a normal are left out.
+OrientedCloud fuseRegisteredOrientedClouds(const std::vector<RegisteredDepth>& frames, int stride_px = 2,
+                                           int normal_step_px = 2);
+
 // The points of `cloud` (world frame) inside the model's bounding box grown by `margin_mm`,
 // with the model at `world_from_model`: the scene points near one instance.
 std::vector<Eigen::Vector3f> cropToInstance(const std::vector<Eigen::Vector3f>& cloud, const Eigen::Vector3f& bbox_min,
                                             const Eigen::Vector3f& bbox_size, const Rigid3d& world_from_model,
                                             double margin_mm);
+OrientedCloud cropToInstance(const OrientedCloud& cloud, const Eigen::Vector3f& bbox_min, const Eigen::Vector3f& bbox_size,
+                             const Rigid3d& world_from_model, double margin_mm);
 
 }  // namespace lchf::annotation

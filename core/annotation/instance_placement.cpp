@@ -93,17 +93,13 @@ PlacementResult placeFromImagePoints(const std::vector<Eigen::Vector3d>& model_p
   return result;
 }
 
-InstanceFit refineInstanceWithIcp(const ObjectModel& model, const Rigid3d& world_from_model,
-                                  const std::vector<Eigen::Vector3f>& scene_cloud,
-                                  const std::vector<RegisteredDepth>& views, const InstanceIcpOptions& options) {
-  InstanceFit fit;
-  fit.world_from_model = world_from_model;
-  if (views.empty()) {
-    fit.failure = "ICP: no registered frame to see the model from";
-    return fit;
-  }
-  // The model surface that the cameras actually saw: rendered in a few views spread over the
-  // sequence, minus what the measured depth shows to be hidden behind something else.
+namespace {
+
+// The model surface that the cameras actually saw: rendered in a few views spread over the
+// sequence, minus what the measured depth shows to be hidden behind something else.
+std::vector<Eigen::Vector3f> visibleModelPoints(const ObjectModel& model, const Rigid3d& world_from_model,
+                                                const std::vector<RegisteredDepth>& views,
+                                                const InstanceIcpOptions& options) {
   std::vector<Eigen::Vector3f> model_points;
   const size_t view_count = std::min(views.size(), static_cast<size_t>(std::max(1, options.max_views)));
   for (size_t v = 0; v < view_count; ++v) {
@@ -126,11 +122,17 @@ InstanceFit refineInstanceWithIcp(const ObjectModel& model, const Rigid3d& world
       }
     }
   }
-  const std::vector<Eigen::Vector3f> near =
-      cropToInstance(scene_cloud, model.bboxMin(), model.bboxSize(), world_from_model, options.crop_margin_mm);
+  return model_points;
+}
+
+InstanceFit fitToScene(const Rigid3d& world_from_model, const std::vector<Eigen::Vector3f>& model_points,
+                       const std::vector<Eigen::Vector3f>& near, const std::vector<Eigen::Vector3f>* normals,
+                       const InstanceIcpOptions& options) {
+  InstanceFit fit;
+  fit.world_from_model = world_from_model;
   fit.model_points = static_cast<int>(model_points.size());
   fit.scene_points = static_cast<int>(near.size());
-  const PointIcpResult icp = alignPoints(model_points, near, world_from_model, options.icp);
+  const PointIcpResult icp = alignPoints(model_points, near, world_from_model, options.icp, normals);
   if (!icp.ok()) {
     fit.failure = icp.failure;
     return fit;
@@ -139,6 +141,37 @@ InstanceFit refineInstanceWithIcp(const ObjectModel& model, const Rigid3d& world
   fit.rmse_mm = icp.rmse_mm;
   fit.inlier_fraction = icp.inlier_fraction;
   return fit;
+}
+
+}  // namespace
+
+InstanceFit refineInstanceWithIcp(const ObjectModel& model, const Rigid3d& world_from_model,
+                                  const std::vector<Eigen::Vector3f>& scene_cloud,
+                                  const std::vector<RegisteredDepth>& views, const InstanceIcpOptions& options) {
+  if (views.empty()) {
+    InstanceFit fit;
+    fit.world_from_model = world_from_model;
+    fit.failure = "ICP: no registered frame to see the model from";
+    return fit;
+  }
+  const std::vector<Eigen::Vector3f> near =
+      cropToInstance(scene_cloud, model.bboxMin(), model.bboxSize(), world_from_model, options.crop_margin_mm);
+  return fitToScene(world_from_model, visibleModelPoints(model, world_from_model, views, options), near, nullptr, options);
+}
+
+InstanceFit refineInstanceWithIcp(const ObjectModel& model, const Rigid3d& world_from_model,
+                                  const OrientedCloud& scene_cloud, const std::vector<RegisteredDepth>& views,
+                                  const InstanceIcpOptions& options) {
+  if (views.empty()) {
+    InstanceFit fit;
+    fit.world_from_model = world_from_model;
+    fit.failure = "ICP: no registered frame to see the model from";
+    return fit;
+  }
+  const OrientedCloud near =
+      cropToInstance(scene_cloud, model.bboxMin(), model.bboxSize(), world_from_model, options.crop_margin_mm);
+  return fitToScene(world_from_model, visibleModelPoints(model, world_from_model, views, options), near.points,
+                    &near.normals, options);
 }
 
 cv::Mat depthDifferenceMap(const ObjectModel& model, const Rigid3d& cam_from_model, const cv::Mat& measured,

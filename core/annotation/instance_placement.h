@@ -74,6 +74,11 @@ struct InstanceFit {
 InstanceFit refineInstanceWithIcp(const ObjectModel& model, const Rigid3d& world_from_model,
                                   const std::vector<Eigen::Vector3f>& scene_cloud,
                                   const std::vector<RegisteredDepth>& views, const InstanceIcpOptions& options = {});
+// The same, point-to-plane against a cloud with normals (fuseRegisteredOrientedClouds): the
+// better choice for nearly symmetric objects (see alignPoints).
+InstanceFit refineInstanceWithIcp(const ObjectModel& model, const Rigid3d& world_from_model,
+                                  const OrientedCloud& scene_cloud, const std::vector<RegisteredDepth>& views,
+                                  const InstanceIcpOptions& options = {});
 
 // Fit feedback: rendered minus measured depth (mm) where both exist, NaN elsewhere (CV_32F).
 // Positive = the model lies behind the measured surface.

@@ -1,7 +1,7 @@
 #include "annotation/point_icp.h"
 
 #include <pcl/common/transforms.h>
-#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/search/kdtree.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
@@ -11,22 +11,63 @@
 namespace lchf::annotation {
 namespace {
 
-pcl::PointCloud<pcl::PointXYZ>::Ptr toPcl(const std::vector<Eigen::Vector3f>& points) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+using Cloud = pcl::PointCloud<pcl::PointNormal>;
+
+Cloud::Ptr toPcl(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>* normals) {
+  Cloud::Ptr cloud(new Cloud);
   cloud->reserve(points.size());
-  for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  for (size_t i = 0; i < points.size(); ++i) {
+    pcl::PointNormal p;
+    p.x = points[i].x();
+    p.y = points[i].y();
+    p.z = points[i].z();
+    const Eigen::Vector3f n = normals != nullptr ? (*normals)[i] : Eigen::Vector3f::Zero();
+    p.normal_x = n.x();
+    p.normal_y = n.y();
+    p.normal_z = n.z();
+    cloud->push_back(p);
+  }
   return cloud;
+}
+
+// The coarse-to-fine runs, with one ICP object for all distances: its kd-tree over the target
+// is built once. Returns false when ICP did not converge at the first distance.
+template <typename Icp>
+bool runStages(Icp& icp, const Cloud::Ptr& source, const Cloud::Ptr& target, const PointIcpOptions& options,
+               Eigen::Matrix4f* total, double* rmse, pcl::search::KdTree<pcl::PointNormal>::Ptr* tree) {
+  icp.setInputSource(source);
+  icp.setInputTarget(target);
+  icp.setMaximumIterations(options.max_iterations);
+  icp.setTransformationEpsilon(1e-9);
+  icp.setEuclideanFitnessEpsilon(1e-9);
+  bool converged = false;
+  for (double distance : options.max_correspondence_mm) {
+    icp.setMaxCorrespondenceDistance(distance);
+    Cloud aligned;
+    icp.align(aligned, *total);
+    if (!icp.hasConverged()) break;
+    *total = icp.getFinalTransformation();
+    *rmse = std::sqrt(icp.getFitnessScore(distance));
+    converged = true;
+  }
+  *tree = icp.getSearchMethodTarget();
+  return converged;
 }
 
 }  // namespace
 
 PointIcpResult alignPoints(const std::vector<Eigen::Vector3f>& source, const std::vector<Eigen::Vector3f>& target,
-                           const Rigid3d& initial, const PointIcpOptions& options) {
+                           const Rigid3d& initial, const PointIcpOptions& options,
+                           const std::vector<Eigen::Vector3f>* target_normals) {
   PointIcpResult result;
   result.target_from_source = initial;
   if (source.size() < 10 || target.size() < 10) {
     result.failure = "too few points for ICP (" + std::to_string(source.size()) + " model/source, " +
                      std::to_string(target.size()) + " scene/target; need 10 each)";
+    return result;
+  }
+  if (target_normals != nullptr && target_normals->size() != target.size()) {
+    result.failure = "ICP: need one normal per target point";
     return result;
   }
   // PCL works in float: express both sets about the target's centroid so that large world
@@ -38,34 +79,25 @@ PointIcpResult alignPoints(const std::vector<Eigen::Vector3f>& source, const std
   moved.reserve(source.size());
   for (const auto& p : source) moved.push_back((initial * p.cast<double>() - centre).cast<float>());
   for (const auto& p : target) shifted_target.push_back((p.cast<double>() - centre).cast<float>());
-  const auto source_cloud = toPcl(moved);
-  const auto target_cloud = toPcl(shifted_target);
+  const Cloud::Ptr source_cloud = toPcl(moved, nullptr);
+  const Cloud::Ptr target_cloud = toPcl(shifted_target, target_normals);
   Eigen::Matrix4f total = Eigen::Matrix4f::Identity();
   double rmse = -1.0;
-  // One ICP object for all distances: its kd-tree over the target is built once.
-  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-  icp.setInputSource(source_cloud);
-  icp.setInputTarget(target_cloud);
-  icp.setMaximumIterations(options.max_iterations);
-  icp.setTransformationEpsilon(1e-9);
-  icp.setEuclideanFitnessEpsilon(1e-9);
-  for (double distance : options.max_correspondence_mm) {
-    icp.setMaxCorrespondenceDistance(distance);
-    pcl::PointCloud<pcl::PointXYZ> aligned;
-    icp.align(aligned, total);
-    if (!icp.hasConverged()) break;
-    total = icp.getFinalTransformation();
-    rmse = std::sqrt(icp.getFitnessScore(distance));
-    result.converged = true;
+  pcl::search::KdTree<pcl::PointNormal>::Ptr tree;
+  if (target_normals != nullptr) {
+    pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal> icp;  // point-to-plane
+    result.converged = runStages(icp, source_cloud, target_cloud, options, &total, &rmse, &tree);
+  } else {
+    pcl::IterativeClosestPoint<pcl::PointNormal, pcl::PointNormal> icp;
+    result.converged = runStages(icp, source_cloud, target_cloud, options, &total, &rmse, &tree);
   }
   if (!result.converged) {
     result.failure = "ICP did not converge (no correspondences within " +
                      std::to_string(options.max_correspondence_mm.front()) + " mm?)";
     return result;
   }
-  pcl::PointCloud<pcl::PointXYZ> final_source;
+  Cloud final_source;
   pcl::transformPointCloud(*source_cloud, final_source, total);
-  const auto tree = icp.getSearchMethodTarget();
   pcl::Indices index(1);
   std::vector<float> d2(1);
   const float inlier_sq = static_cast<float>(options.inlier_distance_mm * options.inlier_distance_mm);

@@ -30,8 +30,13 @@ struct PointIcpResult {
 };
 
 // Aligns `source` (moved by `initial_target_from_source`) to `target`. Needs 10 points in each.
+// With `target_normals` (one per target point) the error is point-to-plane: a surface can then
+// slide along itself, so a nearly symmetric object (a cup, whose small handle alone fixes the
+// rotation about its axis) is not held back by its body; point-to-point stopped 4 degrees short
+// on such a cup in the scripted annotation test.
 PointIcpResult alignPoints(const std::vector<Eigen::Vector3f>& source, const std::vector<Eigen::Vector3f>& target,
-                           const Rigid3d& initial_target_from_source, const PointIcpOptions& options = {});
+                           const Rigid3d& initial_target_from_source, const PointIcpOptions& options = {},
+                           const std::vector<Eigen::Vector3f>* target_normals = nullptr);
 
 // Refines the relative pose of two frames on their depth clouds (every `stride_px`-th pixel):
 // cam_a_from_cam_b from a keypoint estimate.

@@ -6,50 +6,10 @@
 namespace lchf::annotation {
 namespace {
 
-// Camera-frame points and unit normals (towards the camera) of a depth image; NaN where
-// undefined (no depth, or a depth jump within the differences).
 struct SurfaceMaps {
-  cv::Mat points;   // CV_32FC3
+  cv::Mat points;   // CV_32FC3, camera frame
   cv::Mat normals;  // CV_32FC3
 };
-
-SurfaceMaps surfaceMaps(const RegisteredDepth& f, int step) {
-  const cv::Mat& d = f.depth_mm;
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  SurfaceMaps m{cv::Mat(d.size(), CV_32FC3, cv::Scalar::all(nan)), cv::Mat(d.size(), CV_32FC3, cv::Scalar::all(nan))};
-  for (int y = 0; y < d.rows; ++y) {
-    for (int x = 0; x < d.cols; ++x) {
-      const float z = d.at<float>(y, x);
-      if (z > 0.0f) {
-        const Eigen::Vector3d p = f.intrinsics.backProject(x, y, z);
-        m.points.at<cv::Vec3f>(y, x) = cv::Vec3f(float(p.x()), float(p.y()), float(p.z()));
-      }
-    }
-  }
-  for (int y = step; y < d.rows - step; ++y) {
-    for (int x = step; x < d.cols - step; ++x) {
-      const cv::Vec3f c = m.points.at<cv::Vec3f>(y, x);
-      const cv::Vec3f l = m.points.at<cv::Vec3f>(y, x - step), r = m.points.at<cv::Vec3f>(y, x + step);
-      const cv::Vec3f u = m.points.at<cv::Vec3f>(y - step, x), b = m.points.at<cv::Vec3f>(y + step, x);
-      if (!std::isfinite(c[2]) || !std::isfinite(l[2]) || !std::isfinite(r[2]) || !std::isfinite(u[2]) ||
-          !std::isfinite(b[2])) {
-        continue;
-      }
-      const float jump = 0.05f * c[2];  // a depth edge, not a surface
-      if (std::abs(l[2] - c[2]) > jump || std::abs(r[2] - c[2]) > jump || std::abs(u[2] - c[2]) > jump ||
-          std::abs(b[2] - c[2]) > jump) {
-        continue;
-      }
-      const Eigen::Vector3f dx(r[0] - l[0], r[1] - l[1], r[2] - l[2]), dy(b[0] - u[0], b[1] - u[1], b[2] - u[2]);
-      Eigen::Vector3f n = dx.cross(dy);
-      if (n.norm() < 1e-6f) continue;
-      n.normalize();
-      if (n.dot(Eigen::Vector3f(c[0], c[1], c[2])) > 0.0f) n = -n;
-      m.normals.at<cv::Vec3f>(y, x) = cv::Vec3f(n.x(), n.y(), n.z());
-    }
-  }
-  return m;
-}
 
 Eigen::Matrix3d expRotation(const Eigen::Vector3d& w) {
   const double angle = w.norm();
@@ -65,7 +25,7 @@ RegistrationIcpResult refineRegistrationWithIcp(const std::vector<RegisteredDept
   for (size_t i = 0; i < frames.size(); ++i) {
     result.world_from_cam[frames[i].im_id] = frames[i].world_from_cam;
     if (!frames[i].depth_mm.empty() && frames[i].depth_mm.type() == CV_32FC1) {
-      maps[i] = surfaceMaps(frames[i], options.normal_step_px);
+      depthSurfaceMaps(frames[i].depth_mm, frames[i].intrinsics, options.normal_step_px, &maps[i].points, &maps[i].normals);
     }
   }
   for (int round = 0; round < options.rounds; ++round) {

@@ -117,7 +117,9 @@ TEST(AnnotationEndToEnd, ScriptedAnnotationOfAGeneratedHandheldSequenceMatchesTh
   std::vector<std::vector<int>> shared(kFrames, std::vector<int>(kFrames, 0));
   std::vector<int> per_frame(kFrames, 0);
   std::normal_distribution<double> pixel_noise(0.0, 1.0);
-  const int target_per_frame = 16, frames_per_keypoint = 4;
+  // 12 keypoints per frame, each clicked in up to 4 frames. With 8 the registration still meets
+  // the targets but one instance of seed 8 ends at 2.3% ADD; 12 passes seeds 7 to 10.
+  const int target_per_frame = 12, frames_per_keypoint = 4;
   for (const Candidate& c : candidates) {
     if (*std::min_element(per_frame.begin(), per_frame.end()) >= target_per_frame) break;
     std::vector<int> visible;
@@ -219,7 +221,7 @@ TEST(AnnotationEndToEnd, ScriptedAnnotationOfAGeneratedHandheldSequenceMatchesTh
   // Place every instance from 3 point pairs, then ICP on the fused cloud.
   std::vector<RegisteredDepth> views;
   for (const Frame& f : frames) views.push_back({f.im_id, f.depth_mm, f.camera.intrinsics, project.cameras.at(f.im_id).world_from_cam});
-  const std::vector<Eigen::Vector3f> fused = fuseRegisteredClouds(views, 2);
+  const OrientedCloud fused = fuseRegisteredOrientedClouds(views, 2);
   std::normal_distribution<double> pick_noise(0.0, 3.0);
   std::vector<double> add_initial_pct, add_icp_pct;
   for (size_t i = 0; i < reference_gt.size(); ++i) {
