@@ -37,6 +37,7 @@ add_executable(core_tests
   core/instance_placement_test.cpp
   core/annotation_project_test.cpp
   core/annotation_bop_export_test.cpp
+  core/registration_icp_test.cpp
   core/annotation_e2e_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock

@@ -6,6 +6,7 @@
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
 
+#include "annotation/fused_cloud.h"
 #include "geometry/depth_cloud.h"
 
 namespace lchf::annotation {
@@ -123,8 +124,11 @@ PointIcpResult refineFramePairWithIcp(const cv::Mat& depth_a, const Intrinsics& 
     result.failure = "both frames need a CV_32F depth image";
     return result;
   }
-  return alignPoints(backProjectDepth(depth_b, k_b, cv::Mat(), stride_px).points,
-                     backProjectDepth(depth_a, k_a, cv::Mat(), stride_px).points, initial, options);
+  // Point-to-plane against frame a's surface: views of a table top are mostly planes, along
+  // which point-to-point ICP barely moves.
+  const OrientedCloud target = fuseRegisteredOrientedClouds({{0, depth_a, k_a, Rigid3d()}}, stride_px);
+  return alignPoints(backProjectDepth(depth_b, k_b, cv::Mat(), stride_px).points, target.points, initial, options,
+                     &target.normals);
 }
 
 }  // namespace lchf::annotation

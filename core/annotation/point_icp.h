@@ -38,11 +38,11 @@ PointIcpResult alignPoints(const std::vector<Eigen::Vector3f>& source, const std
                            const Rigid3d& initial_target_from_source, const PointIcpOptions& options = {},
                            const std::vector<Eigen::Vector3f>* target_normals = nullptr);
 
-// Refines the relative pose of two frames on their depth clouds (every `stride_px`-th pixel):
-// cam_a_from_cam_b from a keypoint estimate.
+// Refines the relative pose of two frames on their depth clouds (every `stride_px`-th pixel),
+// point-to-plane against frame a's surface: cam_a_from_cam_b from a keypoint estimate.
 PointIcpResult refineFramePairWithIcp(const cv::Mat& depth_a_mm, const Intrinsics& intrinsics_a,
                                       const cv::Mat& depth_b_mm, const Intrinsics& intrinsics_b,
-                                      const Rigid3d& initial_cam_a_from_cam_b, int stride_px = 3,
+                                      const Rigid3d& initial_cam_a_from_cam_b, int stride_px = 4,
                                       const PointIcpOptions& options = {});
 
 }  // namespace lchf::annotation

@@ -47,9 +47,11 @@ RegistrationIcpResult refineRegistrationWithIcp(const std::vector<RegisteredDept
         int count = 0;
         for (size_t j = 0; j < frames.size(); ++j) {
           if (j == i || maps[j].points.empty()) continue;
-          const Rigid3d j_from_world = previous.at(frames[j].im_id).inverse();
-          const Rigid3d j_from_i = j_from_world * pose;
-          const Eigen::Matrix3d world_from_j = previous.at(frames[j].im_id).rotation;
+          // The other frames at their newest poses (Gauss-Seidel): with the poses of the
+          // previous round instead, 4 nudged frames needed 10 rounds instead of 3.
+          const Rigid3d& world_from_cam_j = result.world_from_cam.at(frames[j].im_id);
+          const Rigid3d j_from_i = world_from_cam_j.inverse() * pose;
+          const Eigen::Matrix3d& world_from_j = world_from_cam_j.rotation;
           const Intrinsics& kj = frames[j].intrinsics;
           const cv::Mat& pts = maps[i].points;
           for (int y = 0; y < pts.rows; y += options.source_stride_px) {
@@ -67,7 +69,7 @@ RegistrationIcpResult refineRegistrationWithIcp(const std::vector<RegisteredDept
               // Residual in the world frame, where the pose of frame i is perturbed.
               const Eigen::Vector3d normal = world_from_j * Eigen::Vector3d(n[0], n[1], n[2]);
               const Eigen::Vector3d x_world = pose * p_i;
-              const Eigen::Vector3d q_world = previous.at(frames[j].im_id) * Eigen::Vector3d(q[0], q[1], q[2]);
+              const Eigen::Vector3d q_world = world_from_cam_j * Eigen::Vector3d(q[0], q[1], q[2]);
               const double r = normal.dot(x_world - q_world);
               if (std::abs(r) > options.max_distance_mm || (x_world - q_world).norm() > 2.0 * options.max_distance_mm) continue;
               Eigen::Matrix<double, 6, 1> jac;

@@ -5,8 +5,7 @@
 // to a few millimetres at best; the depth images hold hundreds of thousands of points per frame
 // that pin the poses down much better once they are close. Refining pairs one after the other
 // would chain the errors again, so every frame is aligned to all the other frames at once, in
-// rounds (all poses of a round start from the previous round), with the reference frame held
-// fixed as the world.
+// rounds over all frames, with the reference frame held fixed as the world.
 //
 // Point-to-plane ICP with projective association (as in KinectFusion): a point of frame i is
 // matched to the pixel of frame j it projects to, the residual is its distance to the plane of
@@ -23,8 +22,8 @@
 namespace lchf::annotation {
 
 struct RegistrationIcpOptions {
-  int rounds = 3;
-  int iterations = 5;        // Gauss-Newton steps per frame and round
+  int rounds = 4;
+  int iterations = 4;        // Gauss-Newton steps per frame and round
   int source_stride_px = 8;  // pixels of the frame being aligned
   int normal_step_px = 2;    // central differences over +-this many pixels for the normals
   // Small distances only: this refines a registration, it does not find one.
