@@ -67,10 +67,10 @@ struct InstanceFit {
   bool ok() const { return failure.empty(); }
 };
 
-// ICP of the model's surface, as visible in the given frames (rendered, and not hidden behind
-// their measured depth: back faces and the side resting on the table never attract scene
-// points), against the points of `scene_cloud` (world frame; one frame's cloud or the fused
-// cloud of all) near the instance. One frame: pass that frame alone in both.
+// ICP (PCL, point-to-point) of the model's surface, as visible in the given frames (rendered,
+// and not hidden behind their measured depth: back faces and the side resting on the table
+// never attract scene points), against the points of `scene_cloud` (world frame; one frame's
+// cloud or the fused cloud of all) near the instance. One frame: pass that frame alone in both.
 InstanceFit refineInstanceWithIcp(const ObjectModel& model, const Rigid3d& world_from_model,
                                   const std::vector<Eigen::Vector3f>& scene_cloud,
                                   const std::vector<RegisteredDepth>& views, const InstanceIcpOptions& options = {});

@@ -2,8 +2,11 @@
 // annotated the way a user would in the studio, every click and button press counted:
 //   keypoints clicked at the true projections of scene points (+1 px noise), at most 5 shared
 //   by any pair of frames, lifted from the generated (noisy) depth; all frames registered
-//   jointly; each instance placed from 3 point pairs (3 mm noise) and refined by ICP on the
-//   fused cloud; the scene exported to BOP and compared with the generator's ground truth.
+//   jointly from the keypoints, then refined jointly on the depth images (one button); each
+//   instance placed from 3 point pairs (3 mm noise) and refined by ICP on the fused cloud; the
+//   scene exported to BOP and compared with the generator's ground truth.
+// The keypoint registration alone is printed too: with 1 px clicks it ends near 2 mm / 0.26
+// degrees (worst frame), at the targets' edge; the depth refinement brings it well inside.
 #include <gtest/gtest.h>
 
 #include <chrono>

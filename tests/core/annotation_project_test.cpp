@@ -1,4 +1,5 @@
 #include "annotation/project.h"
+#include "annotation/project_registration.h"
 
 #include <gtest/gtest.h>
 
@@ -79,6 +80,27 @@ TEST(AnnotationProject, BadFilesGiveADataErrorNamingFileAndProblem) {
   scaled["cameras"][0]["world_from_cam"]["R"][0] = 1.5;
   test::writeText(dir / "rot.json", scaled.dump());
   EXPECT_DATA_ERROR(loadProject(dir / "rot.json"), ErrorKind::kNotARotation, "cameras[0].world_from_cam.R");
+}
+
+TEST(AnnotationProject, SightingsAndRegistrationRoundTripThroughTheProject) {
+  AnnotationProject p = sampleProject();
+  const std::vector<KeypointSighting> sightings = sightingsOf(p);
+  ASSERT_EQ(sightings.size(), 1u);  // the click on a hole has no 3D point
+  EXPECT_EQ(sightings[0].im_id, 4);
+  EXPECT_EQ(sightings[0].depth_gradient, Eigen::Vector2d(0.1, -1.7));
+  // The project's world is kept: a registration relative to the reference camera is anchored
+  // to the reference's existing pose.
+  const Rigid3d world_from_reference(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()).toRotationMatrix(), {5, 6, 7});
+  p.cameras[4].world_from_cam = world_from_reference;
+  RegistrationResult r;
+  r.world_from_cam[4] = Rigid3d();
+  const Rigid3d reference_from_cam(Eigen::Matrix3d::Identity(), {100, 0, 0});
+  r.world_from_cam[11] = reference_from_cam;
+  applyRegistration(&p, r, "now");
+  EXPECT_EQ(p.cameras.at(4).provenance, Provenance::kReference);
+  EXPECT_EQ(p.cameras.at(11).provenance, Provenance::kKeypoints);
+  EXPECT_LT((p.cameras.at(11).world_from_cam.translation - (world_from_reference * reference_from_cam).translation).norm(), 1e-12);
+  EXPECT_EQ(p.cameras.at(9).timestamp, "2026-12-15T01:01:00Z");  // not in the result: untouched
 }
 
 }  // namespace

@@ -81,6 +81,17 @@ TEST(InstancePlacement, IcpOnTheFusedCloudRecoversAnOffsetPose) {
   // Point-to-point distances to a cloud sampled about 1 mm apart: not zero even at the truth.
   EXPECT_LT(fit.rmse_mm, 1.0);
   EXPECT_GT(fit.inlier_fraction, 0.95);
+  // Point-to-plane against the cloud with normals does at least as well.
+  const OrientedCloud oriented = fuseRegisteredOrientedClouds(views, 1);
+  ASSERT_EQ(oriented.points.size(), oriented.normals.size());
+  const InstanceFit planar = refineInstanceWithIcp(box, start, oriented, views);
+  ASSERT_TRUE(planar.ok()) << planar.failure;
+  EXPECT_LT(eval::addError(corners, planar.world_from_model, worldFromModel()), 0.3);
+  // One frame alone: its own cloud and view.
+  const std::vector<RegisteredDepth> one{views[0]};
+  const InstanceFit single = refineInstanceWithIcp(box, start, fuseRegisteredOrientedClouds(one, 1), one);
+  ASSERT_TRUE(single.ok()) << single.failure;
+  EXPECT_LT(eval::addError(corners, single.world_from_model, worldFromModel()), 0.5);
   // Nothing near the instance: a clear failure, the pose unchanged.
   const InstanceFit far = refineInstanceWithIcp(box, Rigid3d(Eigen::Matrix3d::Identity(), {900, 0, 0}), fused, views);
   EXPECT_FALSE(far.ok());
