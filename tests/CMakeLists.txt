@@ -35,6 +35,14 @@ add_executable(core_tests
   core/presentation_test.cpp
   core/baselines_test.cpp
   core/report_writer_test.cpp
+  core/keypoint_lift_test.cpp
+  core/rigid_fit_test.cpp
+  core/sequence_registration_test.cpp
+  core/instance_placement_test.cpp
+  core/annotation_project_test.cpp
+  core/annotation_bop_export_test.cpp
+  core/registration_icp_test.cpp
+  core/annotation_e2e_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs opencv_videoio)
