@@ -33,6 +33,8 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   trees_ = intField(0, 100, "Trees of each forest that vote: the first n (0 = all)");
   trees_per_iteration_ = intField(0, 100, "Trees voting per iteration: 0 splits the forest in two halves that alternate "
                                           "(co-training); k draws k trees at random (bagging)");
+  update_rate_ = realField(0.05, 1.0, 0.05, 2, "Damping of the latent-class update: p_fg moves this far towards the "
+                                              "round's foreground fraction (1 = the paper's Eq. 9)");
   hypotheses_ = intField(1, 100, "N: vote peaks kept per object (non-maximum suppression in the 2D vote map)");
   stride_ = intField(1, 32, "Patch centres every n pixels (only pixels with valid depth)");
   min_score_ = realField(0.0, 1.0, 0.01, 3, "Vote score a hypothesis needs to be valid during the iterations "
@@ -46,6 +48,7 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   form->addRow("Iterations", iterations_);
   form->addRow("Trees", trees_);
   form->addRow("Trees per iteration", trees_per_iteration_);
+  form->addRow("Update rate", update_rate_);
   form->addRow("Hypotheses", hypotheses_);
   form->addRow("Stride (px)", stride_);
   form->addRow("Min score", min_score_);
@@ -57,7 +60,7 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   for (QSpinBox* box : {iterations_, trees_, trees_per_iteration_, hypotheses_, stride_, verify_, seed_}) {
     connect(box, &QSpinBox::valueChanged, this, &DetectorForm::changed);
   }
-  for (QDoubleSpinBox* box : {min_score_, min_verification_}) connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
+  for (QDoubleSpinBox* box : {min_score_, min_verification_, update_rate_}) connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
   connect(icp_, &QCheckBox::toggled, this, &DetectorForm::changed);
 }
 
@@ -65,6 +68,7 @@ detector::DetectorOptions DetectorForm::options() const {
   detector::DetectorOptions o;
   o.iterations = iterations_->value();
   o.trees_per_iteration = trees_per_iteration_->value();
+  o.foreground_update_rate = update_rate_->value();
   o.max_hypotheses = hypotheses_->value();
   o.stride_px = stride_->value();
   o.min_score = min_score_->value();
@@ -79,6 +83,7 @@ detector::DetectorOptions DetectorForm::options() const {
 void DetectorForm::setOptions(const detector::DetectorOptions& o) {
   iterations_->setValue(o.iterations);
   trees_per_iteration_->setValue(o.trees_per_iteration);
+  update_rate_->setValue(o.foreground_update_rate);
   hypotheses_->setValue(o.max_hypotheses);
   stride_->setValue(o.stride_px);
   min_score_->setValue(o.min_score);

@@ -28,6 +28,7 @@ class DetectorForm : public QWidget {
   QSpinBox* iterations_ = nullptr;
   QSpinBox* trees_ = nullptr;
   QSpinBox* trees_per_iteration_ = nullptr;
+  QDoubleSpinBox* update_rate_ = nullptr;
   QSpinBox* hypotheses_ = nullptr;
   QSpinBox* stride_ = nullptr;
   QDoubleSpinBox* min_score_ = nullptr;

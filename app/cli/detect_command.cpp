@@ -97,6 +97,7 @@ std::function<int()> addDetectCommand(CLI::App& app) {
   cmd->add_option("--min-score", o->detector.min_score, "score a hypothesis needs to be valid")->capture_default_str();
   cmd->add_option("--stride", o->detector.stride_px, "patch stride in pixels")->capture_default_str();
   cmd->add_option("--trees-per-iteration", o->detector.trees_per_iteration, "0: alternate halves (co-training); k: bagging of k trees")->capture_default_str();
+  cmd->add_option("--update-rate", o->detector.foreground_update_rate, "damping of the p_fg update (1: the paper's Eq. 9)")->capture_default_str();
   cmd->add_option("--verify", o->detector.verify_rotations, "rotation modes verified against the depth by rendering (0: the paper's single mode)")->capture_default_str();
   cmd->add_option("--min-verification", o->detector.min_verification, "with --verify: verification score a hypothesis needs to be valid")->capture_default_str();
   cmd->add_flag("--icp", o->detector.icp_refine, "refine final hypotheses with ICP on their masked scene points");

@@ -27,6 +27,7 @@ std::string DetectorOptions::validate() const {
   if (!(rotation_bandwidth_deg > 0.0)) return "rotation_bandwidth_deg: must be positive";
   if (!(foreground_radius > 0.0)) return "foreground_radius: must be positive";
   if (trees_per_iteration < 0) return "trees_per_iteration: must be >= 0";
+  if (!(foreground_update_rate > 0.0 && foreground_update_rate <= 1.0)) return "foreground_update_rate: must be in (0, 1]";
   if (verify_rotations < 0 || verify_rotations > 20) return "verify_rotations: must be 0 to 20";
   if (!(min_verification >= 0.0 && min_verification <= 1.0)) return "min_verification: must be in [0, 1]";
   if (!(min_vote_score >= 0.0)) return "min_vote_score: must be >= 0";
@@ -432,7 +433,7 @@ class Inference {
     std::vector<int> leaf_of_patch(patches_.size());
     for (int t : trees_to_update) {
       for (size_t i = 0; i < patches_.size(); ++i) leaf_of_patch[i] = leaves_[i * trees + t];
-      updateLeafForegroundProbabilities(leaf_of_patch, fg, &p_fg_[t]);
+      updateLeafForegroundProbabilities(leaf_of_patch, fg, &p_fg_[t], options_.foreground_update_rate);
     }
   }
 
@@ -504,14 +505,14 @@ class Inference {
 }  // namespace
 
 void updateLeafForegroundProbabilities(const std::vector<int>& leaf_of_patch, const std::vector<uint8_t>& foreground,
-                                       std::vector<float>* p_fg) {
+                                       std::vector<float>* p_fg, double rate) {
   std::vector<float> fg_count(p_fg->size(), 0.0f), all(p_fg->size(), 0.0f);
   for (size_t i = 0; i < leaf_of_patch.size(); ++i) {
     all[leaf_of_patch[i]] += 1.0f;
     fg_count[leaf_of_patch[i]] += foreground[i] ? 1.0f : 0.0f;
   }
   for (size_t l = 0; l < all.size(); ++l) {
-    if (all[l] > 0.0f) (*p_fg)[l] = fg_count[l] / all[l];
+    if (all[l] > 0.0f) (*p_fg)[l] = static_cast<float>((1.0 - rate) * (*p_fg)[l] + rate * (fg_count[l] / all[l]));
   }
 }
 

@@ -34,6 +34,14 @@ struct DetectorOptions {
   // Trees voting per iteration: 0 splits the forest into two halves that alternate and update
   // each other (co-training); k > 0 draws k trees at random (bagging).
   int trees_per_iteration = 0;
+  // Beyond the paper: Eq. 9 damped, p_fg <- (1 - rate) p_fg + rate x (foreground fraction).
+  // 1 is the paper's update. The full update lets one round's labels decide a leaf: leaves
+  // reached by a true instance's patches and by many clutter patches drop, the instance loses
+  // its votes, is not valid next round and drops further (the inspector shows it: the true
+  // joystick found at iteration 0 was gone by iteration 10). Measured on a generated joystick
+  // set (18 instances): F1 0.24 without iterations, 0.33 with 10 at rate 1, 0.50 at rate 0.5,
+  // 0.44 at 0.25; on a second set 0.33 / 0.35 / 0.35.
+  double foreground_update_rate = 0.5;
   bool keep_trace = true;
   // Beyond the paper: when the object's mesh is given to detect(), the best `verify_rotations`
   // rotation modes of each hypothesis are rendered and the one that explains the image best
@@ -86,10 +94,11 @@ struct DetectionResult {
 };
 
 // Eq. 9 for one tree: each leaf reached by at least one patch gets the fraction of those
-// patches labelled foreground; leaves no patch reached keep their p_fg.
+// patches labelled foreground (blended with the old value by `rate`, see
+// DetectorOptions::foreground_update_rate); leaves no patch reached keep their p_fg.
 // `leaf_of_patch[i]` is the leaf patch i reached, `foreground[i]` its label.
 void updateLeafForegroundProbabilities(const std::vector<int>& leaf_of_patch, const std::vector<uint8_t>& foreground,
-                                       std::vector<float>* p_fg);
+                                       std::vector<float>* p_fg, double rate = 1.0);
 
 // `image` holds the frame's modalities (computeModalities with the forest's options) and depth.
 // `model` (optional) enables the rotation verification of DetectorOptions::verify_rotations.

@@ -88,6 +88,12 @@ TEST(Forest, LeafForegroundUpdateIsTheForegroundFraction) {
   EXPECT_FLOAT_EQ(p_fg[0], 0.5f);
   EXPECT_FLOAT_EQ(p_fg[1], 2.0f / 3.0f);
   EXPECT_FLOAT_EQ(p_fg[2], 1.0f);  // unchanged
+  // Damped: halfway from the old value to the fraction.
+  std::vector<float> damped = {1.0f, 0.0f, 0.5f};
+  updateLeafForegroundProbabilities({0, 0, 1, 1, 1}, {1, 0, 1, 1, 0}, &damped, 0.5);
+  EXPECT_FLOAT_EQ(damped[0], 0.75f);
+  EXPECT_FLOAT_EQ(damped[1], 1.0f / 3.0f);
+  EXPECT_FLOAT_EQ(damped[2], 0.5f);
 }
 
 TEST(Forest, TrainingIsDeterministicAndLeavesStartAllForeground) {
