@@ -13,6 +13,7 @@ add_library(lchf_widgets STATIC
   hypothesis_table.cpp
   inspector_view.cpp
   presentation_window.cpp
+  annotation_session.cpp
 )
 target_include_directories(lchf_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_widgets

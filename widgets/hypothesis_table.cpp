@@ -36,6 +36,7 @@ std::vector<HypothesisRow> hypothesisRows(const std::vector<const std::vector<de
     std::vector<ResultRow> detections;
     for (size_t r : members) {
       const auto* h = rows[r].hypothesis;
+      if (!h->valid) continue;  // as lchf detect writes only valid ones, lchf eval scores only those
       // The row index travels in im_id so the matched rows can be found again.
       detections.push_back({0, static_cast<int>(r), obj_id, h->score, h->cam_from_model, 0.0});
     }
@@ -81,7 +82,7 @@ void HypothesisTable::setRows(const std::vector<HypothesisRow>& rows, bool has_g
     QString error = "-";
     if (has_ground_truth && rows[r].error_mm >= 0) {
       error = QString("%1 %2").arg(rows[r].error_mm, 0, 'f', 1).arg(rows[r].true_positive ? "TP" : "FP");
-    } else if (has_ground_truth) {
+    } else if (has_ground_truth && h.valid) {
       error = "FP";
     }
     const QStringList cells = {QString::number(h.obj_id), QString::number(h.score, 'f', 3), QString::number(h.first_iteration),

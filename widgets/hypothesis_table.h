@@ -2,7 +2,8 @@
 // The hypotheses of one detection iteration as a table: object, score, the iteration it was
 // first seen, validity, translation, rotation and, when the frame has ground truth, the pose
 // error (ADD, or ADI for symmetric objects) and whether it is a true positive (the paper's
-// protocol: greedy one-to-one by score, error <= 0.15 x diameter).
+// protocol over the valid hypotheses, as lchf eval: greedy one-to-one by score, error <= 0.15 x
+// diameter; rejected ones show the error to the nearest instance only).
 #include <QTableWidget>
 #include <vector>
 

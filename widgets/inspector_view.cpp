@@ -120,7 +120,11 @@ InspectorView::InspectorView(QWidget* parent) : QWidget(parent) {
     });
     connect(v, &ImageView::hovered, this, &InspectorView::hovered);
   }
-  connect(slider_, &QSlider::valueChanged, this, [this] { refresh(); });
+  connect(slider_, &QSlider::valueChanged, this, [this] {
+    // Hypotheses are localised anew every iteration: row k is another hypothesis now.
+    dropSelection();
+    refresh();
+  });
   connect(object_, &QComboBox::currentIndexChanged, this, [this] { refresh(); });
   for (QSlider* s : opacity_) connect(s, &QSlider::valueChanged, this, [this] { refresh(); });
   connect(show_rejected_, &QCheckBox::toggled, this, [this] { refresh(); });
@@ -140,6 +144,15 @@ InspectorView::InspectorView(QWidget* parent) : QWidget(parent) {
   clear("Train or load a forest, then Detect (Ctrl+D)");
 }
 
+void InspectorView::dropSelection() {
+  if (selected_ < 0) return;
+  selected_ = -1;
+  table_->blockSignals(true);
+  table_->clearSelection();
+  table_->blockSignals(false);
+  emit hypothesisSelected(-1);
+}
+
 void InspectorView::clear(const QString& message) {
   detection_.reset();
   frame_.reset();
@@ -157,7 +170,7 @@ void InspectorView::setDetection(const Frame& frame, std::shared_ptr<const detec
   frame_ = frame;
   detection_ = std::move(detection);
   dataset_ = std::move(dataset);
-  selected_ = -1;
+  dropSelection();
   object_->blockSignals(true);
   object_->clear();
   for (const auto& o : detection_->objects) object_->addItem(QString("obj %1").arg(o.obj_id));
@@ -250,7 +263,7 @@ cv::Mat InspectorView::hypothesesImage() const {
 
 cv::Mat InspectorView::votesImage() const {
   const auto* t = shownTrace(objectIndex());
-  if (t == nullptr || t->vote_map.empty()) return frame_->colour.clone();
+  if (t == nullptr || t->vote_map.size() != frame_->colour.size()) return frame_->colour.clone();
   cv::Mat out = blendOver(frame_->colour, colouriseHeat(t->vote_map, mapMaximum(t->vote_map)), votesOpacity());
   std::vector<cv::Point2d> peaks;
   int highlighted = -1;
@@ -267,7 +280,7 @@ cv::Mat InspectorView::votesImage() const {
 
 cv::Mat InspectorView::foregroundImage() const {
   const auto* t = shownTrace(objectIndex());
-  if (t == nullptr || t->foreground_probability.empty()) return frame_->colour.clone();
+  if (t == nullptr || t->foreground_probability.size() != frame_->colour.size()) return frame_->colour.clone();
   return blendOver(frame_->colour, colouriseHeat(t->foreground_probability, 1.0), foregroundOpacity());
 }
 
@@ -301,7 +314,7 @@ void InspectorView::refreshTable() {
     per_object.push_back(t ? &t->hypotheses : &kNone);
   }
   table_->setRows(hypothesisRows(per_object, *frame_, *dataset_), !frame_->gt.empty());
-  if (selected_ >= table_->rowCount()) selected_ = -1;
+  if (selected_ >= table_->rowCount()) dropSelection();
 }
 
 void InspectorView::refresh() {
@@ -324,10 +337,14 @@ void InspectorView::refresh() {
 QString InspectorView::describePixel(QPoint p) const {
   if (!frame_ || p.x() < 0 || p.y() < 0 || p.x() >= frame_->colour.cols || p.y() >= frame_->colour.rows) return {};
   QString text = QString("pixel (%1, %2)").arg(p.x()).arg(p.y());
-  if (frame_->hasDepth()) text += QString("  depth %1 mm").arg(frame_->depth_mm.at<float>(p.y(), p.x()), 0, 'f', 1);
+  if (frame_->hasDepth() && p.x() < frame_->depth_mm.cols && p.y() < frame_->depth_mm.rows) {
+    text += QString("  depth %1 mm").arg(frame_->depth_mm.at<float>(p.y(), p.x()), 0, 'f', 1);
+  }
+  // The maps are depth-sized; check each one's own bounds.
+  const auto inside = [&](const cv::Mat& m) { return !m.empty() && p.x() < m.cols && p.y() < m.rows; };
   if (const auto* t = shownTrace(objectIndex())) {
-    if (!t->foreground_probability.empty()) text += QString("  p_fg %1").arg(t->foreground_probability.at<float>(p.y(), p.x()), 0, 'f', 3);
-    if (!t->vote_map.empty()) text += QString("  votes %1").arg(t->vote_map.at<float>(p.y(), p.x()), 0, 'f', 3);
+    if (inside(t->foreground_probability)) text += QString("  p_fg %1").arg(t->foreground_probability.at<float>(p.y(), p.x()), 0, 'f', 3);
+    if (inside(t->vote_map)) text += QString("  votes %1").arg(t->vote_map.at<float>(p.y(), p.x()), 0, 'f', 3);
   }
   return text;
 }

@@ -79,6 +79,7 @@ class InspectorView : public QWidget {
  private:
   void refresh();
   void refreshTable();
+  void dropSelection();  // no row selected, and say so
   std::vector<const detector::Hypothesis*> shownHypotheses(int object_index) const;
 
   std::optional<Frame> frame_;

@@ -170,7 +170,8 @@ bool MainWindow::openDataset(const QString& path) {
   }
   rememberRecent(path);
   cloud_key_ = {-1, -1, -1, -1};
-  detections_.clear();
+  cancelTask();  // a run on the old dataset must not fill the new one's cache
+  clearDetections();
   setWindowTitle("LCHF Studio - " + path);
   object_visible_.clear();
   object_list_->blockSignals(true);

@@ -150,6 +150,9 @@ class MainWindow : public QMainWindow {
   };
   std::vector<LoadedForest> forests_;
   std::map<std::pair<int, int>, std::shared_ptr<const detector::FrameDetection>> detections_;  // (scene, im)
+  // Bumped whenever detections_ is cleared: results of runs started before are dropped.
+  int cache_generation_ = 0;
+  void clearDetections();
   BackgroundTask* task_ = nullptr;
   InspectorView* inspector_ = nullptr;
   DetectorForm* detector_form_ = nullptr;

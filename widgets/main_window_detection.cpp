@@ -148,7 +148,7 @@ void MainWindow::buildDetectorDock() {
   });
   connect(detector_form_, &DetectorForm::changed, this, [this] {
     // Cached results are of the old parameters.
-    detections_.clear();
+    clearDetections();
     showDetectionOfCurrentFrame();
   });
   connect(colour_by_foreground_, &QCheckBox::toggled, this, [this] { update3dMeshes(); });
@@ -208,8 +208,13 @@ void MainWindow::updateForestList() {
   if (forests_.empty()) forest_list_->addItem("(none: Train... or Load...)");
 }
 
-void MainWindow::forestsChanged() {
+void MainWindow::clearDetections() {
   detections_.clear();
+  ++cache_generation_;
+}
+
+void MainWindow::forestsChanged() {
+  clearDetections();
   updateForestList();
   showDetectionOfCurrentFrame();
 }
@@ -294,6 +299,10 @@ bool MainWindow::detectCurrentFrame() {
     showError("Open a dataset and show a frame first");
     return false;
   }
+  if (!frame_->hasDepth()) {
+    showError(QString("Image %1 has no depth image: the detector needs RGB-D").arg(frame_->im_id));
+    return false;
+  }
   return detectFrames(frameIndex(), frameIndex());
 }
 
@@ -321,6 +330,7 @@ bool MainWindow::detectFrames(int first_index, int last_index) {
   auto clock = std::make_shared<QElapsedTimer>();
   clock->start();
   QPointer<MainWindow> self = this;
+  const int generation = cache_generation_;
   return startTask(im_ids.size() == 1 ? QString("Detecting image %1").arg(im_ids[0]) : QString("Detecting %1 frames").arg(im_ids.size()),
                    [=](ProgressSink* sink) {
     for (size_t i = 0; i < im_ids.size(); ++i) {
@@ -330,8 +340,8 @@ bool MainWindow::detectFrames(int first_index, int last_index) {
       if (!frame.hasDepth()) continue;
       auto detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(forests, frame, options, models, sink));
       // Each frame appears as soon as it is done, not when the whole range is.
-      QMetaObject::invokeMethod(self, [self, scene_id, im_id = im_ids[i], detection, clock] {
-        if (!self) return;
+      QMetaObject::invokeMethod(self, [self, scene_id, im_id = im_ids[i], detection, clock, generation] {
+        if (!self || self->cache_generation_ != generation) return;  // parameters or data changed meanwhile
         self->detections_[{scene_id, im_id}] = detection;
         if (self->frame_ && self->frame_->scene_id == scene_id && self->frame_->im_id == im_id) {
           self->showDetectionOfCurrentFrame();
@@ -459,6 +469,7 @@ struct MainWindow::SceneJob {
   detector::ModelLookup models;
   detector::DetectorOptions options;
   QPointer<MainWindow> window;
+  int generation = 0;
 
   // Calls use(frame, detection) for every frame with depth; new detections go to the window's
   // cache too.
@@ -473,8 +484,8 @@ struct MainWindow::SceneJob {
       std::shared_ptr<const detector::FrameDetection> detection = it != cached.end() ? it->second : nullptr;
       if (!detection) {
         detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(forests, frame, options, models, sink));
-        QMetaObject::invokeMethod(window, [w = window, key = std::make_pair(scene_id, im_ids[i]), detection] {
-          if (w) w->detections_[key] = detection;
+        QMetaObject::invokeMethod(window, [w = window, key = std::make_pair(scene_id, im_ids[i]), detection, g = generation] {
+          if (w && w->cache_generation_ == g) w->detections_[key] = detection;
         }, Qt::QueuedConnection);
       }
       use(std::move(frame), detection);
@@ -487,7 +498,8 @@ std::optional<MainWindow::SceneJob> MainWindow::sceneJob(const QString& purpose)
     showError(purpose + " needs a dataset and at least one forest");
     return std::nullopt;
   }
-  return SceneJob{dataset_, scene_id_, image_ids_, detections_, votingForests(), modelLookup(), detector_form_->options(), this};
+  return SceneJob{dataset_, scene_id_, image_ids_, detections_, votingForests(), modelLookup(), detector_form_->options(), this,
+                  cache_generation_};
 }
 
 bool MainWindow::startPresentation() {
@@ -498,9 +510,9 @@ bool MainWindow::startPresentation() {
     job.forEachFrame(sink, [&](Frame frame, std::shared_ptr<const detector::FrameDetection> detection) {
       items->push_back({std::move(frame), std::move(detection)});
     });
-  }, [this, items, models = job->models] {
+  }, [this, items, models = job->models, ids = job->dataset->objectIds()] {
     if (presentation_) presentation_->close();
-    presentation_ = new PresentationWindow(std::move(*items), models, dataset_->objectIds(), presentationOptions(), present_fps_->value());
+    presentation_ = new PresentationWindow(std::move(*items), models, ids, presentationOptions(), present_fps_->value());
     presentation_->showFullScreen();
     presentation_->setPlaying(true);
   });

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <opencv2/core.hpp>
 #include <opencv2/rgbd/linemod.hpp>
 
 #include "baselines/depth_consistency.h"
@@ -14,6 +15,7 @@ namespace lchf::baselines {
 namespace {
 
 const char* kClass = "object";
+constexpr int kLinemodWidth = 640, kLinemodHeight = 480;
 
 cv::Mat depthToMillimetres16(const cv::Mat& depth_mm) {
   cv::Mat out;
@@ -79,8 +81,22 @@ std::vector<BaselineDetection> LinemodBaseline::detect(const cv::Mat& bgr, const
   if (bgr.type() != CV_8UC3 || depth_mm.type() != CV_32FC1 || bgr.size() != depth_mm.size()) {
     throw std::invalid_argument("LINEMOD needs an 8-bit colour image and a float depth image of one size");
   }
+  // cv::linemod asserts that every pyramid level's size is a multiple of its T (5 at full size,
+  // 8 at half size), and it crashed (SIGSEGV inside Detector::match, OpenCV 4.6) on a 720x560
+  // frame padded to satisfy that. 640x480 is its tested size: smaller frames are padded to it
+  // at the bottom and right (matches keep their coordinates), larger ones are refused.
+  if (bgr.cols > kLinemodWidth || bgr.rows > kLinemodHeight) {
+    throw std::invalid_argument("the LINEMOD baseline takes frames up to 640x480 (cv::linemod crashes on larger ones here); got " +
+                                std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows));
+  }
+  cv::Mat colour = bgr, depth16 = depthToMillimetres16(depth_mm);
+  if (bgr.cols < kLinemodWidth || bgr.rows < kLinemodHeight) {
+    const int pad_x = kLinemodWidth - bgr.cols, pad_y = kLinemodHeight - bgr.rows;
+    cv::copyMakeBorder(bgr, colour, 0, pad_y, 0, pad_x, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+    cv::copyMakeBorder(depth16, depth16, 0, pad_y, 0, pad_x, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+  }
   std::vector<cv::linemod::Match> matches;
-  detector_->match({bgr, depthToMillimetres16(depth_mm)}, options_.match_threshold, matches);
+  detector_->match({colour, depth16}, options_.match_threshold, matches);
   std::vector<BaselineDetection> candidates;
   // Matches come sorted by similarity; many overlap. Look at the best few hundred only.
   const size_t limit = std::min<size_t>(matches.size(), 300);

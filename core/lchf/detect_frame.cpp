@@ -33,7 +33,7 @@ FrameDetection detectInFrame(const std::vector<std::shared_ptr<const Forest>>& f
       modalities = &computed.back().second;
     }
     const auto model = models ? models(forest.obj_id) : nullptr;
-    out.objects.push_back({forest.obj_id, detect(forest, *modalities, frame.camera.intrinsics, options, model.get())});
+    out.objects.push_back({forest.obj_id, detect(forest, *modalities, frame.camera.intrinsics, options, model.get(), progress)});
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

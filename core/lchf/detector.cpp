@@ -55,6 +55,7 @@ class Inference {
   Inference(const Forest& forest, const Modalities& image, const Intrinsics& k, const DetectorOptions& options,
             const ObjectModel* model)
       : forest_(forest), image_(image), k_(k), options_(options), model_(model), rng_(options.seed) {}
+  ProgressSink* progress_ = nullptr;
 
   DetectionResult run() {
     const auto start = std::chrono::steady_clock::now();
@@ -66,6 +67,8 @@ class Inference {
     const int trees = static_cast<int>(forest_.trees.size());
     std::vector<Hypothesis> previous;
     for (int it = 0; it <= options_.iterations; ++it) {
+      // Cancel between rounds, so a studio's Cancel (or closing it) waits one round at most.
+      reportProgress(progress_, "latent-class iterations", it, options_.iterations + 1);
       const bool final_round = it == options_.iterations;
       const std::vector<int> voting = final_round ? allTrees() : treesForIteration(it);
       std::vector<Vote> votes;
@@ -517,10 +520,11 @@ void updateLeafForegroundProbabilities(const std::vector<int>& leaf_of_patch, co
 }
 
 DetectionResult detect(const Forest& forest, const Modalities& image, const Intrinsics& intrinsics,
-                       const DetectorOptions& options, const ObjectModel* model) {
+                       const DetectorOptions& options, const ObjectModel* model, ProgressSink* progress) {
   if (std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
   if (image.depth_mm.empty()) throw std::invalid_argument("detection needs a depth image");
   Inference inference(forest, image, intrinsics, options, model);
+  inference.progress_ = progress;
   return inference.run();
 }
 

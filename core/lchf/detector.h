@@ -15,6 +15,7 @@
 #include "lchf/forest.h"
 #include "lchf/modalities.h"
 #include "model/object_model.h"
+#include "util/progress.h"
 
 namespace lchf::detector {
 
@@ -102,7 +103,8 @@ void updateLeafForegroundProbabilities(const std::vector<int>& leaf_of_patch, co
 
 // `image` holds the frame's modalities (computeModalities with the forest's options) and depth.
 // `model` (optional) enables the rotation verification of DetectorOptions::verify_rotations.
+// `progress` (optional) is told of each round and can cancel between rounds (throws Cancelled).
 DetectionResult detect(const Forest& forest, const Modalities& image, const Intrinsics& intrinsics,
-                       const DetectorOptions& options, const ObjectModel* model = nullptr);
+                       const DetectorOptions& options, const ObjectModel* model = nullptr, ProgressSink* progress = nullptr);
 
 }  // namespace lchf::detector

@@ -22,6 +22,16 @@ SequenceWriter::SequenceWriter(const fs::path& path, double fps) : path_(path), 
   // The temporary sits beside the target so the final rename stays on one file system.
   temp_ = path.parent_path() / ("." + path.filename().string() + ".partial" + (video_ ? path.extension().string() : ""));
   std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    // Only an older sequence may be replaced, never a folder with anything else in it.
+    for (const auto& entry : fs::directory_iterator(path, ec)) {
+      const std::string name = entry.path().filename().string();
+      const bool ours = name.size() == 10 && name.ends_with(".png") && name.find_first_not_of("0123456789") == 6;
+      if (!ours || video_) {
+        throw DataError(ErrorKind::kWriteFailed, path, "", "the folder exists and holds other files than an image sequence");
+      }
+    }
+  }
   if (!path.parent_path().empty()) fs::create_directories(path.parent_path(), ec);
   fs::remove_all(temp_, ec);
   if (!video_ && !fs::create_directories(temp_, ec)) {
@@ -62,10 +72,26 @@ void SequenceWriter::write(const cv::Mat& bgr) {
 
 int SequenceWriter::finish() {
   if (finished_) return frames_;
+  if (frames_ == 0) throw DataError(ErrorKind::kWriteFailed, path_, "", "no frames to write (no frame had depth?)");
   if (video_) writer_.release();
   std::error_code ec;
-  fs::remove_all(path_, ec);
-  fs::rename(temp_, path_, ec);
+  if (video_) {
+    fs::rename(temp_, path_, ec);  // replaces an older file atomically
+  } else {
+    // A folder cannot be replaced in one step: the old one steps aside until the new one is in.
+    const fs::path old = path_.string() + ".old";
+    fs::remove_all(old, ec);
+    const bool had_old = fs::exists(path_);
+    if (had_old) fs::rename(path_, old, ec);
+    if (!ec) fs::rename(temp_, path_, ec);
+    if (ec && had_old) {
+      std::error_code restore;
+      fs::rename(old, path_, restore);
+    } else if (had_old) {
+      fs::remove_all(old, ec);
+      ec.clear();
+    }
+  }
   if (ec) throw DataError(ErrorKind::kWriteFailed, path_, "", "cannot move the finished sequence into place: " + ec.message());
   finished_ = true;
   return frames_;

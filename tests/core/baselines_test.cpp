@@ -31,7 +31,7 @@ struct EasyScene {
   cv::Mat colour, depth_mm;
 };
 
-EasyScene easyScene(int obj_id) {
+EasyScene easyScene(int obj_id, const Intrinsics& camera = kCamera) {
   EasyScene s;
   s.model = std::make_shared<ObjectModel>(synth::bundledObject(obj_id).model);
   const float bottom = s.model->bboxMin().z();
@@ -44,7 +44,7 @@ EasyScene easyScene(int obj_id) {
   RenderOptions look;
   look.want_colour = true;
   look.default_albedo = {90, 120, 150};  // the table: a brownish grey
-  const RenderResult r = render(kCamera, {{s.model.get(), s.cam_from_model}, {&s.table, cam_from_world * world_from_table}}, look);
+  const RenderResult r = render(camera, {{s.model.get(), s.cam_from_model}, {&s.table, cam_from_world * world_from_table}}, look);
   s.colour = r.colour;
   s.depth_mm = r.depth_mm;
   return s;
@@ -83,6 +83,33 @@ TEST(LinemodBaseline, RecoversThePoseOnAnEasyScene) {
               std::chrono::duration<double>(t2 - t1).count(), found.front().score, add, s.model->diameter());
   EXPECT_LT(add, 0.1 * s.model->diameter());
   EXPECT_GT(found.front().depth_consistency, 0.8);
+}
+
+// Without ICP the pose comes from the match alone (template offset, median depth, ray turn),
+// on a 600x450 frame (no multiple of cv::linemod's T; padded to 640x480). Larger frames are a
+// clear error: cv::linemod crashed on 720x560 here.
+TEST(LinemodBaseline, PoseFromTheMatchAloneOnAnOddFrameSize) {
+  const Intrinsics camera{575.0, 575.0, 299.5, 224.5, 600, 450};
+  const EasyScene s = easyScene(kObject, camera);
+  LinemodOptions options;
+  options.viewpoints.level = 2;
+  options.viewpoints.upper_hemisphere_only = true;
+  LinemodBaseline linemod(s.model, kObject, options);
+  BaselineOptions no_icp;
+  no_icp.icp_refine = false;
+  const auto found = linemod.detect(s.colour, s.depth_mm, camera, no_icp);
+  ASSERT_FALSE(found.empty());
+  const double add = addOfBest(found, s);
+  std::printf("[ linemod ] without ICP at 600x450: ADD %.1f mm, rotation error %.1f deg\n", add,
+              rotationAngleDeg(found.front().cam_from_model.rotation, s.cam_from_model.rotation));
+  EXPECT_LT(add, 0.25 * s.model->diameter());
+  const cv::Mat big(540, 720, CV_8UC3, cv::Scalar(0, 0, 0));
+  try {
+    linemod.detect(big, cv::Mat(540, 720, CV_32F, cv::Scalar(0.0f)), camera, no_icp);
+    ADD_FAILURE() << "expected an error for 720x540";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("720x540"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PpfBaseline, RecoversThePoseOnAnEasyScene) {

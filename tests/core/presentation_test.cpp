@@ -10,6 +10,7 @@
 #include "render/hypothesis_overlay.h"
 #include "render/rasterizer.h"
 #include "test_support.h"
+#include "util/atomic_file.h"
 
 namespace lchf {
 namespace {
@@ -159,6 +160,36 @@ TEST(SequenceWriter, ImageSequenceAndNothingLeftWhenAbandoned) {
   for (const auto& e : std::filesystem::directory_iterator(dir.path())) entries += e.path().filename() != "frames";
   EXPECT_EQ(entries, 0u);  // the abandoned video's temporary is gone
   EXPECT_THROW(SequenceWriter(dir / "x.avi", 0.0), std::invalid_argument);
+}
+
+TEST(SequenceWriter, ReplacesAnOlderExportOnlyWhenTheNewOneIsComplete) {
+  test::TempDir dir;
+  test::writeText(dir / "demo.avi", "an older video");
+  {
+    SequenceWriter empty(dir / "demo.avi", 5.0);
+    EXPECT_DATA_ERROR(empty.finish(), ErrorKind::kWriteFailed, "demo.avi");  // nothing to write
+  }
+  EXPECT_EQ(readFile(dir / "demo.avi"), "an older video");
+  {
+    SequenceWriter writer(dir / "demo.avi", 5.0);
+    writer.write(numberedFrame(0));
+    writer.finish();
+  }
+  EXPECT_NE(readFile(dir / "demo.avi"), "an older video");
+  {  // an image-sequence folder replaced by a new one
+    SequenceWriter first(dir / "frames", 5.0);
+    for (int i = 0; i < 3; ++i) first.write(numberedFrame(i));
+    first.finish();
+    SequenceWriter second(dir / "frames", 5.0);
+    second.write(numberedFrame(0));
+    second.finish();
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "frames" / "000000.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "frames" / "000001.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "frames.old"));
+  test::writeText(dir / "mine" / "thesis.tex", "precious");
+  EXPECT_DATA_ERROR(SequenceWriter(dir / "mine", 5.0), ErrorKind::kWriteFailed, "mine");
+  EXPECT_EQ(readFile(dir / "mine" / "thesis.tex"), "precious");
 }
 
 }  // namespace

@@ -12,14 +12,14 @@
 namespace lchf::eval {
 namespace {
 
-EvaluationReport reportWith(double f1, double time_s) {
+EvaluationReport reportWith(double f1, double time_s, double recall_shift = 0.0) {
   EvaluationReport r;
   ObjectReport o;
   o.obj_id = 1;
   o.pr.best_f1 = f1;
   o.pr.precision_at_best = 0.8;
   o.pr.recall_at_best = 0.5;
-  o.pr.curve = {{0.9, 1.0, 0.2}, {0.5, 0.8, 0.5}, {0.1, 0.4, 0.7}};
+  o.pr.curve = {{0.9, 1.0, 0.2 + recall_shift}, {0.5, 0.8, 0.5 + recall_shift}, {0.1, 0.4, 0.7 + recall_shift}};
   o.images = 4;
   o.top1_correct = 3;
   r.objects[1] = o;
@@ -31,7 +31,7 @@ EvaluationReport reportWith(double f1, double time_s) {
 
 TEST(ReportWriter, WritesTablesDataAndCharts) {
   test::TempDir dir;
-  const std::vector<NamedReport> reports = {{"lchf", reportWith(0.6, 0.5)}, {"linemod", reportWith(0.4, 1.0)}};
+  const std::vector<NamedReport> reports = {{"lchf", reportWith(0.6, 0.5)}, {"linemod", reportWith(0.4, 1.0, 0.2)}};
   writeComparisonReport(dir / "report", reports, MatchOptions{}, "bp");
   const std::string md = readFile(dir / "report" / "report.md");
   EXPECT_NE(md.find("| lchf | 1 | 0.800 | 0.500 | 0.600 |"), std::string::npos) << md;
@@ -46,13 +46,13 @@ TEST(ReportWriter, WritesTablesDataAndCharts) {
   const cv::Mat bars = cv::imread((dir / "report" / "f1.png").string());
   ASSERT_FALSE(pr.empty());
   ASSERT_FALSE(bars.empty());
-  // Each method's colour appears on both charts.
+  // Each method's colour appears inside both charts' plot areas (left of the legend column).
   for (int k = 0; k < 2; ++k) {
     const cv::Scalar c = seriesColour(k);
     for (const cv::Mat* img : {&pr, &bars}) {
       cv::Mat hits;
-      cv::inRange(*img, c - cv::Scalar(2, 2, 2), c + cv::Scalar(2, 2, 2), hits);
-      EXPECT_GT(cv::countNonZero(hits), 50) << "method " << k;
+      cv::inRange((*img)(cv::Rect(0, 0, img->cols - 170, img->rows)), c - cv::Scalar(2, 2, 2), c + cv::Scalar(2, 2, 2), hits);
+      EXPECT_GT(cv::countNonZero(hits), 200) << "method " << k;
     }
   }
 }

@@ -89,6 +89,7 @@ TEST(DetectInFrame, EqualsTheDetectorRunDirectly) {
   ASSERT_EQ(both.objects.size(), 2u);
   const Modalities m = computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, fx.forest->modalities);
   const DetectionResult direct = detect(*fx.forest, m, frame.camera.intrinsics, options, fx.dataset->model(1).get());
+  ASSERT_FALSE(direct.hypotheses.empty());
   for (const ObjectDetection& object : both.objects) {
     EXPECT_EQ(object.obj_id, 1);
     ASSERT_EQ(object.result.hypotheses.size(), direct.hypotheses.size());
