@@ -110,6 +110,7 @@ class MainWindow : public QMainWindow {
   void buildDetectorDock();
   void buildDetectorMenu();
   void forestsChanged();
+  void chooseAndLoadForests();
   void updateForestList();
   void showDetectionOfCurrentFrame();
   void update3dMeshes();

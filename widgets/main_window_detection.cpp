@@ -127,10 +127,7 @@ void MainWindow::buildDetectorDock() {
   statusBar()->addWidget(task_progress_);
   statusBar()->addWidget(task_cancel_);
 
-  connect(load, &QPushButton::clicked, this, [this] {
-    const QString dir = dataset_ ? QString::fromStdString(dataset_->root().string()) : QString();
-    for (const QString& f : QFileDialog::getOpenFileNames(this, "Load Forest", dir, "Forests (*.lchf)")) loadForest(f);
-  });
+  connect(load, &QPushButton::clicked, this, &MainWindow::chooseAndLoadForests);
   connect(train, &QPushButton::clicked, this, &MainWindow::showTrainDialog);
   connect(remove, &QPushButton::clicked, this, [this] {
     const int row = forest_list_->currentRow();
@@ -165,7 +162,6 @@ void MainWindow::buildDetectorDock() {
 }
 
 void MainWindow::buildDetectorMenu() {
-  QMenu* file = menuBar()->findChild<QMenu*>();  // File is the first menu
   QMenu* detect = menuBar()->addMenu("&Detect");
   auto add = [&](QMenu* menu, const QString& text, QKeySequence key, auto slot) {
     QAction* a = menu->addAction(text, this, slot);
@@ -173,10 +169,7 @@ void MainWindow::buildDetectorMenu() {
     a->setShortcutContext(Qt::WindowShortcut);
     return a;
   };
-  add(detect, "&Load Forest...", QKeySequence("Ctrl+L"), [this] {
-    const QString dir = dataset_ ? QString::fromStdString(dataset_->root().string()) : QString();
-    for (const QString& f : QFileDialog::getOpenFileNames(this, "Load Forest", dir, "Forests (*.lchf)")) loadForest(f);
-  });
+  add(detect, "&Load Forest...", QKeySequence("Ctrl+L"), [this] { chooseAndLoadForests(); });
   add(detect, "&Train Forest...", QKeySequence("Ctrl+T"), [this] { showTrainDialog(); });
   detect->addSeparator();
   add(detect, "&Detect Frame", QKeySequence("Ctrl+D"), [this] { detectCurrentFrame(); });
@@ -194,7 +187,11 @@ void MainWindow::buildDetectorMenu() {
     if (!dir.isEmpty()) exportTrace(dir);
   });
   add(detect, "P&resent", QKeySequence(Qt::Key_F5), [this] { startPresentation(); });
-  (void)file;
+}
+
+void MainWindow::chooseAndLoadForests() {
+  const QString dir = dataset_ ? QString::fromStdString(dataset_->root().string()) : QString();
+  for (const QString& f : QFileDialog::getOpenFileNames(this, "Load Forest", dir, "Forests (*.lchf)")) loadForest(f);
 }
 
 void MainWindow::updateForestList() {
