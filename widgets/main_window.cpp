@@ -223,6 +223,7 @@ void MainWindow::selectScene(int combo_index) {
   frame_slider_->setRange(0, std::max(0, static_cast<int>(image_ids_.size()) - 1));
   frame_slider_->blockSignals(false);
   frame_ = std::nullopt;
+  updateFrameRange();
   showFrameIndex(0);
 }
 

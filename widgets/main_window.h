@@ -111,6 +111,7 @@ class MainWindow : public QMainWindow {
   void buildDetectorMenu();
   void forestsChanged();
   void chooseAndLoadForests();
+  void updateFrameRange();  // the Detect Frames range: the whole scene
   void updateForestList();
   void showDetectionOfCurrentFrame();
   void update3dMeshes();
@@ -159,6 +160,8 @@ class MainWindow : public QMainWindow {
   DetectorForm* detector_form_ = nullptr;
   QListWidget* forest_list_ = nullptr;
   QCheckBox* auto_detect_ = nullptr;
+  QSpinBox* range_from_ = nullptr;
+  QSpinBox* range_to_ = nullptr;
   QCheckBox* colour_by_foreground_ = nullptr;
   QComboBox* present_layout_ = nullptr;
   QDoubleSpinBox* present_fps_ = nullptr;

@@ -21,6 +21,7 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSlider>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QTabWidget>
 #include <QVBoxLayout>
@@ -68,8 +69,17 @@ void MainWindow::buildDetectorDock() {
   auto_detect_->setToolTip("Run the detector on every frame shown that is not detected yet");
   auto* detect = new QPushButton("Detect Frame");
   detect->setToolTip("Detect in the current frame with the forests and parameters above (Ctrl+D)");
-  auto* detect_all = new QPushButton("Detect Scene");
-  detect_all->setToolTip("Detect in every frame of the scene, in the background (Ctrl+Shift+D)");
+  auto* detect_all = new QPushButton("Detect Frames");
+  detect_all->setToolTip("Detect in the frames from .. to of the scene, in the background (Ctrl+Shift+D)");
+  range_from_ = new QSpinBox;
+  range_to_ = new QSpinBox;
+  range_from_->setToolTip("First frame (index in the scene) of Detect Frames");
+  range_to_->setToolTip("Last frame (index in the scene) of Detect Frames");
+  auto* range = new QHBoxLayout;
+  range->addWidget(new QLabel("Frames"));
+  range->addWidget(range_from_, 1);
+  range->addWidget(new QLabel("to"));
+  range->addWidget(range_to_, 1);
   auto* detect_buttons = new QHBoxLayout;
   detect_buttons->addWidget(detect);
   detect_buttons->addWidget(detect_all);
@@ -102,6 +112,7 @@ void MainWindow::buildDetectorDock() {
   layout->addWidget(new QLabel("<b>Detector</b>"));
   layout->addWidget(detector_form_);
   layout->addWidget(auto_detect_);
+  layout->addLayout(range);
   layout->addLayout(detect_buttons);
   layout->addWidget(colour_by_foreground_);
   layout->addWidget(new QLabel("<b>Presentation</b>"));
@@ -136,7 +147,7 @@ void MainWindow::buildDetectorDock() {
     forestsChanged();
   });
   connect(detect, &QPushButton::clicked, this, &MainWindow::detectCurrentFrame);
-  connect(detect_all, &QPushButton::clicked, this, [this] { detectFrames(0, frameCount() - 1); });
+  connect(detect_all, &QPushButton::clicked, this, [this] { detectFrames(range_from_->value(), range_to_->value()); });
   connect(present, &QPushButton::clicked, this, &MainWindow::startPresentation);
   connect(export_video, &QPushButton::clicked, this, [this] {
     const QString file = QFileDialog::getSaveFileName(this, "Export Presentation", "presentation.avi",
@@ -173,7 +184,7 @@ void MainWindow::buildDetectorMenu() {
   add(detect, "&Train Forest...", QKeySequence("Ctrl+T"), [this] { showTrainDialog(); });
   detect->addSeparator();
   add(detect, "&Detect Frame", QKeySequence("Ctrl+D"), [this] { detectCurrentFrame(); });
-  add(detect, "Detect &Scene", QKeySequence("Ctrl+Shift+D"), [this] { detectFrames(0, frameCount() - 1); });
+  add(detect, "Detect &Frames", QKeySequence("Ctrl+Shift+D"), [this] { detectFrames(range_from_->value(), range_to_->value()); });
   add(detect, "&Cancel", QKeySequence(Qt::Key_Escape), [this] { cancelTask(); });
   detect->addSeparator();
   add(detect, "&Previous Iteration", QKeySequence(Qt::Key_BracketLeft), [this] { inspector_->setIteration(inspector_->iteration() - 1); });
@@ -192,6 +203,13 @@ void MainWindow::buildDetectorMenu() {
 void MainWindow::chooseAndLoadForests() {
   const QString dir = dataset_ ? QString::fromStdString(dataset_->root().string()) : QString();
   for (const QString& f : QFileDialog::getOpenFileNames(this, "Load Forest", dir, "Forests (*.lchf)")) loadForest(f);
+}
+
+void MainWindow::updateFrameRange() {
+  const int last = std::max(0, frameCount() - 1);
+  for (QSpinBox* box : {range_from_, range_to_}) box->setRange(0, last);
+  range_from_->setValue(0);
+  range_to_->setValue(last);
 }
 
 void MainWindow::updateForestList() {
