@@ -42,8 +42,10 @@ run_set() {  # name, synth args..., then -- objects
     --results "$r/lchf.csv" "$r/lchf-no-iterations.csv" "$r/lchf-rgb.csv" "$r/lchf-depth.csv" "$r/linemod.csv" "$r/ppf.csv"
 }
 
+sets=${SETS:-"bin-picking household"}  # SETS=bin-picking runs one
 # Bin picking: coffee cups and juice cartons piled in a bin, heavy occlusion.
-run_set bin-picking --container bin --objects 1 2 --instances 5 --scenes 2 --frames 5 --seed 99 -- 1 2
+[[ " $sets " == *" bin-picking "* ]] && run_set bin-picking --container bin --objects 1 2 --instances 5 --scenes 2 --frames 5 --seed 99 -- 1 2
 # Household: several objects on a table with clutter.
-run_set household --objects 3 4 5 6 --instances 1 --distractors 5 --scenes 2 --frames 5 --seed 5 -- 3 4 5 6
+[[ " $sets " == *" household "* ]] && run_set household --objects 3 4 5 6 --instances 1 --distractors 5 --scenes 2 --frames 5 --seed 5 -- 3 4 5 6
 echo "tables and charts written to docs/results/"
+exit 0
