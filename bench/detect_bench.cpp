@@ -14,6 +14,7 @@
 #include "dataset/dataset.h"
 #include "lchf/detector.h"
 #include "lchf/forest_io.h"
+#include "lchf/train_object.h"
 #include "synth/bundled_objects.h"
 #include "synth/scene_generator.h"
 
@@ -32,14 +33,12 @@ double median(std::vector<double> v) {
 }
 
 Forest train(const ObjectModel& model, int trees, double fraction, double* train_seconds) {
-  TrainingDataOptions training;
-  PatchOptions patch;
-  patch.side_mm = fraction * model.bboxSize().maxCoeff();
-  ForestOptions options;
-  options.trees = trees;
+  TrainRequest request;  // as lchf train does it
+  request.obj_id = 1;
+  request.patch_fraction = fraction;
+  request.forest.trees = trees;
   const auto start = std::chrono::steady_clock::now();
-  const TrainingData data = buildTrainingData(model, training, patch);
-  Forest forest = trainForest(model, 1, data, options, patch, fraction);
+  Forest forest = trainObjectForest(model, request);
   *train_seconds = seconds(start);
   return forest;
 }

@@ -5,6 +5,7 @@
 #include "eval/pose_error.h"
 #include "lchf/detector.h"
 #include "lchf/forest.h"
+#include "lchf/train_object.h"
 #include "synth/bundled_objects.h"
 #include "synth/scene_generator.h"
 #include "test_support.h"
@@ -34,15 +35,12 @@ Fixture& fixture() {
     synth::generateDataset(fx.dir.path(), scene);
     fx.dataset = Dataset::open(fx.dir.path());
     fx.model = *fx.dataset->model(4);
-    TrainingDataOptions training;
-    training.camera = scene.intrinsics;
-    training.patch_stride_px = 10;
-    PatchOptions patch;
-    patch.side_mm = 2.0 / 3.0 * fx.model.bboxSize().maxCoeff();
-    const TrainingData data = buildTrainingData(fx.model, training, patch);
-    ForestOptions options;
-    options.trees = 3;
-    fx.forest = trainForest(fx.model, 4, data, options, patch, 2.0 / 3.0);
+    TrainRequest request;  // as lchf train does it
+    request.obj_id = 4;
+    request.training.camera = scene.intrinsics;
+    request.training.patch_stride_px = 10;
+    request.forest.trees = 3;
+    fx.forest = trainObjectForest(fx.model, request);
     return fx;
   }();
   return f;
