@@ -53,6 +53,7 @@ add_library(lchf_core STATIC
   annotation/project_io.cpp
   annotation/project_registration.cpp
   annotation/bop_export.cpp
+  annotation/annotation_overlay.cpp
 )
 target_include_directories(lchf_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_core
