@@ -14,11 +14,15 @@ add_library(lchf_widgets STATIC
   inspector_view.cpp
   presentation_window.cpp
   annotation_session.cpp
+  annotation_panel.cpp
+  annotation_panel_instances.cpp
+  instance_gizmo.cpp
+  magnifier.cpp
 )
 target_include_directories(lchf_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_widgets
   PUBLIC lchf_core Qt6::Widgets Qt6::OpenGLWidgets VTK::CommonCore VTK::CommonDataModel VTK::CommonMath
   PRIVATE lchf_warnings Qt6::OpenGL opencv_imgproc
           VTK::CommonCore VTK::CommonDataModel VTK::RenderingCore VTK::RenderingOpenGL2
-          VTK::InteractionStyle VTK::RenderingAnnotation)
-vtk_module_autoinit(TARGETS lchf_widgets MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle)
+          VTK::InteractionStyle VTK::InteractionWidgets VTK::RenderingAnnotation)
+vtk_module_autoinit(TARGETS lchf_widgets MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::InteractionWidgets)

@@ -12,14 +12,21 @@ namespace lchf::widgets {
 class ProjectStateCommand : public QUndoCommand {
  public:
   ProjectStateCommand(AnnotationSession* session, const QString& text, annotation::AnnotationProject before,
-                      annotation::AnnotationProject after)
-      : QUndoCommand(text), session_(session), before_(std::move(before)), after_(std::move(after)) {}
+                      annotation::AnnotationProject after, int merge_key = -1)
+      : QUndoCommand(text), session_(session), before_(std::move(before)), after_(std::move(after)), merge_key_(merge_key) {}
   void undo() override { session_->setState(before_); }
   void redo() override { session_->setState(after_); }
+  int id() const override { return merge_key_; }
+  bool mergeWith(const QUndoCommand* other) override {
+    const auto* next = static_cast<const ProjectStateCommand*>(other);  // same id: same class
+    after_ = next->after_;
+    return true;
+  }
 
  private:
   AnnotationSession* session_;
   annotation::AnnotationProject before_, after_;
+  int merge_key_;
 };
 
 AnnotationSession::AnnotationSession(QObject* parent) : QObject(parent) {
@@ -82,11 +89,12 @@ void AnnotationSession::autosave() {
   ++autosaves_;
 }
 
-void AnnotationSession::apply(const QString& what, const std::function<void(annotation::AnnotationProject&)>& edit) {
+void AnnotationSession::apply(const QString& what, const std::function<void(annotation::AnnotationProject&)>& edit,
+                              int merge_key) {
   annotation::AnnotationProject after = project_;
   edit(after);
   if (after == project_) return;  // nothing changed: no command
-  stack_.push(new ProjectStateCommand(this, what, project_, std::move(after)));
+  stack_.push(new ProjectStateCommand(this, what, project_, std::move(after), merge_key));
 }
 
 int AnnotationSession::addKeypointObservation(int keypoint_id, int im_id, const annotation::KeypointObservation& observation) {

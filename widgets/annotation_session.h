@@ -12,6 +12,7 @@
 #include <QString>
 #include <QUndoStack>
 #include <filesystem>
+#include <functional>
 
 #include "annotation/project.h"
 
@@ -50,7 +51,9 @@ class AnnotationSession : public QObject {
   void removeInstance(int instance_id);
   void setNotes(const std::string& notes);
   // Any other change: `edit` mutates a copy of the project; one command.
-  void apply(const QString& what, const std::function<void(annotation::AnnotationProject&)>& edit);
+  // Consecutive edits with the same merge_key >= 0 (e.g. nudges of one instance) merge into one
+  // command, so one undo takes back the whole run of them.
+  void apply(const QString& what, const std::function<void(annotation::AnnotationProject&)>& edit, int merge_key = -1);
 
  signals:
   void changed();  // after every edit, undo and redo

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <vtkActor.h>
 #include <vtkCamera.h>
+#include <vtkCellPicker.h>
+#include <vtkPointPicker.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
@@ -88,6 +90,39 @@ void FrameView3d::setMeshVisible(size_t index, bool visible) {
     mesh_actors_[index]->SetVisibility(visible);
     view_->requestRender();
   }
+}
+
+std::optional<FrameView3d::Pick> FrameView3d::pickAt(QPointF widget_pos) const {
+  const QPointF d = view_->toDisplay(widget_pos);
+  vtkNew<vtkCellPicker> surface;
+  surface->SetTolerance(0.0005);
+  surface->PickFromListOn();
+  for (vtkActor* actor : mesh_actors_) {
+    if (actor->GetVisibility()) surface->AddPickList(actor);
+  }
+  if (surface->Pick(d.x(), d.y(), 0.0, view_->renderer()) != 0 && surface->GetActor() != nullptr) {
+    const auto it = std::find(mesh_actors_.begin(), mesh_actors_.end(), surface->GetActor());
+    const double* p = surface->GetPickPosition();
+    if (it != mesh_actors_.end()) return Pick{{p[0], p[1], p[2]}, static_cast<int>(it - mesh_actors_.begin())};
+  }
+  if (point_count_ == 0) return std::nullopt;
+  vtkNew<vtkPointPicker> point;
+  point->SetTolerance(0.004);  // of the window diagonal: a few pixels
+  point->PickFromListOn();
+  point->AddPickList(cloud_actor_);
+  if (point->Pick(d.x(), d.y(), 0.0, view_->renderer()) != 0 && point->GetPointId() >= 0) {
+    const double* p = point->GetPickPosition();
+    return Pick{{p[0], p[1], p[2]}, -1};
+  }
+  return std::nullopt;
+}
+
+QPointF FrameView3d::widgetPosOf(const Eigen::Vector3d& p) const {
+  vtkRenderer* renderer = view_->renderer();
+  renderer->SetWorldPoint(p.x(), p.y(), p.z(), 1.0);
+  renderer->WorldToDisplay();
+  const double* d = renderer->GetDisplayPoint();
+  return view_->fromDisplay({d[0], d[1]});
 }
 
 void FrameView3d::resetView() {

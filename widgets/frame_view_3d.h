@@ -4,6 +4,7 @@
 #include <QWidget>
 #include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -40,6 +41,16 @@ class FrameView3d : public QWidget {
   // Looks from the camera centre along +z with y down, framing what is shown.
   void resetView();
   VtkView* vtkView() const { return view_; }
+
+  // What is under a widget position: the nearest visible mesh surface, else the nearest cloud
+  // point within a few pixels. Camera frame, mm.
+  struct Pick {
+    Eigen::Vector3d point_in_cam;
+    int mesh_index = -1;  // into the meshes given to setMeshes; -1: the point cloud
+  };
+  std::optional<Pick> pickAt(QPointF widget_pos) const;
+  // Widget position where a camera-frame point is drawn (for tests and handles).
+  QPointF widgetPosOf(const Eigen::Vector3d& point_in_cam) const;
   size_t pointCount() const { return point_count_; }
 
  private:

@@ -76,6 +76,10 @@ QPoint ImageView::imagePixelAt(QPointF widget_pos) const {
 
 QPointF ImageView::widgetPosOf(QPointF image_pixel) const { return offset_ + (image_pixel + QPointF(0.5, 0.5)) * scale_; }
 
+QPointF ImageView::imagePositionAt(QPointF widget_pos) const { return toImage(widget_pos) - QPointF(0.5, 0.5); }
+
+QPointF ImageView::widgetPosOfPosition(QPointF image_position) const { return widgetPosOf(image_position); }
+
 void ImageView::contextMenuEvent(QContextMenuEvent* event) {
   if (image_.isNull()) return;
   QMenu menu(this);
@@ -145,10 +149,14 @@ void ImageView::mouseMoveEvent(QMouseEvent* event) {
     emit viewChanged(scale_, offset_, false);
   }
   emit hovered(imagePixelAt(event->position()));
+  emit hoveredAt(imagePositionAt(event->position()));
 }
 
 void ImageView::mouseReleaseEvent(QMouseEvent* event) {
-  if ((event->position() - drag_start_).manhattanLength() < 3.0) emit clicked(imagePixelAt(event->position()), event->button());
+  if ((event->position() - drag_start_).manhattanLength() < 3.0) {
+    emit clicked(imagePixelAt(event->position()), event->button());
+    emit clickedAt(imagePositionAt(event->position()), event->button(), event->modifiers());
+  }
 }
 
 void ImageView::mouseDoubleClickEvent(QMouseEvent*) { fitToView(); }

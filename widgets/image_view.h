@@ -27,6 +27,9 @@ class ImageView : public QWidget {
   QPoint imagePixelAt(QPointF widget_pos) const;
   // Widget position of an image pixel's centre.
   QPointF widgetPosOf(QPointF image_pixel) const;
+  // Sub-pixel image position (OpenCV convention) under a widget position, and back.
+  QPointF imagePositionAt(QPointF widget_pos) const;
+  QPointF widgetPosOfPosition(QPointF image_position) const;
 
   static QImage fromBgr(const cv::Mat& bgr);  // deep copy
 
@@ -34,6 +37,10 @@ class ImageView : public QWidget {
   void hovered(QPoint image_pixel);
   void viewChanged(double scale, QPointF offset, bool fitted);
   void clicked(QPoint image_pixel, Qt::MouseButton button);  // press and release without a drag
+  // The same click at sub-pixel precision, in the OpenCV convention (integer coordinates at
+  // pixel centres), with the keyboard modifiers held.
+  void clickedAt(QPointF image_position, Qt::MouseButton button, Qt::KeyboardModifiers modifiers);
+  void hoveredAt(QPointF image_position);  // sub-pixel, OpenCV convention
 
  protected:
   void paintEvent(QPaintEvent* event) override;

@@ -17,6 +17,7 @@
 #include <QTabWidget>
 #include <QVBoxLayout>
 
+#include "annotation_panel.h"
 #include "frame_view_3d.h"
 #include "geometry/depth_cloud.h"
 #include "image_view.h"
@@ -53,6 +54,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   depth_view_ = new ImageView;
   view_3d_ = new FrameView3d;
   inspector_ = new InspectorView;
+  annotation_ = new AnnotationPanel;
   colour_view_->setPlaceholder("Open a BOP dataset (File > Open Dataset...)");
   depth_view_->setPlaceholder("Depth");
   auto* images = new QSplitter(Qt::Horizontal);
@@ -61,15 +63,21 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabs_ = new QTabWidget;
   tabs_->addTab(images, "Frame");
   tabs_->addTab(inspector_, "Inspector");
+  tabs_->addTab(annotation_, "Annotate");
   tabs_->setTabToolTip(0, "Colour image with ground-truth overlays and the depth (Ctrl+1)");
   tabs_->setTabToolTip(1, "The detection of this frame, iteration by iteration (Ctrl+2)");
+  tabs_->setTabToolTip(2, "Annotate the scene: register the frames, place the objects, export to BOP (Ctrl+3)");
+  connect(annotation_, &AnnotationPanel::frameRequested, this, [this](int im_id) {
+    const auto it = std::find(image_ids_.begin(), image_ids_.end(), im_id);
+    if (it != image_ids_.end()) showFrameIndex(static_cast<int>(it - image_ids_.begin()));
+  });
   setCentralWidget(tabs_);
   hover_label_ = new QLabel;
   statusBar()->addPermanentWidget(hover_label_);
   connect(colour_view_, &ImageView::hovered, this, &MainWindow::showHoverInfo);
   connect(depth_view_, &ImageView::hovered, this, &MainWindow::showHoverInfo);
   connect(inspector_, &InspectorView::hovered, this, [this](QPoint p) { hover_label_->setText(inspector_->describePixel(p)); });
-  connect(tabs_, &QTabWidget::currentChanged, this, [this] { update3dMeshes(); });
+  connect(tabs_, &QTabWidget::currentChanged, this, &MainWindow::onTabChanged);
   buildDocks();
   buildDetectorDock();
   buildMenus();
@@ -89,6 +97,20 @@ void MainWindow::showEvent(QShowEvent* event) {
 }
 
 MainWindow::~MainWindow() = default;
+
+void MainWindow::onTabChanged(int index) {
+  const bool annotate = tabs_->widget(index) == annotation_;
+  if (annotate && !docks_before_annotate_) {
+    docks_before_annotate_ = {view_3d_dock_->isVisible(), detector_dock_->isVisible()};
+    view_3d_dock_->hide();
+    detector_dock_->hide();
+  } else if (!annotate && docks_before_annotate_) {
+    view_3d_dock_->setVisible(docks_before_annotate_->first);
+    detector_dock_->setVisible(docks_before_annotate_->second);
+    docks_before_annotate_.reset();
+  }
+  if (!annotate) update3dMeshes();
+}
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu("&File");
@@ -224,6 +246,7 @@ void MainWindow::selectScene(int combo_index) {
   frame_slider_->blockSignals(false);
   frame_ = std::nullopt;
   updateFrameRange();
+  annotation_->setScene(dataset_, scene_id_);
   showFrameIndex(0);
 }
 
@@ -262,6 +285,7 @@ void MainWindow::showFrameIndex(int index) {
     depth_view_->setPlaceholder("This frame has no depth image");
   }
   showDetectionOfCurrentFrame();  // also fills the 3D view
+  annotation_->showFrame(im_id);
   statusBar()->showMessage(QString("scene %1, image %2: %3 ground-truth instance(s)%4")
                                .arg(scene_id_).arg(im_id).arg(frame_->gt.size())
                                .arg(frame_->hasDepth() ? "" : ", no depth"));

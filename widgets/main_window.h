@@ -33,6 +33,7 @@ class QSlider;
 
 namespace lchf::widgets {
 
+class AnnotationPanel;
 class BackgroundTask;
 class DetectorForm;
 class FrameView3d;
@@ -62,6 +63,7 @@ class MainWindow : public QMainWindow {
   const std::optional<Frame>& currentFrame() const { return frame_; }
   QString lastError() const { return last_error_; }
   InspectorView* inspector() const { return inspector_; }
+  AnnotationPanel* annotation() const { return annotation_; }
   DetectorForm* detectorForm() const { return detector_form_; }
   BackgroundTask* task() const { return task_; }
   QTabWidget* tabs() const { return tabs_; }
@@ -142,6 +144,11 @@ class MainWindow : public QMainWindow {
   QLabel* hover_label_ = nullptr;
   QTabWidget* tabs_ = nullptr;
   QDockWidget* view_3d_dock_ = nullptr;
+  QDockWidget* detector_dock_ = nullptr;
+  // The Annotate tab has its own 3D view and tools: the detector's docks make way for it and
+  // come back as they were when another tab is chosen.
+  std::optional<std::pair<bool, bool>> docks_before_annotate_;
+  void onTabChanged(int index);
   bool restored_layout_ = false;  // a remembered dock layout was applied
   bool shown_once_ = false;
 
@@ -157,6 +164,7 @@ class MainWindow : public QMainWindow {
   void clearDetections();
   BackgroundTask* task_ = nullptr;
   InspectorView* inspector_ = nullptr;
+  AnnotationPanel* annotation_ = nullptr;
   DetectorForm* detector_form_ = nullptr;
   QListWidget* forest_list_ = nullptr;
   QCheckBox* auto_detect_ = nullptr;

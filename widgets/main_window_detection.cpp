@@ -123,6 +123,7 @@ void MainWindow::buildDetectorDock() {
   scroll->setWidget(panel);
   scroll->setWidgetResizable(true);
   auto* dock = new QDockWidget("Detector");
+  detector_dock_ = dock;
   dock->setObjectName("detectorDock");
   dock->setWidget(scroll);
   addDockWidget(Qt::RightDockWidgetArea, dock);
@@ -192,6 +193,7 @@ void MainWindow::buildDetectorMenu() {
   add(detect, "&Play Iterations", QKeySequence(Qt::Key_P), [this] { inspector_->setPlaying(!inspector_->isPlaying()); });
   add(detect, "Show &Frame", QKeySequence("Ctrl+1"), [this] { tabs_->setCurrentIndex(0); });
   add(detect, "Show &Inspector", QKeySequence("Ctrl+2"), [this] { tabs_->setCurrentIndex(1); });
+  add(detect, "Show &Annotation Tools", QKeySequence("Ctrl+3"), [this] { tabs_->setCurrentIndex(2); });
   detect->addSeparator();
   add(detect, "E&xport Trace...", QKeySequence("Ctrl+E"), [this] {
     const QString dir = QFileDialog::getExistingDirectory(this, "Export Trace To Folder");

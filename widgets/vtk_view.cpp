@@ -130,6 +130,17 @@ void VtkView::requestRender() { update(); }
 
 vtkRenderer* VtkView::renderer() const { return renderer_; }
 vtkGenericOpenGLRenderWindow* VtkView::renderWindow() const { return render_window_; }
+vtkGenericRenderWindowInteractor* VtkView::interactor() const { return interactor_; }
+
+QPointF VtkView::toDisplay(QPointF p) const {
+  const qreal dpr = devicePixelRatioF();
+  return {p.x() * dpr, height() * dpr - p.y() * dpr - 1.0};  // as SetEventInformationFlipY
+}
+
+QPointF VtkView::fromDisplay(QPointF d) const {
+  const qreal dpr = devicePixelRatioF();
+  return {d.x() / dpr, (height() * dpr - 1.0 - d.y()) / dpr};
+}
 
 void VtkView::setEventInformation(const QPointF& pos, Qt::KeyboardModifiers modifiers) {
   const qreal dpr = devicePixelRatioF();
@@ -139,6 +150,7 @@ void VtkView::setEventInformation(const QPointF& pos, Qt::KeyboardModifiers modi
 }
 
 void VtkView::mousePressEvent(QMouseEvent* event) {
+  press_pos_ = event->position();
   setEventInformation(event->position(), event->modifiers());
   switch (event->button()) {
     case Qt::LeftButton: interactor_->InvokeEvent(vtkCommand::LeftButtonPressEvent); break;
@@ -158,6 +170,7 @@ void VtkView::mouseReleaseEvent(QMouseEvent* event) {
     default: break;
   }
   update();
+  if ((event->position() - press_pos_).manhattanLength() < 3.0) emit clicked(event->position(), event->button(), event->modifiers());
 }
 
 void VtkView::mouseMoveEvent(QMouseEvent* event) {

@@ -26,11 +26,19 @@ class VtkView : public QOpenGLWidget {
 
   vtkRenderer* renderer() const;
   vtkGenericOpenGLRenderWindow* renderWindow() const;
+  vtkGenericRenderWindowInteractor* interactor() const;
+  // VTK display coordinates (pixels, origin bottom left) of a widget position, and back.
+  QPointF toDisplay(QPointF widget_pos) const;
+  QPointF fromDisplay(QPointF display_pos) const;
   // Schedules a repaint that re-renders the VTK scene.
   void requestRender();
 
   // Call before the QApplication exists: VTK needs a 3.2 core profile.
   static void setDefaultSurfaceFormat();
+
+ signals:
+  // A press and release of one button without moving between them (a pick, not a drag).
+  void clicked(QPointF widget_pos, Qt::MouseButton button, Qt::KeyboardModifiers modifiers);
 
  protected:
   void initializeGL() override;
@@ -49,6 +57,7 @@ class VtkView : public QOpenGLWidget {
   vtkSmartPointer<vtkGenericRenderWindowInteractor> interactor_;
   vtkSmartPointer<vtkRenderer> renderer_;
   bool in_paint_ = false;
+  QPointF press_pos_;
   bool gl_ready_ = false;
 };
 

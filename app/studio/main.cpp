@@ -4,6 +4,7 @@
 #include <QTabWidget>
 #include <QTimer>
 
+#include "annotation_panel.h"
 #include "detector_form.h"
 #include "inspector_view.h"
 #include "main_window.h"
@@ -24,10 +25,11 @@ int main(int argc, char** argv) {
   QCommandLineOption iterations_option("iterations", "Latent-class iterations for --detect", "n");
   QCommandLineOption iteration_option("iteration", "Iteration the inspector shows after --detect (default: the last)", "k");
   QCommandLineOption hypothesis_option("select", "Hypothesis row to highlight after --detect", "row");
+  QCommandLineOption annotate_option("annotate", "Open the Annotate tab (the scene's annotation project)");
   QCommandLineOption size_option("size", "Window size, e.g. 1600x1000", "WxH");
   QCommandLineOption screenshot_option("screenshot", "Save a screenshot of the window to FILE and quit", "file");
   for (const auto* o : {&frame_option, &forest_option, &detect_option, &iterations_option, &iteration_option,
-                        &hypothesis_option, &size_option, &screenshot_option}) {
+                        &hypothesis_option, &annotate_option, &size_option, &screenshot_option}) {
     parser.addOption(*o);
   }
   parser.process(app);
@@ -44,6 +46,7 @@ int main(int argc, char** argv) {
     }
   }
   for (const QString& forest : parser.values(forest_option)) window.loadForest(forest);
+  if (parser.isSet(annotate_option)) window.tabs()->setCurrentWidget(window.annotation());
   const bool detect = parser.isSet(detect_option);
   auto grab_later = [&window, &parser, &screenshot_option] {
     if (!parser.isSet(screenshot_option)) return;

@@ -1,0 +1,784 @@
+#include "annotation_panel.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QShortcut>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QTabWidget>
+#include <QTimer>
+#include <QUndoView>
+#include <QVBoxLayout>
+#include <chrono>
+#include <system_error>
+
+#include "annotation/annotation_overlay.h"
+#include "annotation/keypoint_lift.h"
+#include "annotation/project_registration.h"
+#include "annotation/registration_icp.h"
+#include "annotation_session.h"
+#include "background_task.h"
+#include "frame_view_3d.h"
+#include "geometry/depth_cloud.h"
+#include "image_view.h"
+#include "instance_gizmo.h"
+#include "magnifier.h"
+#include "render/overlay.h"
+#include "util/error.h"
+#include "vtk_view.h"
+
+namespace lchf::widgets {
+namespace {
+
+QTableWidgetItem* cell(const QString& text, bool warn = false) {
+  auto* item = new QTableWidgetItem(text);
+  item->setFlags(Qt::ItemIsSelectable | Qt::ItemIsEnabled);
+  if (warn) item->setForeground(QColor(230, 70, 60));
+  return item;
+}
+
+QString mm(double value) { return QString::number(value, 'f', 2); }
+
+QTableWidget* makeTable(const QStringList& headers, const QString& tooltip) {
+  auto* table = new QTableWidget(0, static_cast<int>(headers.size()));
+  table->setHorizontalHeaderLabels(headers);
+  table->verticalHeader()->setVisible(false);
+  table->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table->setSelectionMode(QAbstractItemView::SingleSelection);
+  table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table->horizontalHeader()->setStretchLastSection(true);
+  table->setToolTip(tooltip);
+  return table;
+}
+
+}  // namespace
+
+AnnotationPanel::AnnotationPanel(QWidget* parent) : QWidget(parent) {
+  session_ = new AnnotationSession(this);
+  task_ = new BackgroundTask(this);
+  buildLayout();
+  connect(session_, &AnnotationSession::changed, this, &AnnotationPanel::onProjectChanged);
+  connect(task_, &BackgroundTask::progress, this, [this](const QString& stage, long done, long total) {
+    status_label_->setText(total > 0 ? QString("%1: %2 / %3").arg(stage).arg(done).arg(total) : stage);
+  });
+  connect(task_, &BackgroundTask::finished, this, [this](bool ok, bool cancelled, const QString& error) {
+    if (!ok && !cancelled) showError(error);
+    if (cancelled) showStatus("Cancelled");
+    emit taskFinished(ok, cancelled);
+  });
+}
+
+AnnotationPanel::~AnnotationPanel() { task_->cancel(); }
+
+void AnnotationPanel::buildLayout() {
+  image_view_ = new ImageView;
+  image_view_->setPlaceholder("Open a dataset: its scene is annotated here");
+  magnifier_ = new Magnifier;
+  difference_view_ = new ImageView;
+  difference_view_->setPlaceholder("Select an instance: rendered minus measured depth");
+  difference_view_->setToolTip("Fit feedback: the selected instance's rendered depth minus the measured depth "
+                               "(red: the model lies behind the surface, blue: in front)");
+  view_3d_ = new FrameView3d;
+  gizmo_ = new InstanceGizmo(view_3d_->vtkView(), this);
+
+  auto* bottom = new QWidget;
+  auto* bottom_layout = new QHBoxLayout(bottom);
+  bottom_layout->setContentsMargins(0, 0, 0, 0);
+  bottom_layout->addWidget(magnifier_, 1);
+  bottom_layout->addWidget(difference_view_, 2);
+  auto* left = new QSplitter(Qt::Vertical);
+  left->addWidget(image_view_);
+  left->addWidget(bottom);
+  left->setStretchFactor(0, 3);
+  left->setStretchFactor(1, 1);
+
+  auto* right = new QWidget;
+  auto* right_layout = new QVBoxLayout(right);
+  right_layout->setContentsMargins(4, 0, 0, 0);
+  project_label_ = new QLabel;
+  project_label_->setWordWrap(true);
+  tool_combo_ = new QComboBox;
+  tool_combo_->addItem("Navigate (drag pans, wheel zooms)", static_cast<int>(Tool::kNavigate));
+  tool_combo_->addItem("Keypoints (click; shift+click removes)", static_cast<int>(Tool::kKeypoints));
+  tool_combo_->addItem("Point pairs (model in 3D, then scene)", static_cast<int>(Tool::kPointPairs));
+  tool_combo_->addItem("Image points for PnP (model in 3D, then image)", static_cast<int>(Tool::kImagePoints));
+  tool_combo_->setCurrentIndex(1);
+  tool_combo_->setToolTip("What a click in the colour image and the 3D view does (F1..F4)");
+  connect(tool_combo_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this](int index) { setTool(static_cast<Tool>(tool_combo_->itemData(index).toInt())); });
+  tools_ = new QTabWidget;
+  tools_->addTab(buildKeypointTab(), "Keypoints");
+  tools_->addTab(buildInstanceTab(), "Instances");
+  history_ = new QUndoView(session_->undoStack());
+  history_->setEmptyLabel("Opened project");
+  history_->setToolTip("Every edit; click one to go back to it (Ctrl+Z / Ctrl+Shift+Z)");
+  tools_->addTab(history_, "History");
+  status_label_ = new QLabel;
+  status_label_->setWordWrap(true);
+  right_layout->addWidget(project_label_);
+  right_layout->addWidget(tool_combo_);
+  right_layout->addWidget(tools_, 1);
+  right_layout->addWidget(status_label_);
+
+  auto* splitter = new QSplitter(Qt::Horizontal);
+  splitter->addWidget(left);
+  splitter->addWidget(view_3d_);
+  splitter->addWidget(right);
+  splitter->setStretchFactor(0, 3);
+  splitter->setStretchFactor(1, 2);
+  splitter->setStretchFactor(2, 2);
+  splitter->setSizes({600, 420, 440});
+  left->setSizes({560, 200});
+
+  auto* banner = new QWidget;
+  auto* banner_layout = new QHBoxLayout(banner);
+  banner_layout->setContentsMargins(6, 2, 6, 2);
+  banner_ = new QLabel;
+  banner_->setStyleSheet("color: #ffd54f;");
+  restore_button_ = new QPushButton("Restore autosaved work");
+  discard_button_ = new QPushButton("Discard it");
+  banner_layout->addWidget(banner_, 1);
+  banner_layout->addWidget(restore_button_);
+  banner_layout->addWidget(discard_button_);
+  banner->setVisible(false);
+  connect(restore_button_, &QPushButton::clicked, this, [this, banner] {
+    try {
+      session_->restoreAutosave();
+    } catch (const DataError& e) {
+      showError(QString::fromStdString(e.what()));
+    }
+    banner->setVisible(false);
+  });
+  connect(discard_button_, &QPushButton::clicked, this, [this, banner] {
+    std::error_code ec;
+    std::filesystem::rename(session_->autosaveFile(), session_->autosaveFile().string() + ".discarded", ec);
+    banner->setVisible(false);
+  });
+  banner_->setProperty("bannerWidget", QVariant::fromValue<QObject*>(banner));
+
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(banner);
+  layout->addWidget(splitter, 1);
+
+  connect(image_view_, &ImageView::clickedAt, this, &AnnotationPanel::onImageClicked);
+  connect(image_view_, &ImageView::hoveredAt, magnifier_, &Magnifier::setCentre);
+  connect(view_3d_->vtkView(), &VtkView::clicked, this, &AnnotationPanel::on3dClicked);
+  connect(gizmo_, &InstanceGizmo::moving, this, [this](const Rigid3d& pose) { onGizmoMoved(pose, false); });
+  connect(gizmo_, &InstanceGizmo::moved, this, [this](const Rigid3d& pose) { onGizmoMoved(pose, true); });
+
+  auto shortcut = [this](const QKeySequence& keys, std::function<void()> action) {
+    auto* s = new QShortcut(keys, this);
+    s->setContext(Qt::WidgetWithChildrenShortcut);
+    connect(s, &QShortcut::activated, this, action);
+  };
+  shortcut(QKeySequence::Undo, [this] { session_->undoStack()->undo(); });
+  shortcut(QKeySequence::Redo, [this] { session_->undoStack()->redo(); });
+  shortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), [this] { session_->undoStack()->redo(); });
+  shortcut(QKeySequence::Save, [this] { save(); });
+  shortcut(QKeySequence(Qt::Key_N), [this] { setActiveKeypoint(0); });
+  shortcut(QKeySequence(Qt::Key_Escape), [this] { clearPicks(); });
+  shortcut(QKeySequence(Qt::Key_Delete), [this] { removeSelectedInstance(); });
+  for (int i = 0; i < 4; ++i) {
+    shortcut(QKeySequence(Qt::Key_F1 + i), [this, i] { tool_combo_->setCurrentIndex(i); });
+  }
+  // Nudges in the current camera's frame (x right, y down, z away): translate with A/D, W/S,
+  // Q/E; rotate about the instance's centre with J/L, I/K, U/O; Shift for ten times the step.
+  const struct {
+    Qt::Key key;
+    int axis;
+    double sign;
+    bool rotate;
+  } nudges[] = {{Qt::Key_D, 0, 1, false}, {Qt::Key_A, 0, -1, false}, {Qt::Key_S, 1, 1, false},
+                {Qt::Key_W, 1, -1, false}, {Qt::Key_E, 2, 1, false}, {Qt::Key_Q, 2, -1, false},
+                {Qt::Key_K, 0, 1, true},   {Qt::Key_I, 0, -1, true}, {Qt::Key_L, 1, 1, true},
+                {Qt::Key_J, 1, -1, true},  {Qt::Key_O, 2, 1, true},  {Qt::Key_U, 2, -1, true}};
+  for (const auto& n : nudges) {
+    for (const bool coarse : {false, true}) {
+      const QKeySequence keys = coarse ? QKeySequence(Qt::SHIFT | n.key) : QKeySequence(n.key);
+      shortcut(keys, [this, n, coarse] {
+        nudgeSelected(n.axis, n.sign * fine_step_->value() * (coarse ? 10.0 : 1.0), n.rotate);
+      });
+    }
+  }
+}
+
+QWidget* AnnotationPanel::buildKeypointTab() {
+  auto* tab = new QWidget;
+  auto* layout = new QVBoxLayout(tab);
+  active_label_ = new QLabel;
+  auto* buttons = new QHBoxLayout;
+  auto* new_button = new QPushButton("New Keypoint (N)");
+  new_button->setToolTip("The next click starts a new keypoint");
+  auto* remove_button = new QPushButton("Remove From Frame");
+  remove_button->setToolTip("Removes the selected keypoint's click in this frame (or shift+click it)");
+  auto* reference_button = new QPushButton("Reference = This Frame");
+  reference_button->setToolTip("This frame's camera defines the world; register again afterwards");
+  buttons->addWidget(new_button);
+  buttons->addWidget(remove_button);
+  buttons->addWidget(reference_button);
+  keypoint_table_ = makeTable({"Keypoint", "Frames", "Used", "RMSE mm", "RMSE px"},
+                              "Residuals of every keypoint in the joint registration; click one to make it active");
+  frame_table_ = makeTable({"Image", "Camera", "Keypoints", "Shared", "RMSE mm", "RMSE px", "Warnings"},
+                           "Per frame: its keypoints and the residuals of the joint registration; red: badly "
+                           "constrained. Double-click to go to the frame");
+  auto* solve = new QHBoxLayout;
+  auto* register_button = new QPushButton("Register Frames");
+  register_button->setToolTip("Writes the joint keypoint registration shown above as the frames' cameras");
+  auto* refine_button = new QPushButton("Refine With Depth (ICP)");
+  refine_button->setToolTip("Aligns every registered frame's depth to all the others at once (point-to-plane)");
+  solve->addWidget(register_button);
+  solve->addWidget(refine_button);
+  layout->addWidget(active_label_);
+  layout->addLayout(buttons);
+  layout->addWidget(new QLabel("Keypoints"));
+  layout->addWidget(keypoint_table_, 1);
+  layout->addWidget(new QLabel("Frames"));
+  layout->addWidget(frame_table_, 2);
+  layout->addLayout(solve);
+
+  connect(new_button, &QPushButton::clicked, this, [this] { setActiveKeypoint(0); });
+  connect(remove_button, &QPushButton::clicked, this, [this] {
+    if (active_keypoint_ > 0) session_->removeKeypointObservation(active_keypoint_, im_id_);
+  });
+  connect(reference_button, &QPushButton::clicked, this, &AnnotationPanel::setReferenceToCurrentFrame);
+  connect(register_button, &QPushButton::clicked, this, &AnnotationPanel::registerFrames);
+  connect(refine_button, &QPushButton::clicked, this, &AnnotationPanel::refineRegistration);
+  connect(keypoint_table_, &QTableWidget::cellClicked, this,
+          [this](int row, int) { setActiveKeypoint(keypoint_table_->item(row, 0)->data(Qt::UserRole).toInt()); });
+  connect(frame_table_, &QTableWidget::cellDoubleClicked, this,
+          [this](int row, int) { emit frameRequested(frame_table_->item(row, 0)->data(Qt::UserRole).toInt()); });
+  return tab;
+}
+
+std::filesystem::path AnnotationPanel::projectFileFor(const Dataset& dataset, int scene_id) {
+  return dataset.scene(scene_id)->layout.dir / "lchf_annotation.json";
+}
+
+bool AnnotationPanel::setScene(std::shared_ptr<Dataset> dataset, int scene_id) {
+  task_->cancel();
+  task_->wait();
+  dataset_ = std::move(dataset);
+  scene_id_ = scene_id;
+  im_id_ = -1;
+  frames_.clear();
+  intrinsics_.clear();
+  fits_.clear();
+  clearPicks();
+  cloud_key_.reset();
+  selected_instance_ = 0;
+  active_keypoint_ = 0;
+  preview_ = {};
+  preview_keypoints_.clear();
+  preview_reference_ = -1;
+  gizmo_->detach();
+  std::shared_ptr<const Scene> scene;
+  try {
+    scene = dataset_->scene(scene_id);
+  } catch (const DataError& e) {
+    showError(QString::fromStdString(e.what()));
+    return false;
+  }
+  for (const auto& [im_id, camera] : scene->cameras) intrinsics_[im_id] = camera.intrinsics;
+  annotation::AnnotationProject fresh;
+  fresh.dataset_root = dataset_->root();
+  fresh.split = dataset_->split();
+  fresh.scene_id = scene_id;
+  const std::vector<int> images = scene->imageIds();
+  fresh.reference_im_id = images.empty() ? 0 : images.front();
+  fresh.cameras[fresh.reference_im_id] = {Rigid3d(), annotation::Provenance::kReference, annotation::timestampNow()};
+  const std::filesystem::path file = projectFileFor(*dataset_, scene_id);
+  try {
+    session_->open(file, fresh);
+  } catch (const DataError& e) {
+    showError(QString::fromStdString(e.what()) + " (the project was not opened; fix or move the file)");
+    return false;
+  }
+  project_label_->setText(QString("Project: %1").arg(QString::fromStdString(file.string())));
+  auto* banner = qobject_cast<QWidget*>(banner_->property("bannerWidget").value<QObject*>());
+  const bool recoverable = session_->hasRecoverableAutosave();
+  if (recoverable) {
+    std::error_code ec;
+    const auto when = std::filesystem::last_write_time(session_->autosaveFile(), ec);
+    const auto age = std::chrono::duration_cast<std::chrono::minutes>(std::filesystem::file_time_type::clock::now() - when);
+    banner_->setText(QString("Work of an earlier session that was not saved was found (autosaved %1 min ago).")
+                         .arg(age.count()));
+  }
+  banner->setVisible(recoverable);
+  return true;
+}
+
+void AnnotationPanel::showEvent(QShowEvent* event) {
+  QWidget::showEvent(event);
+  if (views_dirty_) refreshViews();
+  // Frame the cloud once the layout has given the 3D view its size.
+  if (!view_framed_) {
+    QTimer::singleShot(0, this, [this] {
+      if (cloud_key_) {
+        view_3d_->resetView();
+        view_framed_ = true;
+      }
+    });
+  }
+}
+
+void AnnotationPanel::showFrame(int im_id) {
+  if (!dataset_ || im_id == im_id_) return;
+  im_id_ = im_id;
+  clearPicks();
+  // The natural order: the first keypoint not yet clicked in this frame is the next one.
+  active_keypoint_ = 0;
+  for (const auto& [id, keypoint] : session_->project().keypoints) {
+    if (!keypoint.observations.contains(im_id)) {
+      active_keypoint_ = id;
+      break;
+    }
+  }
+  refreshTables();
+  refreshViews();
+}
+
+const Frame* AnnotationPanel::frame(int im_id) {
+  const auto it = frames_.find(im_id);
+  if (it != frames_.end()) return &it->second;
+  try {
+    return &frames_.emplace(im_id, dataset_->loadFrame(scene_id_, im_id)).first->second;
+  } catch (const DataError& e) {
+    showError(QString::fromStdString(e.what()));
+    return nullptr;
+  }
+}
+
+std::optional<Rigid3d> AnnotationPanel::worldFromCam(int im_id) const {
+  const auto& cameras = session_->project().cameras;
+  const auto it = cameras.find(im_id);
+  if (it == cameras.end()) return std::nullopt;
+  return it->second.world_from_cam;
+}
+
+std::optional<Rigid3d> AnnotationPanel::camFromModel(int instance_id) const {
+  const auto& instances = session_->project().instances;
+  const auto it = instances.find(instance_id);
+  const auto world_from_cam = worldFromCam(im_id_);
+  if (it == instances.end() || !world_from_cam) return std::nullopt;
+  return annotation::camFromModel(*world_from_cam, it->second.world_from_model);
+}
+
+std::vector<annotation::RegisteredDepth> AnnotationPanel::registeredDepths() {
+  std::vector<annotation::RegisteredDepth> depths;
+  for (const auto& [im_id, camera] : session_->project().cameras) {
+    const Frame* f = frame(im_id);
+    if (f != nullptr && f->hasDepth()) depths.push_back({im_id, f->depth_mm, f->camera.intrinsics, camera.world_from_cam});
+  }
+  return depths;
+}
+
+std::shared_ptr<const ObjectModel> AnnotationPanel::model(int obj_id) const {
+  try {
+    return dataset_ ? dataset_->model(obj_id) : nullptr;
+  } catch (const DataError&) {
+    return nullptr;  // reported when the instance is added or exported
+  }
+}
+
+cv::Vec3b AnnotationPanel::instanceColour(int instance_id) const { return paletteColour(instance_id - 1); }
+
+void AnnotationPanel::setTool(Tool tool) {
+  tool_ = tool;
+  const int index = tool_combo_->findData(static_cast<int>(tool));
+  if (index >= 0 && tool_combo_->currentIndex() != index) tool_combo_->setCurrentIndex(index);
+  clearPicks();
+  if (tool == Tool::kPointPairs || tool == Tool::kImagePoints) tools_->setCurrentIndex(1);
+  if (tool == Tool::kKeypoints) tools_->setCurrentIndex(0);
+  refreshViews();
+}
+
+void AnnotationPanel::onProjectChanged() {
+  const auto& project = session_->project();
+  if (selected_instance_ != 0 && !project.instances.contains(selected_instance_)) selected_instance_ = 0;
+  if (active_keypoint_ != 0 && !project.keypoints.contains(active_keypoint_)) active_keypoint_ = 0;
+  recomputePreview();
+  refreshTables();
+  refreshPoseFields();
+  refreshViews();
+}
+
+void AnnotationPanel::recomputePreview() {
+  const auto& project = session_->project();
+  if (project.keypoints == preview_keypoints_ && project.reference_im_id == preview_reference_) return;
+  preview_keypoints_ = project.keypoints;
+  preview_reference_ = project.reference_im_id;
+  preview_ = annotation::registerSequence(annotation::sightingsOf(project), intrinsics_, project.reference_im_id);
+}
+
+// --- keypoints and registration -------------------------------------------------------------
+
+void AnnotationPanel::setActiveKeypoint(int keypoint_id) {
+  active_keypoint_ = session_->project().keypoints.contains(keypoint_id) ? keypoint_id : 0;
+  refreshTables();
+  refreshImage();
+}
+
+int AnnotationPanel::clickKeypoint(QPointF position) {
+  const Frame* f = frame(im_id_);
+  if (f == nullptr) return 0;
+  annotation::KeypointObservation observation;
+  observation.pixel = {position.x(), position.y()};
+  if (f->hasDepth()) {
+    const annotation::LiftResult lift = annotation::liftKeypoint(f->depth_mm, f->camera.intrinsics, observation.pixel);
+    if (lift.ok()) {
+      observation.lifted = annotation::LiftedPoint{*lift.point_in_cam, lift.depth_gradient, lift.plane_rmse_mm};
+    } else {
+      showStatus(QString("No depth at (%1, %2): %3; the click is kept but cannot be used to register")
+                     .arg(position.x(), 0, 'f', 1).arg(position.y(), 0, 'f', 1).arg(QString::fromStdString(lift.failure)));
+    }
+  }
+  const int id = session_->addKeypointObservation(active_keypoint_, im_id_, observation);
+  // Next: the following keypoint not yet clicked in this frame, else a new one.
+  int next = 0;
+  for (const auto& [other, keypoint] : session_->project().keypoints) {
+    if (other > id && !keypoint.observations.contains(im_id_)) {
+      next = other;
+      break;
+    }
+  }
+  setActiveKeypoint(next);
+  return id;
+}
+
+bool AnnotationPanel::removeNearestKeypoint(QPointF position, double max_distance_px) {
+  int nearest = 0;
+  double best = max_distance_px;
+  for (const auto& [id, keypoint] : session_->project().keypoints) {
+    const auto it = keypoint.observations.find(im_id_);
+    if (it == keypoint.observations.end()) continue;
+    const double d = (it->second.pixel - Eigen::Vector2d(position.x(), position.y())).norm();
+    if (d <= best) {
+      best = d;
+      nearest = id;
+    }
+  }
+  if (nearest == 0) return false;
+  session_->removeKeypointObservation(nearest, im_id_);
+  return true;
+}
+
+bool AnnotationPanel::registerFrames() {
+  if (!preview_.ok()) {
+    showError("Cannot register: " + QString::fromStdString(preview_.failure));
+    return false;
+  }
+  if (preview_.world_from_cam.size() < 2) {
+    showError("Cannot register: no frame shares 3 or more keypoints with the reference frame's group yet");
+    return false;
+  }
+  const annotation::RegistrationResult result = preview_;
+  session_->apply(QString("Register %1 frames from keypoints").arg(result.world_from_cam.size()),
+                  [&](annotation::AnnotationProject& p) { annotation::applyRegistration(&p, result, annotation::timestampNow()); });
+  showStatus(QString("Registered %1 frames").arg(result.world_from_cam.size()));
+  return true;
+}
+
+bool AnnotationPanel::refineRegistration() {
+  auto depths = registeredDepths();
+  if (depths.size() < 2) {
+    showError("Refine With Depth needs two or more registered frames with depth");
+    return false;
+  }
+  const int reference = session_->project().reference_im_id;
+  auto result = std::make_shared<annotation::RegistrationIcpResult>();
+  return startTask("Refining the registration on the depth images",
+                   [depths, reference, result](ProgressSink* progress) {
+                     progress->report("Depth ICP of all frames", 0, 1);
+                     *result = annotation::refineRegistrationWithIcp(depths, reference);
+                     progress->report("Depth ICP of all frames", 1, 1);
+                   },
+                   [this, result] {
+                     int refined = 0;
+                     for (const auto& [im_id, f] : result->frames) refined += f.failure.empty() && im_id != session_->project().reference_im_id;
+                     session_->apply("Refine the registration with depth", [&](annotation::AnnotationProject& p) {
+                       const std::string now = annotation::timestampNow();
+                       for (const auto& [im_id, pose] : result->world_from_cam) {
+                         const auto f = result->frames.find(im_id);
+                         auto camera = p.cameras.find(im_id);
+                         if (camera == p.cameras.end() || im_id == p.reference_im_id) continue;
+                         if (f == result->frames.end() || !f->second.failure.empty()) continue;
+                         camera->second = {pose, annotation::Provenance::kIcp, now};
+                       }
+                     });
+                     showStatus(QString("Depth refinement moved %1 frames").arg(refined));
+                   });
+}
+
+void AnnotationPanel::setReferenceToCurrentFrame() {
+  const int im_id = im_id_;
+  session_->apply(QString("Reference frame = image %1").arg(im_id), [&](annotation::AnnotationProject& p) {
+    p.reference_im_id = im_id;
+    // Without a camera yet, the new reference defines the world; with one, the world stays.
+    if (!p.cameras.contains(im_id)) {
+      p.cameras.clear();
+      p.cameras[im_id] = {Rigid3d(), annotation::Provenance::kReference, annotation::timestampNow()};
+    }
+  });
+}
+
+// --- drawing --------------------------------------------------------------------------------
+
+void AnnotationPanel::refreshViews() {
+  if (!isVisible()) {
+    views_dirty_ = true;
+    return;
+  }
+  views_dirty_ = false;
+  refreshImage();
+  refresh3d();
+  refreshDifferenceMap();
+  emit refreshed();
+}
+
+void AnnotationPanel::refreshImage() {
+  if (!dataset_ || im_id_ < 0) return;
+  const Frame* f = frame(im_id_);
+  if (f == nullptr) return;
+  const auto& project = session_->project();
+  const auto world_from_cam = worldFromCam(im_id_);
+  std::vector<std::shared_ptr<const ObjectModel>> keep;  // models stay alive while drawing
+  std::vector<annotation::OverlayInstance> instances;
+  if (world_from_cam) {
+    for (const auto& [id, instance] : project.instances) {
+      auto m = model(instance.obj_id);
+      if (!m) continue;
+      keep.push_back(m);
+      Rigid3d cam_from_model = annotation::camFromModel(*world_from_cam, instance.world_from_model);
+      if (id == selected_instance_ && dragging_cam_from_model_) cam_from_model = *dragging_cam_from_model_;
+      instances.push_back({m.get(), cam_from_model, instanceColour(id), id == selected_instance_,
+                           QString("#%1 obj %2").arg(id).arg(instance.obj_id).toStdString()});
+    }
+  }
+  std::vector<annotation::OverlayKeypoint> keypoints;
+  if (tool_ == Tool::kPointPairs || tool_ == Tool::kImagePoints) {
+    // The pending picks of the placement tools.
+    for (size_t i = 0; i < image_picks_.size(); ++i) keypoints.push_back({static_cast<int>(i + 1), image_picks_[i], true, false, {}});
+    if (world_from_cam) {
+      for (size_t i = 0; i < scene_picks_.size(); ++i) {
+        const Eigen::Vector3d p = world_from_cam->inverse() * scene_picks_[i];
+        if (p.z() > 1.0) keypoints.push_back({static_cast<int>(i + 1), f->camera.intrinsics.project(p), true, false, {}});
+      }
+    }
+  } else {
+    std::map<std::pair<int, int>, bool> inlier;
+    for (const auto& s : preview_.sightings) inlier[{s.keypoint_id, s.im_id}] = s.inlier;
+    const auto preview_camera = preview_.world_from_cam.find(im_id_);
+    for (const auto& [id, keypoint] : project.keypoints) {
+      const auto it = keypoint.observations.find(im_id_);
+      if (it == keypoint.observations.end()) continue;
+      annotation::OverlayKeypoint k;
+      k.keypoint_id = id;
+      k.pixel = it->second.pixel;
+      k.active = id == active_keypoint_;
+      const auto used = inlier.find({id, im_id_});
+      k.outlier = used != inlier.end() && !used->second;
+      const auto report = preview_.keypoints.find(id);
+      if (preview_camera != preview_.world_from_cam.end() && report != preview_.keypoints.end() && report->second.point_in_world) {
+        const Eigen::Vector3d p = preview_camera->second.inverse() * *report->second.point_in_world;
+        if (p.z() > 1.0) k.predicted = f->camera.intrinsics.project(p);
+      }
+      keypoints.push_back(k);
+    }
+  }
+  const cv::Mat drawn = annotation::drawAnnotationOverlay(f->colour, f->depth_mm, f->camera.intrinsics, instances, keypoints);
+  const QImage image = ImageView::fromBgr(drawn);
+  image_view_->setImage(image);
+  magnifier_->setSource(image);
+}
+
+void AnnotationPanel::refresh3d() {
+  if (!dataset_ || im_id_ < 0) return;
+  const Frame* f = frame(im_id_);
+  if (f == nullptr) return;
+  const auto world_from_cam = worldFromCam(im_id_);
+  const bool fused = fused_cloud_->isChecked() && world_from_cam.has_value();
+  CloudKey key{im_id_, fused, fused ? session_->project().cameras : std::map<int, annotation::CameraRegistration>{}};
+  if (!cloud_key_ || !(*cloud_key_ == key)) {
+    ColouredCloud cloud;
+    if (fused) {
+      // Every registered frame's points, moved into this frame's camera.
+      const Rigid3d cam_from_world = world_from_cam->inverse();
+      for (const auto& [im_id, camera] : session_->project().cameras) {
+        const Frame* other = frame(im_id);
+        if (other == nullptr || !other->hasDepth()) continue;
+        ColouredCloud part = backProjectDepth(other->depth_mm, other->camera.intrinsics, other->colour, 4);
+        const Rigid3d cam_from_other = cam_from_world * camera.world_from_cam;
+        for (auto& p : part.points) p = (cam_from_other * p.cast<double>()).cast<float>();
+        cloud.points.insert(cloud.points.end(), part.points.begin(), part.points.end());
+        cloud.colours.insert(cloud.colours.end(), part.colours.begin(), part.colours.end());
+      }
+    } else if (f->hasDepth()) {
+      cloud = backProjectDepth(f->depth_mm, f->camera.intrinsics, f->colour, 2);
+    }
+    view_3d_->setCloud(cloud);
+    cloud_key_ = key;
+  }
+  std::vector<PlacedMesh> meshes;
+  mesh_instances_.clear();
+  std::optional<Rigid3d> selected_pose;
+  std::shared_ptr<const ObjectModel> selected_model;
+  if (world_from_cam) {
+    for (const auto& [id, instance] : session_->project().instances) {
+      auto m = model(instance.obj_id);
+      if (!m) continue;
+      const Rigid3d pose = annotation::camFromModel(*world_from_cam, instance.world_from_model);
+      const bool selected = id == selected_instance_;
+      meshes.push_back({m, pose, instanceColour(id), true, selected ? 0.95 : 0.6, false});
+      mesh_instances_.push_back(id);
+      if (selected) {
+        selected_pose = pose;
+        selected_model = m;
+      }
+    }
+  }
+  view_3d_->setMeshes(meshes);
+  if (selected_pose && !dragging_cam_from_model_) {
+    gizmo_->attach(selected_model.get(), *selected_pose);
+  } else if (!selected_pose) {
+    gizmo_->detach();
+  }
+}
+
+void AnnotationPanel::refreshDifferenceMap() {
+  const auto pose = camFromModel(selected_instance_);
+  const Frame* f = im_id_ >= 0 && dataset_ ? frame(im_id_) : nullptr;
+  if (!pose || f == nullptr || !f->hasDepth()) {
+    difference_view_->setPlaceholder(f != nullptr && !f->hasDepth() ? "This frame has no depth"
+                                                                     : "Select an instance in a registered frame");
+    fit_label_->setText(selected_instance_ == 0 ? "No instance selected" : "This frame is not registered");
+    return;
+  }
+  const auto& instance = session_->project().instances.at(selected_instance_);
+  const auto m = model(instance.obj_id);
+  if (!m) return;
+  constexpr double kRange = 20.0;
+  const cv::Mat difference = annotation::depthDifferenceMap(*m, *pose, f->depth_mm, f->camera.intrinsics);
+  cv::Mat shown = annotation::colouriseDepthDifference(difference, kRange);
+  cv::Mat dim;
+  f->colour.convertTo(dim, -1, 0.35);
+  cv::Mat undefined;
+  cv::compare(difference, difference, undefined, cv::CMP_NE);  // NaN
+  dim.copyTo(shown, undefined);
+  difference_view_->setImage(ImageView::fromBgr(shown));
+  difference_view_->setLegend(ImageView::fromBgr(annotation::depthDifferenceColourBar(256).clone()).mirrored(false, true),
+                              -kRange, kRange, "mm");
+  // Fit feedback always available: how well the rendered surface agrees where it is seen.
+  std::vector<float> close;
+  int defined = 0;
+  for (int v = 0; v < difference.rows; ++v) {
+    const float* d = difference.ptr<float>(v);
+    for (int u = 0; u < difference.cols; ++u) {
+      if (std::isfinite(d[u])) {
+        ++defined;
+        if (std::abs(d[u]) < 15.0f) close.push_back(std::abs(d[u]));
+      }
+    }
+  }
+  QString text = QString("Instance #%1 in this frame: ").arg(selected_instance_);
+  if (defined == 0) {
+    text += "not seen";
+  } else {
+    std::nth_element(close.begin(), close.begin() + close.size() / 2, close.end());
+    text += QString("%1% of %2 px within 15 mm of the measured depth, median |difference| %3 mm")
+                .arg(100.0 * close.size() / defined, 0, 'f', 0).arg(defined)
+                .arg(close.empty() ? 0.0 : close[close.size() / 2], 0, 'f', 1);
+  }
+  const auto fit = fitOf(selected_instance_);
+  if (fit) {
+    text += QString("\nICP: RMSE %1 mm, inliers %2% (%3 model / %4 scene points)")
+                .arg(fit->rmse_mm, 0, 'f', 2).arg(100.0 * fit->inlier_fraction, 0, 'f', 0)
+                .arg(fit->model_points).arg(fit->scene_points);
+  }
+  fit_label_->setText(text);
+}
+
+// --- tables ---------------------------------------------------------------------------------
+
+void AnnotationPanel::refreshTables() {
+  const auto& project = session_->project();
+  active_label_->setText(active_keypoint_ == 0 ? "Next click: a new keypoint"
+                                               : QString("Next click: keypoint %1").arg(active_keypoint_));
+  keypoint_table_->setRowCount(0);
+  for (const auto& [id, keypoint] : project.keypoints) {
+    const int row = keypoint_table_->rowCount();
+    keypoint_table_->insertRow(row);
+    const auto report = preview_.keypoints.find(id);
+    const bool have = report != preview_.keypoints.end();
+    auto* name = cell(QString::number(id) + (keypoint.label.empty() ? "" : " " + QString::fromStdString(keypoint.label)));
+    name->setData(Qt::UserRole, id);
+    keypoint_table_->setItem(row, 0, name);
+    keypoint_table_->setItem(row, 1, cell(QString::number(keypoint.observations.size())));
+    keypoint_table_->setItem(row, 2, cell(have ? QString::number(report->second.inliers) : "-"));
+    keypoint_table_->setItem(row, 3, cell(have && report->second.inliers > 1 ? mm(report->second.rmse_mm) : "-"));
+    keypoint_table_->setItem(row, 4, cell(have && report->second.inliers > 1 ? mm(report->second.rmse_px) : "-"));
+    if (id == active_keypoint_) keypoint_table_->selectRow(row);
+  }
+  frame_table_->setRowCount(0);
+  for (const auto& [im_id, k] : intrinsics_) {
+    const int row = frame_table_->rowCount();
+    frame_table_->insertRow(row);
+    const auto report = preview_.frames.find(im_id);
+    const auto camera = project.cameras.find(im_id);
+    auto* image = cell(QString::number(im_id) + (im_id == im_id_ ? " (shown)" : ""));
+    image->setData(Qt::UserRole, im_id);
+    frame_table_->setItem(row, 0, image);
+    QString state = camera == project.cameras.end() ? "-" : annotation::provenanceName(camera->second.provenance);
+    if (im_id == project.reference_im_id) state = "reference";
+    const bool solved = report != preview_.frames.end() && report->second.registered;
+    if (camera == project.cameras.end() && solved) state = "solvable";
+    frame_table_->setItem(row, 1, cell(state));
+    if (report == preview_.frames.end()) continue;
+    const auto& r = report->second;
+    const bool warn = r.keypoints > 0 && r.badlyConstrained();
+    frame_table_->setItem(row, 2, cell(QString::number(r.keypoints)));
+    frame_table_->setItem(row, 3, cell(QString::number(r.shared), warn));
+    frame_table_->setItem(row, 4, cell(r.registered && r.inliers > 0 ? mm(r.rmse_mm) : "-", warn));
+    frame_table_->setItem(row, 5, cell(r.registered && r.inliers > 0 ? mm(r.rmse_px) : "-", warn));
+    QStringList warnings;
+    for (const auto& w : r.warnings) warnings << QString::fromStdString(w);
+    frame_table_->setItem(row, 6, cell(r.keypoints > 0 ? warnings.join("; ") : "", warn));
+  }
+  refreshInstanceTable();
+}
+
+// --- common ---------------------------------------------------------------------------------
+
+bool AnnotationPanel::save() {
+  try {
+    session_->save();
+  } catch (const DataError& e) {
+    showError(QString::fromStdString(e.what()));
+    return false;
+  }
+  showStatus("Saved " + QString::fromStdString(session_->projectFile().string()));
+  return true;
+}
+
+bool AnnotationPanel::startTask(const QString& name, std::function<void(ProgressSink*)> work, std::function<void()> done) {
+  if (!task_->start(name, std::move(work), std::move(done))) {
+    showError("Wait for \"" + task_->name() + "\" to finish first");
+    return false;
+  }
+  showStatus(name + "...");
+  return true;
+}
+
+void AnnotationPanel::showError(const QString& message) {
+  last_error_ = message;
+  status_label_->setText("<span style='color:#ef5350'>Error: " + message.toHtmlEscaped() + "</span>");
+}
+
+void AnnotationPanel::showStatus(const QString& message) { status_label_->setText(message); }
+
+}  // namespace lchf::widgets

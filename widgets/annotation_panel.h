@@ -1,0 +1,215 @@
+#pragma once
+// The studio's annotation tools for one BOP scene (the "Annotate" tab): register the frames of
+// a handheld RGB-D sequence from clicked keypoints, place object instances in the world by
+// point pairs, PnP, the gizmo, nudges or numbers, refine them by ICP, see them projected into
+// every registered frame with fit feedback, and export the scene to BOP.
+//
+// The project is edited through an AnnotationSession (every edit undoable, autosaved). The
+// panel keeps no annotation state of its own beyond what is derived from the project: the
+// registration preview (recomputed when the keypoints change), fit results of ICP runs, and
+// the pending pick lists of the point-pair and PnP tools.
+//
+// annotation_panel.cpp: layout, project lifecycle, frames, drawing, keypoints and registration.
+// annotation_panel_instances.cpp: the instance tools.
+#include <QPointer>
+#include <QWidget>
+#include <array>
+#include <functional>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "annotation/instance_placement.h"
+#include "annotation/project.h"
+#include "annotation/sequence_registration.h"
+#include "dataset/dataset.h"
+#include "util/progress.h"
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QPushButton;
+class QTableWidget;
+class QTabWidget;
+class QUndoView;
+
+namespace lchf::widgets {
+
+class AnnotationSession;
+class BackgroundTask;
+class FrameView3d;
+class ImageView;
+class InstanceGizmo;
+class Magnifier;
+
+class AnnotationPanel : public QWidget {
+  Q_OBJECT
+ public:
+  enum class Tool {
+    kNavigate,     // clicks do nothing; drag pans, wheel zooms
+    kKeypoints,    // click: the active keypoint in this frame; shift+click: remove the nearest
+    kPointPairs,   // click the model in the 3D view, then the same point in the scene (image or 3D)
+    kImagePoints,  // click the model in the 3D view, then where it is seen in the image (PnP)
+  };
+
+  explicit AnnotationPanel(QWidget* parent = nullptr);
+  ~AnnotationPanel() override;
+
+  // The scene to annotate. Opens its project (<scene folder>/lchf_annotation.json) or starts a
+  // fresh one (reference = first frame); an autosave of an unfinished session is offered in a
+  // banner. Returns false with lastError() when the project cannot be read.
+  bool setScene(std::shared_ptr<Dataset> dataset, int scene_id);
+  void showFrame(int im_id);
+  static std::filesystem::path projectFileFor(const Dataset& dataset, int scene_id);
+
+  void setTool(Tool tool);
+  Tool tool() const { return tool_; }
+
+  // Keypoints and registration.
+  int activeKeypoint() const { return active_keypoint_; }  // 0: the next click makes a new one
+  void setActiveKeypoint(int keypoint_id);
+  // Adds (or moves) the active keypoint's observation in the current frame at a sub-pixel
+  // position, lifting it from the depth; what a click does in the keypoint tool.
+  int clickKeypoint(QPointF image_position);
+  bool removeNearestKeypoint(QPointF image_position, double max_distance_px = 10.0);
+  const annotation::RegistrationResult& registrationPreview() const { return preview_; }
+  bool registerFrames();       // writes the preview's cameras (one undoable edit)
+  bool refineRegistration();   // depth ICP of all registered frames, in the background
+  void setReferenceToCurrentFrame();
+
+  // Instances.
+  int addInstance(int obj_id);  // at the measured surface in the middle of the current frame
+  void selectInstance(int instance_id);
+  int selectedInstance() const { return selected_instance_; }
+  void removeSelectedInstance();
+  int duplicateSelectedInstance();
+  // Point pairs / image points of the pick tools, for the selected instance.
+  void addModelPick(const Eigen::Vector3d& point_in_model);
+  void addScenePick(const Eigen::Vector3d& point_in_world);
+  void addImagePick(const Eigen::Vector2d& pixel);
+  void clearPicks();
+  int pendingPairs() const;
+  bool fitSelectedFromPairs();
+  bool solveSelectedPnp();
+  bool refineSelected(bool all_frames);  // ICP in the background
+  // axis 0..2 in the current camera's frame; mm, or degrees about the instance's centre.
+  void nudgeSelected(int axis, double step, bool rotate);
+  void setSelectedPoseNumerically(const Eigen::Vector3d& translation_world_mm, const Eigen::Vector3d& euler_xyz_deg);
+  std::optional<annotation::InstanceFit> fitOf(int instance_id) const;
+
+  // Import / export.
+  bool importExistingAnnotations();
+  bool exportScene(const QString& scene_dir);  // in the background
+  bool save();
+
+  // Tests.
+  AnnotationSession* session() const { return session_; }
+  ImageView* imageView() const { return image_view_; }
+  ImageView* differenceView() const { return difference_view_; }
+  FrameView3d* view3d() const { return view_3d_; }
+  InstanceGizmo* gizmo() const { return gizmo_; }
+  Magnifier* magnifier() const { return magnifier_; }
+  QTableWidget* frameTable() const { return frame_table_; }
+  QTableWidget* keypointTable() const { return keypoint_table_; }
+  QTableWidget* instanceTable() const { return instance_table_; }
+  QPushButton* restoreButton() const { return restore_button_; }
+  BackgroundTask* task() const { return task_; }
+  int currentImId() const { return im_id_; }
+  QString lastError() const { return last_error_; }
+  // Camera-frame pose of an instance in the current frame (none when it is not registered).
+  std::optional<Rigid3d> camFromModel(int instance_id) const;
+
+ signals:
+  void refreshed();  // views redrawn after an edit, undo, redo or frame change
+  void frameRequested(int im_id);  // a row of the frames table was activated
+  void taskFinished(bool ok, bool cancelled);
+
+ private:
+  void showEvent(QShowEvent* event) override;
+  void buildLayout();
+  QWidget* buildKeypointTab();
+  QWidget* buildInstanceTab();
+  void onProjectChanged();
+  void refreshViews();
+  void refreshImage();
+  void refresh3d();
+  void refreshDifferenceMap();
+  void refreshTables();
+  void refreshInstanceTable();
+  void refreshPoseFields();
+  void recomputePreview();
+  void onImageClicked(QPointF position, Qt::MouseButton button, Qt::KeyboardModifiers modifiers);
+  void on3dClicked(QPointF widget_pos, Qt::MouseButton button, Qt::KeyboardModifiers modifiers);
+  void onGizmoMoved(const Rigid3d& cam_from_model, bool final);
+  void showError(const QString& message);
+  void showStatus(const QString& message);
+  bool startTask(const QString& name, std::function<void(ProgressSink*)> work, std::function<void()> done);
+  const Frame* frame(int im_id);  // loaded on first use; nullptr (error shown) when unreadable
+  std::optional<Rigid3d> worldFromCam(int im_id) const;
+  std::vector<annotation::RegisteredDepth> registeredDepths();
+  std::shared_ptr<const ObjectModel> model(int obj_id) const;
+  cv::Vec3b instanceColour(int instance_id) const;
+
+  std::shared_ptr<Dataset> dataset_;
+  int scene_id_ = -1;
+  int im_id_ = -1;
+  std::map<int, Frame> frames_;
+  std::map<int, Intrinsics> intrinsics_;  // every frame of the scene
+  AnnotationSession* session_ = nullptr;
+  BackgroundTask* task_ = nullptr;
+  Tool tool_ = Tool::kKeypoints;
+  int active_keypoint_ = 0;
+  int selected_instance_ = 0;
+  annotation::RegistrationResult preview_;
+  std::map<int, annotation::Keypoint> preview_keypoints_;  // what preview_ was computed from
+  int preview_reference_ = -1;
+  struct FitRecord {
+    annotation::InstanceFit fit;
+    Rigid3d world_from_model;  // the pose it describes: stale once the pose changes
+  };
+  std::map<int, FitRecord> fits_;
+  std::vector<Eigen::Vector3d> model_picks_;
+  std::vector<Eigen::Vector3d> scene_picks_;
+  std::vector<Eigen::Vector2d> image_picks_;
+  std::optional<Rigid3d> dragging_cam_from_model_;  // live gizmo pose during a drag
+  QString last_error_;
+  bool views_dirty_ = true;
+  bool view_framed_ = false;  // the 3D view was framed on the scene once  // the image and 3D views are redrawn only while shown
+  std::vector<int> mesh_instances_;  // instance id of each mesh in the 3D view
+  struct CloudKey {
+    int im_id = -1;
+    bool fused = false;
+    std::map<int, annotation::CameraRegistration> cameras;  // only when fused
+    bool operator==(const CloudKey&) const = default;
+  };
+  std::optional<CloudKey> cloud_key_;
+
+  ImageView* image_view_ = nullptr;
+  ImageView* difference_view_ = nullptr;
+  Magnifier* magnifier_ = nullptr;
+  FrameView3d* view_3d_ = nullptr;
+  InstanceGizmo* gizmo_ = nullptr;
+  QTabWidget* tools_ = nullptr;
+  QComboBox* tool_combo_ = nullptr;
+  QLabel* banner_ = nullptr;
+  QPushButton* restore_button_ = nullptr;
+  QPushButton* discard_button_ = nullptr;
+  QLabel* project_label_ = nullptr;
+  QLabel* status_label_ = nullptr;
+  QLabel* active_label_ = nullptr;
+  QTableWidget* frame_table_ = nullptr;
+  QTableWidget* keypoint_table_ = nullptr;
+  QTableWidget* instance_table_ = nullptr;
+  QComboBox* object_combo_ = nullptr;
+  QLabel* picks_label_ = nullptr;
+  QLabel* fit_label_ = nullptr;
+  QCheckBox* fused_cloud_ = nullptr;
+  QDoubleSpinBox* fine_step_ = nullptr;
+  std::array<QDoubleSpinBox*, 6> pose_fields_{};
+  QUndoView* history_ = nullptr;
+};
+
+}  // namespace lchf::widgets
