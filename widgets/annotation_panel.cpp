@@ -78,6 +78,7 @@ AnnotationPanel::~AnnotationPanel() { task_->cancel(); }
 void AnnotationPanel::buildLayout() {
   image_view_ = new ImageView;
   image_view_->setPlaceholder("Open a dataset: its scene is annotated here");
+  image_view_->setFocusPolicy(Qt::StrongFocus);  // a click gives the panel's shortcuts the keyboard
   magnifier_ = new Magnifier;
   difference_view_ = new ImageView;
   difference_view_->setPlaceholder("Select an instance: rendered minus measured depth");
@@ -643,9 +644,11 @@ void AnnotationPanel::refresh3d() {
     }
   }
   view_3d_->setMeshes(meshes);
-  if (selected_pose && !dragging_cam_from_model_) {
+  // The pick tools click on the mesh itself: the gizmo's box around it would catch the clicks.
+  const bool picking = tool_ == Tool::kPointPairs || tool_ == Tool::kImagePoints;
+  if (selected_pose && !dragging_cam_from_model_ && !picking) {
     gizmo_->attach(selected_model.get(), *selected_pose);
-  } else if (!selected_pose) {
+  } else if (!selected_pose || picking) {
     gizmo_->detach();
   }
 }

@@ -92,6 +92,7 @@ class AnnotationPanel : public QWidget {
   void addImagePick(const Eigen::Vector2d& pixel);
   void clearPicks();
   int pendingPairs() const;
+  const std::vector<Eigen::Vector3d>& modelPicks() const { return model_picks_; }
   bool fitSelectedFromPairs();
   bool solveSelectedPnp();
   bool refineSelected(bool all_frames);  // ICP in the background

@@ -499,6 +499,13 @@ void AnnotationPanel::onGizmoMoved(const Rigid3d& cam_from_model, bool final) {
     return;
   }
   dragging_cam_from_model_.reset();
+  // A click on the box without a drag: no edit (the widget's rounding is not a move).
+  const auto current = camFromModel(selected_instance_);
+  if (current && (current->translation - cam_from_model.translation).norm() < 1e-6 &&
+      Eigen::AngleAxisd(current->rotation.transpose() * cam_from_model.rotation).angle() < 1e-9) {
+    refreshImage();
+    return;
+  }
   session_->setInstancePose(selected_instance_, *world_from_cam * cam_from_model, annotation::Provenance::kManual,
                             QString("Drag #%1").arg(selected_instance_));
 }

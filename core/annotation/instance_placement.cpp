@@ -1,5 +1,7 @@
 #include "annotation/instance_placement.h"
 
+#include <numeric>
+
 #include <cmath>
 #include <limits>
 #include <opencv2/calib3d.hpp>
@@ -59,9 +61,29 @@ PlacementResult placeFromImagePoints(const std::vector<Eigen::Vector3d>& model_p
   std::vector<int> inliers;
   bool solved = false;
   try {
-    solved = cv::solvePnPRansac(object, image, camera_matrix, cv::noArray(), rvec, tvec, false, options.iterations,
-                                static_cast<float>(options.reprojection_threshold_px), options.confidence, inliers,
-                                cv::SOLVEPNP_ITERATIVE);
+    if (object.size() < 6) {
+      // Too few points for RANSAC to mean anything: with 4 OpenCV falls back to P3P on three of
+      // them and a fourth to choose among its solutions, which a pixel of click noise sends to
+      // the wrong one (43 mm ADD measured in the studio test). SQPnP is the global least-squares
+      // optimum over all of them.
+      solved = cv::solvePnP(object, image, camera_matrix, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_SQPNP);
+      inliers.resize(object.size());
+      std::iota(inliers.begin(), inliers.end(), 0);
+    } else {
+      solved = cv::solvePnPRansac(object, image, camera_matrix, cv::noArray(), rvec, tvec, false, options.iterations,
+                                  static_cast<float>(options.reprojection_threshold_px), options.confidence, inliers,
+                                  cv::SOLVEPNP_ITERATIVE);
+    }
+    if (solved && inliers.size() >= 4) {
+      // The minimal-sample pose, polished on all its inliers.
+      std::vector<cv::Point3d> inlier_object;
+      std::vector<cv::Point2d> inlier_image;
+      for (int i : inliers) {
+        inlier_object.push_back(object[static_cast<size_t>(i)]);
+        inlier_image.push_back(image[static_cast<size_t>(i)]);
+      }
+      cv::solvePnPRefineLM(inlier_object, inlier_image, camera_matrix, cv::noArray(), rvec, tvec);
+    }
   } catch (const cv::Exception& e) {
     result.failure = std::string("PnP failed: ") + e.what();
     return result;
