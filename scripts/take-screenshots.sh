@@ -37,3 +37,8 @@ for k in 0 5 10; do
     --screenshot "$images/inspector-iter$(printf %02d "$k").png"
 done
 echo "inspector pictures written"
+# The annotation tools, from the widget tests that drive them (keypoints and residuals; an
+# instance placed by point pairs and ICP, with its depth-difference map and the fused cloud).
+LCHF_SCREENSHOT_DIR="$images" xvfb-run -a -s '-screen 0 1600x1000x24' "$build/tests/widgets/widget_tests" \
+  --gtest_filter='AnnotationPanel.Keypoint*:AnnotationPanel.Place*' >/dev/null
+echo "annotation pictures written"

@@ -668,11 +668,15 @@ void AnnotationPanel::refreshDifferenceMap() {
   constexpr double kRange = 20.0;
   const cv::Mat difference = annotation::depthDifferenceMap(*m, *pose, f->depth_mm, f->camera.intrinsics);
   cv::Mat shown = annotation::colouriseDepthDifference(difference, kRange);
-  cv::Mat dim;
-  f->colour.convertTo(dim, -1, 0.35);
-  cv::Mat undefined;
-  cv::compare(difference, difference, undefined, cv::CMP_NE);  // NaN
-  dim.copyTo(shown, undefined);
+  // Where the map is undefined, the frame dimmed, so the map is seen in its place.
+  for (int v = 0; v < shown.rows; ++v) {
+    const float* d = difference.ptr<float>(v);
+    const cv::Vec3b* c = f->colour.ptr<cv::Vec3b>(v);
+    cv::Vec3b* o = shown.ptr<cv::Vec3b>(v);
+    for (int u = 0; u < shown.cols; ++u) {
+      if (!std::isfinite(d[u])) o[u] = c[u] / 2;
+    }
+  }
   difference_view_->setImage(ImageView::fromBgr(shown));
   difference_view_->setLegend(ImageView::fromBgr(annotation::depthDifferenceColourBar(256).clone()).mirrored(false, true),
                               -kRange, kRange, "mm");

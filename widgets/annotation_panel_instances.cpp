@@ -6,6 +6,7 @@
 #include <QFileDialog>
 #include <QGridLayout>
 #include <QHBoxLayout>
+#include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
 #include <QTableWidget>
@@ -54,6 +55,7 @@ QWidget* AnnotationPanel::buildInstanceTab() {
   instance_table_ = new QTableWidget(0, 5);
   instance_table_->setHorizontalHeaderLabels({"Instance", "Object", "From", "ICP RMSE mm", "Inliers"});
   instance_table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  instance_table_->verticalHeader()->setVisible(false);
   instance_table_->setSelectionMode(QAbstractItemView::SingleSelection);
   instance_table_->setToolTip("Instances live in the world and are projected into every registered frame");
 

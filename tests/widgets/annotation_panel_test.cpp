@@ -6,6 +6,7 @@
 // exported; a studio killed mid-session gives its work back on reopening.
 #include <gtest/gtest.h>
 
+#include <QCheckBox>
 #include <QCoreApplication>
 #include <QProcess>
 #include <QPushButton>
@@ -26,6 +27,7 @@
 #include "frame_view_3d.h"
 #include "image_view.h"
 #include "instance_gizmo.h"
+#include "magnifier.h"
 #include "main_window.h"
 #include "render/rasterizer.h"
 #include "synth/scene_generator.h"
@@ -75,6 +77,15 @@ bool waitForPanelTask(AnnotationPanel* panel, int timeout_ms = 120000) {
 
 double rotationDeg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / M_PI;
+}
+
+// The README's annotation pictures come from these tests (scripts/take-screenshots.sh sets
+// LCHF_SCREENSHOT_DIR); without it nothing is written.
+void screenshot(QWidget* window, const char* name) {
+  const char* dir = std::getenv("LCHF_SCREENSHOT_DIR");
+  if (dir == nullptr) return;
+  QTest::qWait(300);  // the 3D view renders
+  EXPECT_TRUE(window->grab().save(QString("%1/%2.png").arg(dir, name)));
 }
 
 struct Truth {
@@ -193,6 +204,13 @@ TEST(AnnotationPanel, KeypointClicksInTwoFramesFillTheResidualTablesAndRegisterT
   cellText(frames, 1, 5).toDouble(&ok);
   EXPECT_TRUE(ok);
   for (int row = 0; row < panel->keypointTable()->rowCount(); ++row) EXPECT_EQ(cellText(table(panel, false), row, 2), "2");
+  // The magnifier follows the cursor, at sub-pixel precision.
+  const QPointF hover = panel->imageView()->widgetPosOfPosition({pairs[1].second.x(), pairs[1].second.y()});
+  QTest::mouseMove(panel->imageView(), hover.toPoint());
+  const QPointF magnified = panel->magnifier()->centre();
+  EXPECT_LT(std::hypot(magnified.x() - pairs[1].second.x(), magnified.y() - pairs[1].second.y()), 1.0);
+  EXPECT_EQ(magnified, panel->imageView()->imagePositionAt(hover.toPoint()));
+  screenshot(&studio.window, "annotate-keypoints");
   std::printf("keypoint residuals of frame 1: %s mm, %s px\n", cellText(frames, 1, 4).toUtf8().constData(),
               cellText(frames, 1, 5).toUtf8().constData());
 
@@ -380,6 +398,14 @@ TEST(AnnotationPanel, PlaceByPointPairsPnpNudgesGizmoAndIcpWithExactUndoAndExpor
   record();
   std::printf("ICP (all frames): ADD %.2f mm\n", addOf(placed));
   EXPECT_LT(addOf(placed), 0.02 * diameter);
+  if (std::getenv("LCHF_SCREENSHOT_DIR") != nullptr) {
+    panel->setTool(AnnotationPanel::Tool::kNavigate);
+    panel->selectInstance(placed);
+    for (QCheckBox* box : panel->findChildren<QCheckBox*>()) box->setChecked(true);  // the fused cloud
+    panel->view3d()->resetView();
+    screenshot(&studio.window, "annotate-instances");
+    panel->setTool(AnnotationPanel::Tool::kImagePoints);  // as before the shot
+  }
 
   // The other kinds of edit: duplicate, remove.
   panel->selectInstance(placed);
