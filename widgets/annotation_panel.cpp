@@ -5,7 +5,9 @@
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QKeyEvent>
 #include <QLabel>
+#include <QPlainTextEdit>
 #include <QPushButton>
 #include <QShortcut>
 #include <QSplitter>
@@ -118,7 +120,21 @@ void AnnotationPanel::buildLayout() {
   history_ = new QUndoView(session_->undoStack());
   history_->setEmptyLabel("Opened project");
   history_->setToolTip("Every edit; click one to go back to it (Ctrl+Z / Ctrl+Shift+Z)");
-  tools_->addTab(history_, "History");
+  notes_ = new QPlainTextEdit;
+  notes_->setPlaceholderText("Notes kept in the project (what is hard to see, what is left to do)");
+  notes_->setMaximumHeight(90);
+  auto* notes_timer = new QTimer(this);
+  notes_timer->setSingleShot(true);
+  notes_timer->setInterval(800);  // one edit per pause in typing, not per key
+  connect(notes_, &QPlainTextEdit::textChanged, notes_timer, qOverload<>(&QTimer::start));
+  connect(notes_timer, &QTimer::timeout, this, [this] { session_->setNotes(notes_->toPlainText().toStdString()); });
+  auto* history_tab = new QWidget;
+  auto* history_layout = new QVBoxLayout(history_tab);
+  history_layout->addWidget(new QLabel("Notes"));
+  history_layout->addWidget(notes_);
+  history_layout->addWidget(new QLabel("Edits"));
+  history_layout->addWidget(history_, 1);
+  tools_->addTab(history_tab, "History");
   status_label_ = new QLabel;
   status_label_->setWordWrap(true);
   right_layout->addWidget(project_label_);
@@ -188,10 +204,15 @@ void AnnotationPanel::buildLayout() {
   for (int i = 0; i < 4; ++i) {
     shortcut(QKeySequence(Qt::Key_F1 + i), [this, i] { tool_combo_->setCurrentIndex(i); });
   }
+}
+
+void AnnotationPanel::keyPressEvent(QKeyEvent* event) {
   // Nudges in the current camera's frame (x right, y down, z away): translate with A/D, W/S,
   // Q/E; rotate about the instance's centre with J/L, I/K, U/O; Shift for ten times the step.
+  // Key events rather than shortcuts: they reach the panel only when the focused child does
+  // not want them, so letters typed into a number field never move an instance.
   const struct {
-    Qt::Key key;
+    int key;
     int axis;
     double sign;
     bool rotate;
@@ -199,14 +220,17 @@ void AnnotationPanel::buildLayout() {
                 {Qt::Key_W, 1, -1, false}, {Qt::Key_E, 2, 1, false}, {Qt::Key_Q, 2, -1, false},
                 {Qt::Key_K, 0, 1, true},   {Qt::Key_I, 0, -1, true}, {Qt::Key_L, 1, 1, true},
                 {Qt::Key_J, 1, -1, true},  {Qt::Key_O, 2, 1, true},  {Qt::Key_U, 2, -1, true}};
-  for (const auto& n : nudges) {
-    for (const bool coarse : {false, true}) {
-      const QKeySequence keys = coarse ? QKeySequence(Qt::SHIFT | n.key) : QKeySequence(n.key);
-      shortcut(keys, [this, n, coarse] {
-        nudgeSelected(n.axis, n.sign * fine_step_->value() * (coarse ? 10.0 : 1.0), n.rotate);
-      });
+  const Qt::KeyboardModifiers modifiers = event->modifiers() & ~Qt::KeypadModifier;
+  if (modifiers == Qt::NoModifier || modifiers == Qt::ShiftModifier) {
+    for (const auto& n : nudges) {
+      if (event->key() != n.key) continue;
+      const double coarse = modifiers == Qt::ShiftModifier ? 10.0 : 1.0;
+      nudgeSelected(n.axis, n.sign * fine_step_->value() * coarse, n.rotate);
+      event->accept();
+      return;
     }
   }
+  QWidget::keyPressEvent(event);
 }
 
 QWidget* AnnotationPanel::buildKeypointTab() {
@@ -404,6 +428,10 @@ void AnnotationPanel::onProjectChanged() {
   if (selected_instance_ != 0 && !project.instances.contains(selected_instance_)) selected_instance_ = 0;
   if (active_keypoint_ != 0 && !project.keypoints.contains(active_keypoint_)) active_keypoint_ = 0;
   recomputePreview();
+  if (notes_->toPlainText().toStdString() != project.notes) {
+    const QSignalBlocker block(notes_);
+    notes_->setPlainText(QString::fromStdString(project.notes));
+  }
   refreshTables();
   refreshPoseFields();
   refreshViews();

@@ -31,6 +31,7 @@ class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
+class QPlainTextEdit;
 class QPushButton;
 class QTableWidget;
 class QTabWidget;
@@ -130,6 +131,7 @@ class AnnotationPanel : public QWidget {
 
  private:
   void showEvent(QShowEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
   void buildLayout();
   QWidget* buildKeypointTab();
   QWidget* buildInstanceTab();
@@ -211,6 +213,7 @@ class AnnotationPanel : public QWidget {
   QDoubleSpinBox* fine_step_ = nullptr;
   std::array<QDoubleSpinBox*, 6> pose_fields_{};
   QUndoView* history_ = nullptr;
+  QPlainTextEdit* notes_ = nullptr;
 };
 
 }  // namespace lchf::widgets

@@ -174,6 +174,7 @@ TEST(AnnotationPanel, KeypointClicksInTwoFramesFillTheResidualTablesAndRegisterT
 
   Studio studio(dir / "data");
   AnnotationPanel* panel = studio.panel;
+  const annotation::AnnotationProject initial = panel->session()->project();
   panel->setTool(AnnotationPanel::Tool::kKeypoints);
   ASSERT_EQ(panel->currentImId(), 0);
   for (const auto& pair : pairs) clickImage(panel, pair.first);
@@ -233,6 +234,29 @@ TEST(AnnotationPanel, KeypointClicksInTwoFramesFillTheResidualTablesAndRegisterT
   EXPECT_LT(t_err, 6.0);
   EXPECT_LT(r_err, 0.6);
   EXPECT_EQ(cellText(frames, 1, 1), "keypoints");
+
+  // Moving a click (the active keypoint clicked again) and changing the reference are edits too.
+  panel->setActiveKeypoint(2);
+  clickImage(panel, pairs[1].second + Eigen::Vector2d(2.0, 0.0));
+  panel->setReferenceToCurrentFrame();
+  // Every edit (clicks, removal, its undo, registration, move, reference) undone and redone
+  // gives the exact states seen.
+  QUndoStack* stack = panel->session()->undoStack();
+  // The clicks, registration, moved click and reference (the removal was undone and then
+  // replaced by the registration).
+  ASSERT_EQ(stack->count(), 2 * static_cast<int>(pairs.size()) + 3);
+  std::vector<annotation::AnnotationProject> seen(stack->count() + 1);
+  seen[stack->count()] = panel->session()->project();
+  for (int i = stack->count() - 1; i >= 0; --i) {
+    stack->undo();
+    seen[i] = panel->session()->project();
+    EXPECT_FALSE(seen[i] == seen[i + 1]) << "edit " << i << " changed nothing";
+  }
+  EXPECT_TRUE(seen[0] == initial);
+  for (int i = 1; i < static_cast<int>(seen.size()); ++i) {
+    stack->redo();
+    EXPECT_TRUE(panel->session()->project() == seen[i]) << "redo " << i;
+  }
 }
 
 TEST(AnnotationPanel, PlaceByPointPairsPnpNudgesGizmoAndIcpWithExactUndoAndExport) {
@@ -341,6 +365,16 @@ TEST(AnnotationPanel, PlaceByPointPairsPnpNudgesGizmoAndIcpWithExactUndoAndExpor
   EXPECT_NEAR(rotationDeg(before_nudge.rotation, after_nudge.rotation), 2.0, 1e-6);
   const Eigen::Vector3d centre = (model->bboxMin() + 0.5f * model->bboxSize()).cast<double>();
   EXPECT_NEAR(((after_nudge * centre) - (before_nudge * centre)).dot(camera_x), 3.0, 1e-6);
+  // The keyboard does the same: a click gives the image view the focus, D moves 1 mm along
+  // the camera's x (the step), Shift+D ten.
+  clickImage(panel, {5.0, 5.0});  // the pick tools ignore a click that is not a model point
+  const Rigid3d before_keys = session->project().instances.at(placed).world_from_model;
+  QTest::keyClick(panel->imageView(), Qt::Key_D);
+  QTest::keyClick(panel->imageView(), Qt::Key_D, Qt::ShiftModifier);
+  const Rigid3d after_keys = session->project().instances.at(placed).world_from_model;
+  EXPECT_NEAR((after_keys.translation - before_keys.translation).dot(camera_x), 11.0, 1e-6);
+  EXPECT_EQ(session->undoStack()->count(), commands + 1);  // merged with the nudges before
+  states.back() = session->project();
   // The overlay moved with it.
   panel->session()->undoStack()->undo();
   const QImage overlay_before = panel->imageView()->image();
