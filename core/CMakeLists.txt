@@ -12,6 +12,7 @@ add_library(lchf_core STATIC
   dataset/images.cpp
   dataset/dataset.cpp
   dataset/results_csv.cpp
+  dataset/add_model.cpp
   render/rasterizer.cpp
   render/overlay.cpp
   render/gt_overlay.cpp

@@ -102,6 +102,10 @@ class AnnotationPanel : public QWidget {
   void setSelectedPoseNumerically(const Eigen::Vector3d& translation_world_mm, const Eigen::Vector3d& euler_xyz_deg);
   std::optional<annotation::InstanceFit> fitOf(int instance_id) const;
 
+  // A mesh file (any format assimp reads) added to the dataset's models/ as the next object,
+  // scaled to millimetres; returns its id, 0 on failure (lastError()).
+  int addObjectModel(const QString& mesh_file, double scale_to_mm);
+
   // Import / export.
   bool importExistingAnnotations();
   bool exportScene(const QString& scene_dir);  // in the background

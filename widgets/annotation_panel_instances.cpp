@@ -7,6 +7,7 @@
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QInputDialog>
 #include <QLabel>
 #include <QPushButton>
 #include <QTableWidget>
@@ -15,6 +16,7 @@
 
 #include "annotation/bop_export.h"
 #include "annotation/keypoint_lift.h"
+#include "dataset/add_model.h"
 #include "annotation_panel.h"
 #include "annotation_session.h"
 #include "background_task.h"
@@ -48,10 +50,15 @@ QWidget* AnnotationPanel::buildInstanceTab() {
   auto* duplicate = new QPushButton("Duplicate");
   duplicate->setToolTip("A copy of the selected instance, moved aside by half its diameter");
   auto* remove = new QPushButton("Remove (Del)");
+  auto* add_model = new QPushButton("Add Object Model...");
+  add_model->setToolTip("A mesh file (PLY, OBJ, STL, glTF, ... via assimp) becomes a new object of the dataset");
   add_row->addWidget(object_combo_, 1);
   add_row->addWidget(add);
   add_row->addWidget(duplicate);
   add_row->addWidget(remove);
+  auto* model_row = new QHBoxLayout;
+  model_row->addStretch(1);
+  model_row->addWidget(add_model);
   instance_table_ = new QTableWidget(0, 5);
   instance_table_->setHorizontalHeaderLabels({"Instance", "Object", "From", "ICP RMSE mm", "Inliers"});
   instance_table_->setSelectionBehavior(QAbstractItemView::SelectRows);
@@ -114,6 +121,7 @@ QWidget* AnnotationPanel::buildInstanceTab() {
   io_row->addWidget(save_button);
 
   layout->addLayout(add_row);
+  layout->addLayout(model_row);
   layout->addWidget(instance_table_, 1);
   layout->addWidget(picks_label_);
   layout->addLayout(pick_row);
@@ -127,6 +135,16 @@ QWidget* AnnotationPanel::buildInstanceTab() {
     if (object_combo_->currentIndex() >= 0) addInstance(object_combo_->currentData().toInt());
   });
   connect(duplicate, &QPushButton::clicked, this, &AnnotationPanel::duplicateSelectedInstance);
+  connect(add_model, &QPushButton::clicked, this, [this] {
+    if (!dataset_) return;
+    const QString file = QFileDialog::getOpenFileName(this, "Add Object Model", QString(),
+                                                      "Meshes (*.ply *.obj *.stl *.off *.gltf *.glb *.fbx *.dae);;All files (*)");
+    if (file.isEmpty()) return;
+    bool ok = false;
+    const double scale = QInputDialog::getDouble(this, "Units of the mesh", "Millimetres per mesh unit (1000 for metres):",
+                                                 1.0, 1e-6, 1e6, 3, &ok);
+    if (ok) addObjectModel(file, scale);
+  });
   connect(remove, &QPushButton::clicked, this, &AnnotationPanel::removeSelectedInstance);
   connect(instance_table_, &QTableWidget::cellClicked, this,
           [this](int row, int) { selectInstance(instance_table_->item(row, 0)->data(Qt::UserRole).toInt()); });
@@ -266,6 +284,22 @@ int AnnotationPanel::duplicateSelectedInstance() {
   const int id = session_->addInstance(copy);
   selectInstance(id);
   return id;
+}
+
+int AnnotationPanel::addObjectModel(const QString& mesh_file, double scale_to_mm) {
+  if (!dataset_) return 0;
+  try {
+    const int obj_id = addModelToDataset(*dataset_, mesh_file.toStdString(), {0, scale_to_mm});
+    dataset_ = Dataset::open(dataset_->root(), dataset_->split());  // sees the new object
+    object_combo_->clear();
+    refreshInstanceTable();
+    object_combo_->setCurrentIndex(object_combo_->findData(obj_id));
+    showStatus(QString("Added %1 as object %2").arg(mesh_file).arg(obj_id));
+    return obj_id;
+  } catch (const DataError& e) {
+    showError(QString::fromStdString(e.what()));
+    return 0;
+  }
 }
 
 // --- picks ----------------------------------------------------------------------------------

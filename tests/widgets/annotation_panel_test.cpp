@@ -15,6 +15,7 @@
 #include <QTest>
 #include <QThread>
 #include <cstdio>
+#include <fstream>
 #include <cstdlib>
 #include <opencv2/imgproc.hpp>
 
@@ -292,6 +293,22 @@ TEST(AnnotationPanel, PlaceByPointPairsPnpNudgesGizmoAndIcpWithExactUndoAndExpor
   ASSERT_TRUE(middle.has_value());
   EXPECT_GT(middle->translation.z(), 300.0);
   EXPECT_EQ(panel->selectedInstance(), added);
+  panel->removeSelectedInstance();
+  record();
+
+  // A new object from a mesh file (an STL-like OBJ box in metres) is ready to place at once.
+  {
+    std::ofstream obj(dir / "box.obj");
+    for (int i = 0; i < 8; ++i) obj << "v " << ((i & 1) ? 0.03 : -0.03) << ' ' << ((i & 2) ? 0.02 : -0.02) << ' ' << ((i & 4) ? 0.01 : -0.01) << '\n';
+    obj << "f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\nf 1 5 3\nf 3 5 7\nf 2 4 6\nf 4 8 6\n";
+  }
+  EXPECT_EQ(panel->addObjectModel("/nonexistent/mesh.obj", 1.0), 0);
+  EXPECT_NE(panel->lastError().indexOf("mesh.obj"), -1) << panel->lastError().toStdString();
+  const int new_object = panel->addObjectModel(QString::fromStdString((dir / "box.obj").string()), 1000.0);
+  ASSERT_EQ(new_object, 3);
+  const int box = panel->addInstance(new_object);
+  record();
+  ASSERT_GT(box, 0);
   panel->removeSelectedInstance();
   record();
 
