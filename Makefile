@@ -9,7 +9,7 @@ JOBS       ?= $(shell nproc)
 XVFB       := xvfb-run -a -s '-screen 0 1600x1000x24'
 CMAKE_ARGS ?=
 
-.PHONY: deps configure build sample run test test-release test-asan screenshots bench results clean
+.PHONY: deps configure build sample run test test-release test-asan screenshots bench results studies clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -55,6 +55,11 @@ bench: build
 # trains 18 forests; tens of minutes on 2 cores). Writes docs/results/.
 results: build
 	bash bench/paper_tables.sh $(BUILD_DIR) build/bench-sets
+
+# The paper's parameter studies (patch size, trees, iterations, bagging): F1 charts and tables
+# in docs/results/studies/ (trains 10 forests; about ten minutes on 2 cores).
+studies: build
+	$(BUILD_DIR)/bin/parameter_study docs/results/studies build/study
 
 clean:
 	rm -rf build

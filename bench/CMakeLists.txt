@@ -7,3 +7,7 @@ set_target_properties(render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 add_executable(detect_bench detect_bench.cpp)
 target_link_libraries(detect_bench PRIVATE lchf_core lchf_warnings)
 set_target_properties(detect_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(parameter_study parameter_study.cpp)
+target_link_libraries(parameter_study PRIVATE lchf_core lchf_warnings opencv_imgcodecs)
+set_target_properties(parameter_study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

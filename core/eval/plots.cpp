@@ -93,4 +93,37 @@ cv::Mat drawGroupedBars(const std::string& title, const std::vector<std::string>
   return img;
 }
 
+cv::Mat drawLineChart(const std::string& title, const std::string& x_label, const std::vector<double>& x_ticks,
+                      const std::vector<std::string>& tick_labels, const std::vector<LineSeries>& series,
+                      const std::string& y_label, cv::Size size) {
+  cv::Mat img(size, CV_8UC3, cv::Scalar(255, 255, 255));
+  const Frame f = axes(img, title, x_label, y_label, false);
+  double lo = 0.0, hi = 1.0;
+  if (!x_ticks.empty()) {
+    lo = *std::min_element(x_ticks.begin(), x_ticks.end());
+    hi = *std::max_element(x_ticks.begin(), x_ticks.end());
+  }
+  // A margin on both sides so the first and last markers are not on the frame.
+  const double span = hi > lo ? hi - lo : 1.0;
+  auto x_of = [&](double x) { return 0.04 + 0.92 * (x - lo) / span; };
+  for (size_t i = 0; i < x_ticks.size(); ++i) {
+    const double x = x_of(x_ticks[i]);
+    cv::line(img, f.at(x, 0), f.at(x, 1), kGrid, 1);
+    const std::string label = i < tick_labels.size() ? tick_labels[i] : std::to_string(x_ticks[i]);
+    text(img, label, f.at(x, 0) + cv::Point(-4 * static_cast<int>(label.size()), 18), 0.4);
+  }
+  cv::rectangle(img, f.area, kInk, 1);
+  std::vector<std::string> names;
+  for (size_t k = 0; k < series.size(); ++k) {
+    names.push_back(series[k].name);
+    std::vector<cv::Point> poly;
+    for (const cv::Point2d& p : series[k].points) poly.push_back(f.at(x_of(p.x), std::clamp(p.y, 0.0, 1.0)));
+    const cv::Scalar colour = seriesColour(static_cast<int>(k));
+    if (poly.size() > 1) cv::polylines(img, poly, false, colour, 2, cv::LINE_AA);
+    for (const cv::Point& p : poly) cv::circle(img, p, 4, colour, cv::FILLED, cv::LINE_AA);
+  }
+  legend(img, names);
+  return img;
+}
+
 }  // namespace lchf::eval

@@ -22,6 +22,16 @@ cv::Mat drawGroupedBars(const std::string& title, const std::vector<std::string>
                         const std::vector<std::string>& methods, const std::vector<std::vector<double>>& values,
                         cv::Size size = {720, 420});
 
+// A value in [0, 1] (F1) against a parameter: one polyline with markers per series, the x axis
+// spanning the given ticks (the parameter values studied, labelled as given).
+struct LineSeries {
+  std::string name;
+  std::vector<cv::Point2d> points;  // (parameter, value)
+};
+cv::Mat drawLineChart(const std::string& title, const std::string& x_label, const std::vector<double>& x_ticks,
+                      const std::vector<std::string>& tick_labels, const std::vector<LineSeries>& series,
+                      const std::string& y_label = "F1", cv::Size size = {640, 420});
+
 // The colour of series k (BGR), shared by both charts so a method keeps its colour.
 cv::Scalar seriesColour(int k);
 

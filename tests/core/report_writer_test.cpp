@@ -70,5 +70,21 @@ TEST(Plots, BarHeightsFollowTheValues) {
   EXPECT_NEAR(height(1) / static_cast<double>(height(0)), 0.25, 0.05);
 }
 
+TEST(Plots, LineChartMarkersSitAtTheirValues) {
+  // F1 1.0 at x = 1 and 0.5 at x = 3: the markers' heights above the axis are in ratio 2:1.
+  const cv::Mat chart = drawLineChart("t", "x", {1, 2, 3}, {"1", "2", "3"}, {{"s", {{1, 1.0}, {3, 0.5}}}});
+  cv::Mat hits;
+  const cv::Scalar c = seriesColour(0);
+  cv::inRange(chart(cv::Rect(0, 0, chart.cols - 170, chart.rows)), c, c, hits);
+  std::vector<cv::Point> points;
+  cv::findNonZero(hits, points);
+  ASSERT_FALSE(points.empty());
+  int top = chart.rows, bottom = 0, left = chart.cols, right = 0;
+  for (const auto& p : points) top = std::min(top, p.y), bottom = std::max(bottom, p.y), left = std::min(left, p.x), right = std::max(right, p.x);
+  const int axis_y = chart.rows - 50;  // the plot area's bottom (kBottom)
+  EXPECT_NEAR((axis_y - (bottom - 4)) / static_cast<double>(axis_y - (top + 4)), 0.5, 0.05);
+  EXPECT_GT(right - left, 300);  // the line spans the chart
+}
+
 }  // namespace
 }  // namespace lchf::eval
