@@ -46,6 +46,10 @@ TrainDialog::TrainDialog(const std::vector<int>& object_ids, const QString& defa
   upper_ = new QCheckBox;
   upper_->setChecked(defaults.training.viewpoints.upper_hemisphere_only);
   upper_->setToolTip("Train on views from above only (objects standing on a table)");
+  sensor_ = new QCheckBox;
+  sensor_->setChecked(defaults.training.simulate_sensor);
+  sensor_->setToolTip("Pass the training renders through the depth-sensor model (noise, quantisation, dropout at "
+                      "edges), so the depth features learn from depth as a sensor gives it");
   depth_ = intField(1, 30, defaults.forest.max_depth, "Maximum tree depth");
   min_samples_ = intField(1, 10000, defaults.forest.min_samples, "A node with fewer patches becomes a leaf");
   candidates_ = intField(1, 1000, defaults.forest.candidate_templates, "Random templates tried per node");
@@ -74,6 +78,7 @@ TrainDialog::TrainDialog(const std::vector<int>& object_ids, const QString& defa
   form->addRow("Viewpoint level", level_);
   form->addRow("In-plane rotations", in_plane_);
   form->addRow("Upper hemisphere only", upper_);
+  form->addRow("Simulate the depth sensor", sensor_);
   form->addRow("Max depth", depth_);
   form->addRow("Min samples", min_samples_);
   form->addRow("Candidate templates", candidates_);
@@ -115,6 +120,7 @@ detector::TrainRequest TrainDialog::request() const {
   r.training.viewpoints.level = level_->value();
   r.training.viewpoints.in_plane_rotations = in_plane_->value();
   r.training.viewpoints.upper_hemisphere_only = upper_->isChecked();
+  r.training.simulate_sensor = sensor_->isChecked();
   r.training.patch_stride_px = stride_->value();
   r.patch.feature_set = detector::parseFeatureSet(features_->currentData().toString().toStdString());
   return r;

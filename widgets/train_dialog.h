@@ -45,6 +45,7 @@ class TrainDialog : public QDialog {
   QSpinBox* level_ = nullptr;
   QSpinBox* in_plane_ = nullptr;
   QCheckBox* upper_ = nullptr;
+  QCheckBox* sensor_ = nullptr;
   QSpinBox* depth_ = nullptr;
   QSpinBox* min_samples_ = nullptr;
   QSpinBox* candidates_ = nullptr;

@@ -61,6 +61,8 @@ std::function<int()> addTrainCommand(CLI::App& app) {
   cmd->add_option("--radius", o->request.training.viewpoints.radii_mm, "training view distance(s) in mm")->capture_default_str();
   cmd->add_option("--in-plane", o->request.training.viewpoints.in_plane_rotations, "in-plane rotations per viewpoint (camera roll)")->capture_default_str();
   cmd->add_flag("--upper-hemisphere", o->request.training.viewpoints.upper_hemisphere_only, "train on views from above only");
+  cmd->add_flag("--sensor-noise", o->request.training.simulate_sensor,
+                "pass the training renders through the depth-sensor model (noise, quantisation, dropout)");
   cmd->add_option("--depth", o->request.forest.max_depth, "maximum tree depth")->capture_default_str();
   cmd->add_option("--min-samples", o->request.forest.min_samples, "minimum patches to split a node")->capture_default_str();
   cmd->add_option("--candidates", o->request.forest.candidate_templates, "candidate templates per node")->capture_default_str();

@@ -112,6 +112,7 @@ std::string payloadOf(const Forest& f) {
   w.put<uint32_t>(static_cast<uint32_t>(f.training.viewpoints.radii_mm.size()));
   for (double r : f.training.viewpoints.radii_mm) w.put<double>(r);
   w.put<int32_t>(f.training.viewpoints.in_plane_rotations), w.put<int32_t>(f.training.patch_stride_px);
+  w.put<uint8_t>(f.training.simulate_sensor), w.put<uint64_t>(f.training.sensor_seed);  // since version 2
   // Trees.
   w.put<uint32_t>(static_cast<uint32_t>(f.trees.size()));
   for (const Tree& t : f.trees) {
@@ -213,6 +214,10 @@ Forest loadForest(const std::filesystem::path& path) {
   for (double& radius : f.training.viewpoints.radii_mm) radius = r.get<double>("radius");
   f.training.viewpoints.in_plane_rotations = r.get<int32_t>("viewpoints");
   f.training.patch_stride_px = r.get<int32_t>("stride");
+  if (version >= 2) {
+    f.training.simulate_sensor = r.get<uint8_t>("sensor") != 0;
+    f.training.sensor_seed = r.get<uint64_t>("sensor");
+  }
   if (std::string e = f.patch.validate() + o.validate() + f.modalities.validate(); !e.empty()) r.fail("invalid parameters: " + e);
   f.trees.resize(r.count("trees", 8));
   for (Tree& t : f.trees) {

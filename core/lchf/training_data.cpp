@@ -2,7 +2,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <random>
+
 #include "render/rasterizer.h"
+#include "synth/sensor_model.h"
 
 namespace lchf::detector {
 
@@ -24,6 +27,10 @@ TrainingData buildTrainingData(const ObjectModel& model, const TrainingDataOptio
   TrainingData data;
   RenderOptions render_options;
   render_options.want_colour = true;
+  render_options.want_normals = options.simulate_sensor;  // for the grazing-angle dropout
+  std::mt19937_64 sensor_rng(options.sensor_seed);
+  synth::SensorOptions sensor;
+  sensor.lighting_changes = false;  // per-frame lighting is the generator's, not the sensor's
   render_options.background = cv::Vec3b(0, 0, 0);
   const Eigen::Vector3f centre_in_model = model.bboxMin() + model.bboxSize() / 2.0f;
   RenderResult r;
@@ -42,7 +49,11 @@ TrainingData buildTrainingData(const ObjectModel& model, const TrainingDataOptio
     view.intrinsics.cy -= crop.y;
     view.intrinsics.width = crop.width;
     view.intrinsics.height = crop.height;
-    const cv::Mat colour = r.colour(crop).clone(), depth = r.depth_mm(crop).clone();
+    cv::Mat colour = r.colour(crop).clone(), depth = r.depth_mm(crop).clone();
+    if (options.simulate_sensor) {
+      synth::applyDepthSensorModel(sensor, view.intrinsics, r.normals(crop).clone(), sensor_rng, &depth);
+      synth::applyColourNoise(sensor, sensor_rng, &colour);
+    }
     view.modalities = computeModalities(colour, depth, view.intrinsics, options.modalities);
     const cv::Mat mask = r.instance_id(crop) > 0;
     const Eigen::Vector3f centre_in_cam = (cam_from_model * centre_in_model.cast<double>()).cast<float>();
@@ -57,6 +68,7 @@ TrainingData buildTrainingData(const ObjectModel& model, const TrainingDataOptio
         patch.templ = extractTemplate(view.modalities, mask, view.intrinsics, patch.centre, patch_options);
         if (patch.templ.features.size() < 4) continue;  // featureless: would match anything
         const float z = depth.at<float>(y, x);
+        if (!(z > 0.0f)) continue;  // a sensor hole at the centre
         const Eigen::Vector3f point = view.intrinsics.backProject(x, y, z).cast<float>();
         const Eigen::Quaternionf ray = rayFrame(point);
         patch.offset_in_ray = ray.conjugate() * (centre_in_cam - point);

@@ -36,6 +36,12 @@ struct TrainingDataOptions {
   Intrinsics camera{575.0, 575.0, 319.5, 239.5, 640, 480};
   int patch_stride_px = 8;               // patch centres on the object, every n pixels
   ModalityOptions modalities;
+  // Beyond the paper: the training renders pass through the same depth-sensor model as the
+  // generated test frames (axial noise, disparity quantisation, dropout at edges and grazing
+  // angles) and get colour noise, so the normals and the z-check learn from depth as a sensor
+  // gives it, not a clean z-buffer. Deterministic for the forest's seed.
+  bool simulate_sensor = false;
+  uint64_t sensor_seed = 1;
   std::string validate() const;
 };
 

@@ -121,6 +121,34 @@ TEST(Forest, TrainingIsDeterministicAndLeavesStartAllForeground) {
   EXPECT_EQ(readFile(dir / "a.lchf"), readFile(dir / "b.lchf"));
 }
 
+TEST(TrainingData, SimulatedSensorGivesNoisyDepthDeterministically) {
+  const ObjectModel cup = synth::bundledObject(1).model;
+  TrainingDataOptions clean;
+  clean.viewpoints.level = 0;
+  clean.patch_stride_px = 12;
+  PatchOptions patch;
+  patch.side_mm = 2.0 / 3.0 * cup.bboxSize().maxCoeff();
+  TrainingDataOptions sensed = clean;
+  sensed.simulate_sensor = true;
+  const TrainingData a = buildTrainingData(cup, clean, patch);
+  const TrainingData b = buildTrainingData(cup, sensed, patch);
+  const TrainingData c = buildTrainingData(cup, sensed, patch);
+  ASSERT_EQ(a.views.size(), b.views.size());
+  // The sensor's depth differs from the clean render (noise, quantisation, holes) ...
+  const cv::Mat& da = a.views[0].modalities.depth_mm;
+  const cv::Mat& db = b.views[0].modalities.depth_mm;
+  cv::Mat both = (da > 0) & (db > 0);
+  cv::Mat diff;
+  cv::absdiff(da, db, diff);
+  EXPECT_GT(cv::countNonZero((diff > 0.01) & both), cv::countNonZero(both) / 2);
+  EXPECT_LT(cv::countNonZero(db > 0), cv::countNonZero(da > 0));  // dropout at edges
+  // ... the patches keep their votes, and the same seed gives the same data.
+  EXPECT_GT(b.patches.size(), a.patches.size() / 2);
+  ASSERT_EQ(b.patches.size(), c.patches.size());
+  EXPECT_EQ(b.patches[0].offset_in_ray, c.patches[0].offset_in_ray);
+  EXPECT_EQ(cv::norm(b.views[0].modalities.depth_mm, c.views[0].modalities.depth_mm), 0.0);
+}
+
 TEST(ForestFile, RoundTrip) {
   test::TempDir dir;
   const Forest& forest = smallForest();
@@ -142,6 +170,14 @@ TEST(ForestFile, RoundTrip) {
   }
   saveForest(dir / "g.lchf", loaded);
   EXPECT_EQ(readFile(dir / "f.lchf"), readFile(dir / "g.lchf"));
+  // Version 2's training fields.
+  Forest sensed = forest;
+  sensed.training.simulate_sensor = true;
+  sensed.training.sensor_seed = 77;
+  saveForest(dir / "h.lchf", sensed);
+  const Forest back = loadForest(dir / "h.lchf");
+  EXPECT_TRUE(back.training.simulate_sensor);
+  EXPECT_EQ(back.training.sensor_seed, 77u);
 }
 
 TEST(ForestFile, BadFilesAreClearErrors) {
