@@ -16,6 +16,7 @@ add_library(lchf_widgets STATIC
   annotation_session.cpp
   annotation_panel.cpp
   annotation_panel_instances.cpp
+  annotation_panel_views.cpp
   instance_gizmo.cpp
   magnifier.cpp
 )

@@ -10,7 +10,7 @@
 // the pending pick lists of the point-pair and PnP tools.
 //
 // annotation_panel.cpp: layout, project lifecycle, frames, drawing, keypoints and registration.
-// annotation_panel_instances.cpp: the instance tools.
+// annotation_panel_instances.cpp: the instance tools; annotation_panel_views.cpp: the pictures.
 #include <QPointer>
 #include <QWidget>
 #include <array>
@@ -34,6 +34,7 @@ class QLabel;
 class QPlainTextEdit;
 class QPushButton;
 class QTableWidget;
+class QTableWidgetItem;
 class QTabWidget;
 class QUndoView;
 
@@ -134,6 +135,8 @@ class AnnotationPanel : public QWidget {
   void taskFinished(bool ok, bool cancelled);
 
  private:
+  // A read-only table cell, red when `warn`.
+  static QTableWidgetItem* cell(const QString& text, bool warn = false);
   void showEvent(QShowEvent* event) override;
   void keyPressEvent(QKeyEvent* event) override;
   void buildLayout();
@@ -201,6 +204,7 @@ class AnnotationPanel : public QWidget {
   InstanceGizmo* gizmo_ = nullptr;
   QTabWidget* tools_ = nullptr;
   QComboBox* tool_combo_ = nullptr;
+  QWidget* banner_widget_ = nullptr;  // the autosave banner's row
   QLabel* banner_ = nullptr;
   QPushButton* restore_button_ = nullptr;
   QPushButton* discard_button_ = nullptr;

@@ -27,12 +27,6 @@
 namespace lchf::widgets {
 namespace {
 
-QTableWidgetItem* readOnly(const QString& text) {
-  auto* item = new QTableWidgetItem(text);
-  item->setFlags(Qt::ItemIsSelectable | Qt::ItemIsEnabled);
-  return item;
-}
-
 Eigen::Vector3d centreOf(const ObjectModel& model) { return (model.bboxMin() + 0.5f * model.bboxSize()).cast<double>(); }
 
 constexpr int kNudgeMergeBase = 1000;  // merge key of nudges: base + instance id
@@ -178,16 +172,16 @@ void AnnotationPanel::refreshInstanceTable() {
   for (const auto& [id, instance] : session_->project().instances) {
     const int row = instance_table_->rowCount();
     instance_table_->insertRow(row);
-    auto* name = readOnly(QString("#%1").arg(id));
+    auto* name = cell(QString("#%1").arg(id));
     const cv::Vec3b c = instanceColour(id);
     name->setForeground(QColor(c[2], c[1], c[0]));
     name->setData(Qt::UserRole, id);
     instance_table_->setItem(row, 0, name);
-    instance_table_->setItem(row, 1, readOnly(QString::number(instance.obj_id)));
-    instance_table_->setItem(row, 2, readOnly(annotation::provenanceName(instance.provenance)));
+    instance_table_->setItem(row, 1, cell(QString::number(instance.obj_id)));
+    instance_table_->setItem(row, 2, cell(annotation::provenanceName(instance.provenance)));
     const auto fit = fitOf(id);
-    instance_table_->setItem(row, 3, readOnly(fit ? QString::number(fit->rmse_mm, 'f', 2) : "-"));
-    instance_table_->setItem(row, 4, readOnly(fit ? QString("%1%").arg(100.0 * fit->inlier_fraction, 0, 'f', 0) : "-"));
+    instance_table_->setItem(row, 3, cell(fit ? QString::number(fit->rmse_mm, 'f', 2) : "-"));
+    instance_table_->setItem(row, 4, cell(fit ? QString("%1%").arg(100.0 * fit->inlier_fraction, 0, 'f', 0) : "-"));
     if (id == selected_instance_) instance_table_->selectRow(row);
   }
   const int needed = tool_ == Tool::kImagePoints ? static_cast<int>(image_picks_.size()) : static_cast<int>(scene_picks_.size());

@@ -45,17 +45,15 @@ void Magnifier::paintEvent(QPaintEvent*) {
                       origin.y() + (v0 - 0.5 - top_left_in_image.y()) * zoom, source_rect.width() * zoom,
                       source_rect.height() * zoom);
   painter.drawImage(target, source_, source_rect);
+  // The cross hair, open at the centre so the pixel there stays visible: a dark halo, then cyan.
   const QPointF c(width() / 2.0, height() / 2.0);
-  painter.setPen(QPen(QColor(0, 0, 0, 200), 3));
-  painter.drawLine(c - QPointF(side / 2.0, 0), c - QPointF(4, 0));
-  painter.drawLine(c + QPointF(4, 0), c + QPointF(side / 2.0, 0));
-  painter.drawLine(c - QPointF(0, side / 2.0), c - QPointF(0, 4));
-  painter.drawLine(c + QPointF(0, 4), c + QPointF(0, side / 2.0));
-  painter.setPen(QPen(QColor(0, 255, 255), 1));
-  painter.drawLine(c - QPointF(side / 2.0, 0), c - QPointF(4, 0));
-  painter.drawLine(c + QPointF(4, 0), c + QPointF(side / 2.0, 0));
-  painter.drawLine(c - QPointF(0, side / 2.0), c - QPointF(0, 4));
-  painter.drawLine(c + QPointF(0, 4), c + QPointF(0, side / 2.0));
+  for (const QPen& pen : {QPen(QColor(0, 0, 0, 200), 3), QPen(QColor(0, 255, 255), 1)}) {
+    painter.setPen(pen);
+    painter.drawLine(c - QPointF(side / 2.0, 0), c - QPointF(4, 0));
+    painter.drawLine(c + QPointF(4, 0), c + QPointF(side / 2.0, 0));
+    painter.drawLine(c - QPointF(0, side / 2.0), c - QPointF(0, 4));
+    painter.drawLine(c + QPointF(0, 4), c + QPointF(0, side / 2.0));
+  }
   painter.setPen(Qt::white);
   painter.drawText(rect().adjusted(4, 2, -4, -2), Qt::AlignLeft | Qt::AlignBottom,
                    QString("(%1, %2)").arg(centre_.x(), 0, 'f', 1).arg(centre_.y(), 0, 'f', 1));
