@@ -48,13 +48,45 @@ struct Vote {
   Eigen::Vector3f centre;
   Eigen::Quaternionf rotation;  // cam_from_model
   float weight;
+  float u, v;  // where the centre projects: computed once, every peak's gathering reads it
+};
+
+// Whether two rotations are within `angle` of each other: quaternionAngle(a, b) <= angle
+// without the acos (|a . b| = cos(half the angle)); the localisation asks this millions of
+// times per frame.
+inline bool withinAngle(const Eigen::Quaternionf& a, const Eigen::Quaternionf& b, double cos_half_angle) {
+  return std::abs(static_cast<double>(a.dot(b))) >= cos_half_angle;
+}
+
+// The rotation kernel exp(-0.5 (angle / sigma)^2) as a function of |a . b|, tabulated: the
+// rotation density of a peak sums it over all pairs of its votes (90,000 per peak), where
+// acos and exp dominated the localisation's time.
+class RotationKernel {
+ public:
+  explicit RotationKernel(double sigma) : table_(kBins + 1) {
+    for (int i = 0; i <= kBins; ++i) {
+      const double angle = 2.0 * std::acos(std::min(1.0, static_cast<double>(i) / kBins));
+      table_[i] = static_cast<float>(std::exp(-0.5 * (angle / sigma) * (angle / sigma)));
+    }
+  }
+  float operator()(const Eigen::Quaternionf& a, const Eigen::Quaternionf& b) const {
+    const float x = std::min(1.0f, std::abs(a.dot(b))) * kBins;
+    const int i = std::min(kBins - 1, static_cast<int>(x));
+    const float f = x - static_cast<float>(i);
+    return table_[i] + f * (table_[i + 1] - table_[i]);
+  }
+
+ private:
+  static constexpr int kBins = 8192;
+  std::vector<float> table_;
 };
 
 class Inference {
  public:
   Inference(const Forest& forest, const Modalities& image, const Intrinsics& k, const DetectorOptions& options,
             const ObjectModel* model)
-      : forest_(forest), image_(image), k_(k), options_(options), model_(model), rng_(options.seed) {}
+      : forest_(forest), image_(image), k_(k), options_(options), model_(model), rng_(options.seed),
+        rotation_kernel_(options.rotation_bandwidth_deg * M_PI / 180.0) {}
   ProgressSink* progress_ = nullptr;
 
   DetectionResult run() {
@@ -192,8 +224,10 @@ class Inference {
           v.rotation = p.ray * m.rotation_in_ray;
           v.weight = pfg * m.weight * per_tree;  // Eq. 6-7: p(E | fg) p(fg), averaged over trees
           if (!(v.centre.z() > 0.0f)) continue;
-          const int u = static_cast<int>(std::lround(k_.fx * v.centre.x() / v.centre.z() + k_.cx));
-          const int w = static_cast<int>(std::lround(k_.fy * v.centre.y() / v.centre.z() + k_.cy));
+          v.u = static_cast<float>(k_.fx * v.centre.x() / v.centre.z() + k_.cx);
+          v.v = static_cast<float>(k_.fy * v.centre.y() / v.centre.z() + k_.cy);
+          const int u = static_cast<int>(std::lround(v.u));
+          const int w = static_cast<int>(std::lround(v.v));
           if (u < 0 || w < 0 || u >= vote_map->cols || w >= vote_map->rows) continue;
           vote_map->at<float>(w, u) += v.weight;
           z_map->at<float>(w, u) += v.weight * v.centre.z();
@@ -219,6 +253,8 @@ class Inference {
     cv::Mat remaining = vote_map.clone();
     const double h = options_.translation_bandwidth * forest_.diameter_mm;
     const double rot_sigma = options_.rotation_bandwidth_deg * M_PI / 180.0;
+    const double cos_half_sigma = std::cos(0.5 * std::min(rot_sigma, M_PI));
+    const double cos_half_agreeing = std::cos(0.5 * std::min(1.5 * rot_sigma, M_PI));
     for (int n = 0; n < options_.max_hypotheses; ++n) {
       double max_value;
       cv::Point peak;
@@ -229,9 +265,10 @@ class Inference {
       cv::circle(remaining, peak, static_cast<int>(std::ceil(radius_px)), cv::Scalar(0), cv::FILLED);  // NMS
       // Stage 2: mean shift in 3D over the votes that project near the peak.
       std::vector<const Vote*> near;
+      const double r2 = radius_px * radius_px;
       for (const Vote& v : votes) {
-        const double u = k_.fx * v.centre.x() / v.centre.z() + k_.cx, w = k_.fy * v.centre.y() / v.centre.z() + k_.cy;
-        if ((u - peak.x) * (u - peak.x) + (w - peak.y) * (w - peak.y) <= radius_px * radius_px) near.push_back(&v);
+        const double du = v.u - peak.x, dw = v.v - peak.y;
+        if (du * du + dw * dw <= r2) near.push_back(&v);
       }
       if (near.empty()) continue;
       Eigen::Vector3d t = Eigen::Vector3d::Zero();
@@ -266,10 +303,9 @@ class Inference {
       }
       std::vector<double> density(sample.size(), 0.0);
       for (size_t i = 0; i < sample.size(); ++i) {
-        for (const Vote* v : sample) {
-          const double a = quaternionAngle(sample[i]->rotation, v->rotation) / rot_sigma;
-          density[i] += v->weight * std::exp(-0.5 * a * a);
-        }
+        double sum = 0.0;
+        for (const Vote* v : sample) sum += v->weight * rotation_kernel_(sample[i]->rotation, v->rotation);
+        density[i] = sum;
       }
       const bool verify = verify_now_ && model_ != nullptr && options_.verify_rotations > 0;
       const int wanted = verify ? options_.verify_rotations : 1;
@@ -283,10 +319,10 @@ class Inference {
         const Eigen::Quaternionf ref = sample[best]->rotation;
         QuaternionMean mode(ref);
         for (const Vote* v : support) {
-          if (quaternionAngle(ref, v->rotation) <= rot_sigma) mode.add(v->rotation, v->weight);
+          if (withinAngle(ref, v->rotation, cos_half_sigma)) mode.add(v->rotation, v->weight);
         }
         candidates.push_back(mode.mean());
-        for (size_t i = 0; i < sample.size(); ++i) taken[i] = taken[i] || quaternionAngle(ref, sample[i]->rotation) <= rot_sigma;
+        for (size_t i = 0; i < sample.size(); ++i) taken[i] = taken[i] || withinAngle(ref, sample[i]->rotation, cos_half_sigma);
       }
       if (candidates.empty()) continue;
       Eigen::Quaternionf rotation = candidates.front();
@@ -313,7 +349,7 @@ class Inference {
       double mass = 0.0;
       std::vector<const Vote*> agreeing;
       for (const Vote* v : support) {
-        if (quaternionAngle(rotation, v->rotation) <= 1.5 * rot_sigma) agreeing.push_back(v), mass += v->weight;
+        if (withinAngle(rotation, v->rotation, cos_half_agreeing)) agreeing.push_back(v), mass += v->weight;
       }
       support = std::move(agreeing);
       Hypothesis hyp;
@@ -499,6 +535,7 @@ class Inference {
   RenderResult verify_buffer_;
   bool verify_now_ = false;
   std::mt19937_64 rng_;
+  RotationKernel rotation_kernel_;
   std::vector<TestPatch> patches_;
   std::vector<int> leaves_;                // [patch * trees + tree]
   std::vector<std::vector<float>> p_fg_;   // [tree][leaf]
