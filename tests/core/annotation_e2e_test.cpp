@@ -194,7 +194,11 @@ TEST(AnnotationEndToEnd, ScriptedAnnotationOfAGeneratedHandheldSequenceMatchesTh
   std::map<int, Intrinsics> intrinsics;
   for (const Frame& f : frames) intrinsics[f.im_id] = f.camera.intrinsics;
   ++actions;  // "register"
+  // The studio re-solves this after every click (the residual tables): its time is the lag of
+  // a click on a full sequence.
+  const auto solve_started = std::chrono::steady_clock::now();
   const RegistrationResult registration = registerSequence(sightingsOf(project), intrinsics, kReference);
+  const double solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - solve_started).count();
   ASSERT_TRUE(registration.ok()) << registration.failure;
   applyRegistration(&project, registration, timestampNow());
   ASSERT_EQ(static_cast<int>(project.cameras.size()), kFrames);
@@ -330,6 +334,7 @@ TEST(AnnotationEndToEnd, ScriptedAnnotationOfAGeneratedHandheldSequenceMatchesTh
   std::printf("[annotation e2e] lifted keypoints: rms error %.2f mm along the ray, %.2f mm across (per axis), "
               "%.2f mm along the ray with the depth gradient\n", std::sqrt(sq_along / lifted_count),
               std::sqrt(sq_across / lifted_count), std::sqrt(sq_corrected / lifted_count));
+  std::printf("[annotation e2e] joint keypoint registration of all frames: %.0f ms\n", solve_ms);
   std::printf("[annotation e2e] keypoint registration: worst cam_t_w2c error %.3f mm, camera centre %.3f mm, "
               "rotation %.4f deg; mean frame residual %.3f mm, %.3f px\n", keypoint_errors.t_mm, keypoint_errors.centre_mm,
               keypoint_errors.deg, mean_rmse_mm, mean_rmse_px);
