@@ -134,6 +134,20 @@ TEST(DetectorEndToEnd, TraceHasEveryIterationAndForegroundMapsAreProbabilities) 
   EXPECT_GT(cv::countNonZero(fg0), frame.colour.total() / 4);
 }
 
+TEST(DetectorEndToEnd, IterationsDoNotLowerPrecisionOnTheOccludedScene) {
+  // The scene has an occluder and clutter; precision of the valid hypotheses over its frames,
+  // without iterations and with the default 10.
+  int valid0 = 0, correct0 = 0, valid10 = 0, correct10 = 0;
+  for (int im_id = 0; im_id < 3; ++im_id) {
+    const FrameOutcome a = runFrame(im_id, 0), b = runFrame(im_id, 10);
+    valid0 += a.valid, correct0 += a.correct, valid10 += b.valid, correct10 += b.correct;
+  }
+  std::printf("precision without iterations %d/%d, with 10: %d/%d\n", correct0, valid0, correct10, valid10);
+  ASSERT_GT(valid0, 0);
+  ASSERT_GT(valid10, 0);
+  EXPECT_GE(static_cast<double>(correct10) / valid10, static_cast<double>(correct0) / valid0);
+}
+
 TEST(DetectorEndToEnd, IterationsMoveForegroundProbabilityOntoTheInstances) {
   const FrameOutcome o = runFrame(0, 4);
   std::printf("foreground probability: %.3f on the instances, %.3f elsewhere\n", o.fg_inside, o.fg_outside);
