@@ -117,13 +117,7 @@ std::optional<FrameView3d::Pick> FrameView3d::pickAt(QPointF widget_pos) const {
   return std::nullopt;
 }
 
-QPointF FrameView3d::widgetPosOf(const Eigen::Vector3d& p) const {
-  vtkRenderer* renderer = view_->renderer();
-  renderer->SetWorldPoint(p.x(), p.y(), p.z(), 1.0);
-  renderer->WorldToDisplay();
-  const double* d = renderer->GetDisplayPoint();
-  return view_->fromDisplay({d[0], d[1]});
-}
+QPointF FrameView3d::widgetPosOf(const Eigen::Vector3d& p) const { return view_->widgetPosOfWorld(p.x(), p.y(), p.z()); }
 
 void FrameView3d::resetView() {
   vtkCamera* camera = view_->renderer()->GetActiveCamera();

@@ -121,11 +121,7 @@ Rigid3d InstanceGizmo::camFromModel() const {
 
 QPointF InstanceGizmo::centreHandlePos() const {
   const Eigen::Vector3d centre = camFromModel() * box_centre_;
-  vtkRenderer* renderer = view_->renderer();
-  renderer->SetWorldPoint(centre.x(), centre.y(), centre.z(), 1.0);
-  renderer->WorldToDisplay();
-  const double* d = renderer->GetDisplayPoint();
-  return view_->fromDisplay({d[0], d[1]});
+  return view_->widgetPosOfWorld(centre.x(), centre.y(), centre.z());
 }
 
 }  // namespace lchf::widgets

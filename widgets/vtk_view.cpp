@@ -137,6 +137,13 @@ QPointF VtkView::toDisplay(QPointF p) const {
   return {p.x() * dpr, height() * dpr - p.y() * dpr - 1.0};  // as SetEventInformationFlipY
 }
 
+QPointF VtkView::widgetPosOfWorld(double x, double y, double z) const {
+  renderer_->SetWorldPoint(x, y, z, 1.0);
+  renderer_->WorldToDisplay();
+  const double* d = renderer_->GetDisplayPoint();
+  return fromDisplay({d[0], d[1]});
+}
+
 QPointF VtkView::fromDisplay(QPointF d) const {
   const qreal dpr = devicePixelRatioF();
   return {d.x() / dpr, (height() * dpr - 1.0 - d.y()) / dpr};

@@ -30,6 +30,8 @@ class VtkView : public QOpenGLWidget {
   // VTK display coordinates (pixels, origin bottom left) of a widget position, and back.
   QPointF toDisplay(QPointF widget_pos) const;
   QPointF fromDisplay(QPointF display_pos) const;
+  // Widget position where a world point (the renderer's coordinates) is drawn.
+  QPointF widgetPosOfWorld(double x, double y, double z) const;
   // Schedules a repaint that re-renders the VTK scene.
   void requestRender();
 

@@ -20,16 +20,26 @@ TrainingPatch patchWith(const Eigen::Vector3f& offset, double angle_z) {
   return p;
 }
 
+// The small training setup of the tests below: the bundled cup from level-0 views.
+TrainingDataOptions cupDataOptions() {
+  TrainingDataOptions data_options;
+  data_options.viewpoints.level = 0;
+  data_options.patch_stride_px = 12;
+  return data_options;
+}
+
+PatchOptions cupPatch(const ObjectModel& cup) {
+  PatchOptions patch;
+  patch.side_mm = 2.0 / 3.0 * cup.bboxSize().maxCoeff();
+  return patch;
+}
+
 // A small forest trained on the bundled cup, shared by the tests below (trained once).
 const Forest& smallForest() {
   static const Forest forest = [] {
     const ObjectModel cup = synth::bundledObject(1).model;
-    TrainingDataOptions data_options;
-    data_options.viewpoints.level = 0;
-    data_options.patch_stride_px = 12;
-    PatchOptions patch;
-    patch.side_mm = 2.0 / 3.0 * cup.bboxSize().maxCoeff();
-    const TrainingData data = buildTrainingData(cup, data_options, patch);
+    const PatchOptions patch = cupPatch(cup);
+    const TrainingData data = buildTrainingData(cup, cupDataOptions(), patch);
     ForestOptions options;
     options.trees = 2;
     options.max_depth = 6;
@@ -112,10 +122,7 @@ TEST(Forest, TrainingIsDeterministicAndLeavesStartAllForeground) {
   test::TempDir dir;
   saveForest(dir / "a.lchf", forest);
   const ObjectModel cup = synth::bundledObject(1).model;
-  TrainingDataOptions data_options;
-  data_options.viewpoints.level = 0;
-  data_options.patch_stride_px = 12;
-  const TrainingData data = buildTrainingData(cup, data_options, forest.patch);
+  const TrainingData data = buildTrainingData(cup, cupDataOptions(), forest.patch);
   Forest again = trainForest(cup, 1, data, forest.options, forest.patch, forest.patch_fraction);
   saveForest(dir / "b.lchf", again);
   EXPECT_EQ(readFile(dir / "a.lchf"), readFile(dir / "b.lchf"));
@@ -123,11 +130,8 @@ TEST(Forest, TrainingIsDeterministicAndLeavesStartAllForeground) {
 
 TEST(TrainingData, SimulatedSensorGivesNoisyDepthDeterministically) {
   const ObjectModel cup = synth::bundledObject(1).model;
-  TrainingDataOptions clean;
-  clean.viewpoints.level = 0;
-  clean.patch_stride_px = 12;
-  PatchOptions patch;
-  patch.side_mm = 2.0 / 3.0 * cup.bboxSize().maxCoeff();
+  const TrainingDataOptions clean = cupDataOptions();
+  const PatchOptions patch = cupPatch(cup);
   TrainingDataOptions sensed = clean;
   sensed.simulate_sensor = true;
   const TrainingData a = buildTrainingData(cup, clean, patch);

@@ -330,14 +330,17 @@ TEST(AnnotationPanel, PlaceByPointPairsPnpNudgesGizmoAndIcpWithExactUndoAndExpor
   cv::Mat visible = (seen.depth_mm > 0) & (cv::abs(seen.depth_mm - f0.depth_mm) < 6.0);
   const auto targets = spreadPixelsOn(visible, 4);
   ASSERT_EQ(targets.size(), 4u);
+  // The model point the true instance shows at a target pixel.
+  auto modelPointAt = [&](const Eigen::Vector2d& pixel) {
+    const float z = seen.depth_mm.at<float>(static_cast<int>(pixel.y()), static_cast<int>(pixel.x()));
+    const Intrinsics& k = f0.camera.intrinsics;
+    const Eigen::Vector3d in_cam((pixel.x() - k.cx) * z / k.fx, (pixel.y() - k.cy) * z / k.fy, z);
+    return Eigen::Vector3d(cam_from_model_true.inverse() * in_cam);
+  };
   FrameView3d* view = panel->view3d();
   for (int i = 0; i < 3; ++i) {
     // The model point under this pixel, drawn where the (wrong) current pose puts it.
-    const float z = seen.depth_mm.at<float>(static_cast<int>(targets[i].y()), static_cast<int>(targets[i].x()));
-    const Intrinsics& k = f0.camera.intrinsics;
-    const Eigen::Vector3d in_cam((targets[i].x() - k.cx) * z / k.fx, (targets[i].y() - k.cy) * z / k.fy, z);
-    const Eigen::Vector3d model_point = cam_from_model_true.inverse() * in_cam;
-    const QPointF on_mesh = view->widgetPosOf(*panel->camFromModel(placed) * model_point);
+    const QPointF on_mesh = view->widgetPosOf(*panel->camFromModel(placed) * modelPointAt(targets[i]));
     QTest::mouseClick(view->vtkView(), Qt::LeftButton, {}, on_mesh.toPoint());
     const auto pick = view->pickAt(on_mesh.toPoint());
     ASSERT_EQ(panel->modelPicks().size(), static_cast<size_t>(i + 1))
@@ -345,7 +348,7 @@ TEST(AnnotationPanel, PlaceByPointPairsPnpNudgesGizmoAndIcpWithExactUndoAndExpor
         << (pick ? pick->mesh_index : -2) << " " << panel->lastError().toStdString();
     // The user clicks where the picked model point really is in the image.
     const Eigen::Vector3d picked_true = cam_from_model_true * panel->modelPicks().back();
-    clickImage(panel, k.project(picked_true));
+    clickImage(panel, f0.camera.intrinsics.project(picked_true));
     ASSERT_EQ(panel->pendingPairs(), i + 1);
   }
   const double add_before = addOf(placed);
@@ -429,13 +432,10 @@ TEST(AnnotationPanel, PlaceByPointPairsPnpNudgesGizmoAndIcpWithExactUndoAndExpor
   // PnP from 4 model points (clicked on the mesh) and where they are seen in the image.
   panel->setTool(AnnotationPanel::Tool::kImagePoints);
   for (int i = 0; i < 4; ++i) {
-    const float z = seen.depth_mm.at<float>(static_cast<int>(targets[i].y()), static_cast<int>(targets[i].x()));
-    const Intrinsics& k = f0.camera.intrinsics;
-    const Eigen::Vector3d in_cam((targets[i].x() - k.cx) * z / k.fx, (targets[i].y() - k.cy) * z / k.fy, z);
-    const QPointF on_mesh = view->widgetPosOf(*panel->camFromModel(placed) * (cam_from_model_true.inverse() * in_cam));
+    const QPointF on_mesh = view->widgetPosOf(*panel->camFromModel(placed) * modelPointAt(targets[i]));
     QTest::mouseClick(vtk, Qt::LeftButton, {}, on_mesh.toPoint());
     ASSERT_EQ(panel->modelPicks().size(), static_cast<size_t>(i + 1));
-    clickImage(panel, k.project(cam_from_model_true * panel->modelPicks().back()));
+    clickImage(panel, f0.camera.intrinsics.project(cam_from_model_true * panel->modelPicks().back()));
   }
   QTest::mouseClick(button(panel, "Solve PnP"), Qt::LeftButton);
   record();
