@@ -72,32 +72,51 @@ int main() {
     modalities.push_back(computeModalities(f.colour, f.depth_mm, f.camera.intrinsics, full.modalities));
     feature_times.push_back(seconds(start));
   }
+  struct Timing {
+    double total = 0.0;
+    StageSeconds stages;  // medians of each stage
+  };
   auto run = [&](const Forest& forest, int iterations, int verify) {
     DetectorOptions options;
     options.iterations = iterations;
     options.verify_rotations = verify;
     options.keep_trace = false;
-    std::vector<double> times;
+    std::vector<double> times, descent, voting, localisation, verification, labelling, refinement;
     for (int rep = 0; rep < 2; ++rep) {
       for (size_t i = 0; i < frames.size(); ++i) {
         const auto start = std::chrono::steady_clock::now();
-        detect(forest, modalities[i], frames[i].camera.intrinsics, options, verify > 0 ? &cup : nullptr);
+        const DetectionResult r = detect(forest, modalities[i], frames[i].camera.intrinsics, options, verify > 0 ? &cup : nullptr);
         times.push_back(seconds(start));
+        descent.push_back(r.stages.descent), voting.push_back(r.stages.voting);
+        localisation.push_back(r.stages.localisation), verification.push_back(r.stages.verification);
+        labelling.push_back(r.stages.labelling), refinement.push_back(r.stages.refinement);
       }
     }
-    return median(times);
+    Timing t;
+    t.total = median(times);
+    t.stages = {median(descent), median(voting), median(localisation), median(verification), median(labelling), median(refinement)};
+    return t;
+  };
+  auto stages = [](const Timing& t) {
+    std::printf("      stages (median ms): descent %.1f, voting %.1f, localisation %.1f, verification %.1f, labelling %.1f, segmentation %.1f\n",
+                1e3 * t.stages.descent, 1e3 * t.stages.voting, 1e3 * t.stages.localisation, 1e3 * t.stages.verification,
+                1e3 * t.stages.labelling, 1e3 * t.stages.refinement);
   };
   const double features = median(feature_times);
-  const double t_full = run(full, 10, 0), t_full_verified = run(full, 10, 5), t_fast = run(fast, 0, 0);
+  const Timing full_run = run(full, 10, 0), verified_run = run(full, 10, 5), fast_run = run(fast, 0, 0);
+  const double t_full = full_run.total, t_full_verified = verified_run.total, t_fast = fast_run.total;
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   std::printf("detect_bench: coffee cup, %zu generated 640x480 frames, median of %zu runs each\n", frames.size(), 2 * frames.size());
   std::printf("  modalities (once per image, shared by all objects): %.1f ms\n", 1e3 * features);
   std::printf("  full (10 trees, 2/3 patch, 10 iterations):       %7.1f ms + features  target 150 ms: %.2fx of target, paper 2 s: %.1fx faster\n",
               1e3 * t_full, (t_full + features) / 0.150, 2.0 / (t_full + features));
+  stages(full_run);
   std::printf("  full + rotation verification (5 modes):          %7.1f ms + features\n", 1e3 * t_full_verified);
+  stages(verified_run);
   std::printf("  fast (2 trees, 1/2 patch, no iterations):        %7.1f ms + features  target 30 ms:  %.2fx of target, paper 1 s: %.1fx faster\n",
               1e3 * t_fast, (t_fast + features) / 0.030, 1.0 / (t_fast + features));
+  stages(fast_run);
   std::printf("  training 10 trees, level-2 views (%ld patches):  %7.1f s   target 120 s: %.2fx of target\n",
               full.training_patches, full_train, full_train / 120.0);
   std::printf("  training 2 trees, 1/2 patch:                     %7.1f s\n", fast_train);

@@ -26,6 +26,8 @@ add_library(lchf_core STATIC
   synth/sensor_model.cpp
   lchf/modalities.cpp
   lchf/patch.cpp
+  lchf/patch_probe.cpp
+  lchf/verification.cpp
   lchf/training_data.cpp
   lchf/forest.cpp
   lchf/forest_io.cpp

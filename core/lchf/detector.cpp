@@ -1,5 +1,7 @@
 #include "lchf/detector.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -12,6 +14,8 @@
 
 #include "geometry/quaternions.h"
 #include "lchf/icp_refine.h"
+#include "lchf/patch_probe.h"
+#include "lchf/verification.h"
 #include "lchf/training_data.h"
 #include "render/rasterizer.h"
 
@@ -43,12 +47,37 @@ struct TestPatch {
   Eigen::Quaternionf ray;    // ray frame
 };
 
+// A vote of one (patch, tree, leaf mode): computed once per frame, as they do not change
+// between iterations; only their weights p_fg x mode weight do (Eq. 6-7).
 struct Vote {
-  int patch;
   Eigen::Vector3f centre;
   Eigen::Quaternionf rotation;  // cam_from_model
+  float u = 0.0f, v = 0.0f;     // where the centre projects
+  int patch = 0;
+  int pixel = 0;                // row-major index of the pixel nearest (u, v)
+  int leaf = 0;
+  float mode_weight = 0.0f;
+};
+
+// A vote with its weight in the current round, as the localisation passes them around.
+struct VoteRef {
+  const Vote* vote;
   float weight;
-  float u, v;  // where the centre projects: computed once, every peak's gathering reads it
+  const Vote* operator->() const { return vote; }
+};
+
+// Seconds since the last lap (or construction).
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
 // Whether two rotations are within `angle` of each other: quaternionAngle(a, b) <= angle
@@ -81,6 +110,27 @@ class RotationKernel {
   std::vector<float> table_;
 };
 
+// The mean shift kernel exp(-d^2 / 2h^2) as a function of d^2 / h^2, tabulated and cut at 4h
+// (where it is 3e-4): 30 iterations over thousands of votes per peak called exp() 15 million
+// times a frame.
+class TranslationKernel {
+ public:
+  TranslationKernel() : table_(kBins + 1) {
+    for (int i = 0; i <= kBins; ++i) table_[i] = static_cast<float>(std::exp(-0.5 * kMax * i / kBins));
+  }
+  float operator()(float d2_over_h2) const {
+    if (!(d2_over_h2 < kMax)) return 0.0f;
+    const float x = d2_over_h2 * (kBins / kMax);
+    const int i = static_cast<int>(x);
+    return table_[i] + (x - static_cast<float>(i)) * (table_[i + 1] - table_[i]);
+  }
+
+ private:
+  static constexpr int kBins = 4096;
+  static constexpr float kMax = 16.0f;
+  std::vector<float> table_;
+};
+
 class Inference {
  public:
   Inference(const Forest& forest, const Modalities& image, const Intrinsics& k, const DetectorOptions& options,
@@ -91,10 +141,15 @@ class Inference {
 
   DetectionResult run() {
     const auto start = std::chrono::steady_clock::now();
+    DetectionResult result;
+    StageSeconds& times = result.stages;
+    Stopwatch clock;
     samplePatches();
     descendOnce();
+    times.descent += clock.lap();
+    cacheVotes();
     initialiseLeafProbabilities();
-    DetectionResult result;
+    times.voting += clock.lap();
     result.patches = static_cast<int>(patches_.size());
     const int trees = static_cast<int>(forest_.trees.size());
     std::vector<Hypothesis> previous;
@@ -103,13 +158,16 @@ class Inference {
       reportProgress(progress_, "latent-class iterations", it, options_.iterations + 1);
       const bool final_round = it == options_.iterations;
       const std::vector<int> voting = final_round ? allTrees() : treesForIteration(it);
-      std::vector<Vote> votes;
       cv::Mat vote_map, z_map;
-      castVotes(voting, &votes, &vote_map, &z_map);
+      castVotes(voting, &vote_map, &z_map);
+      times.voting += clock.lap();
       // Rendering-based verification only for the final answer: the iterations only need
       // to know which patches are consensus, and the paper's single mode serves that.
       verify_now_ = final_round;
-      std::vector<Hypothesis> hypotheses = localise(votes, vote_map, z_map);
+      verification_seconds_ = 0.0;
+      std::vector<Hypothesis> hypotheses = localise(voting, it, vote_map, z_map);
+      times.verification += verification_seconds_;
+      times.localisation += clock.lap() - verification_seconds_;
       for (Hypothesis& h : hypotheses) {
         h.first_iteration = it;
         for (const Hypothesis& p : previous) {
@@ -119,7 +177,7 @@ class Inference {
       // The trace shows the leaf probabilities this iteration voted with (before its update).
       cv::Mat foreground_map = options_.keep_trace || final_round ? foregroundMap() : cv::Mat();
       std::vector<uint8_t> foreground;
-      labelForeground(hypotheses, &foreground);
+      labelForeground(hypotheses, final_round || options_.keep_trace, &foreground);
       const bool any_valid = std::any_of(hypotheses.begin(), hypotheses.end(), [](const Hypothesis& h) { return h.valid; });
       if (!final_round && any_valid) {
         // Co-training: the trees that did not vote learn from the labels the others produced.
@@ -130,9 +188,11 @@ class Inference {
           if (std::find(voting.begin(), voting.end(), t) == voting.end()) learners.push_back(t);
         updateLeafProbabilities(learners.empty() ? voting : learners, foreground);
       }
+      times.labelling += clock.lap();
       if (final_round) {
         segment(&hypotheses, foreground_map);
         if (options_.icp_refine && model_ != nullptr) refine(&hypotheses);
+        times.refinement += clock.lap();
       }
       if (options_.keep_trace) {
         IterationTrace trace;
@@ -191,14 +251,23 @@ class Inference {
   void descendOnce() {
     const size_t trees = forest_.trees.size();
     leaves_.assign(patches_.size() * trees, 0);
-    tbb::parallel_for(size_t(0), patches_.size(), [&](size_t i) {
-      const cv::Point c = patches_[i].pixel;
-      for (size_t t = 0; t < trees; ++t) {
-        leaves_[i * trees + t] = forest_.trees[t].descend([&](const PatchTemplate& templ, float tau) {
-          return patchSimilarityExceeds(templ, image_, k_, c, forest_.patch, tau);
-        });
-      }
-    });
+    const PatchProbe probe(image_, k_, forest_.patch);
+    // One tree at a time over all patches (in image order): that tree's templates stay in
+    // cache while the patches go down it.
+    for (size_t t = 0; t < trees; ++t) {
+      const Tree& tree = forest_.trees[t];
+      std::vector<PackedTemplate> packed(tree.nodes.size());
+      for (size_t n = 0; n < tree.nodes.size(); ++n)
+        if (!tree.nodes[n].isLeaf()) packed[n] = PackedTemplate(tree.nodes[n].templ);
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, patches_.size(), 256), [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t i = range.begin(); i != range.end(); ++i) {
+          const cv::Point c = patches_[i].pixel;
+          int n = 0;
+          while (!tree.nodes[n].isLeaf()) n = probe.exceeds(packed[n], c, tree.nodes[n].tau) ? tree.nodes[n].right : tree.nodes[n].left;
+          leaves_[i * trees + t] = tree.nodes[n].leaf;
+        }
+      });
+    }
   }
 
   void initialiseLeafProbabilities() {
@@ -206,33 +275,67 @@ class Inference {
     for (size_t t = 0; t < forest_.trees.size(); ++t) p_fg_[t].assign(forest_.trees[t].leaves.size(), 1.0f);
   }
 
-  void castVotes(const std::vector<int>& voting, std::vector<Vote>* votes, cv::Mat* vote_map, cv::Mat* z_map) {
+  // Every (patch, tree, leaf mode) vote's centre, rotation and pixel, computed once. Votes
+  // whose centre falls behind the camera or outside the image are dropped here, once. Each
+  // tree's votes are kept in pixel order, with where each image row starts: a round's
+  // accumulation into the vote map then walks the map once (random pixels per vote made it
+  // the slowest part), and gathering the votes near a peak reads only the rows around it.
+  void cacheVotes() {
     const size_t trees = forest_.trees.size();
+    const int cols = image_.depth_mm.cols, rows = image_.depth_mm.rows;  // Intrinsics may not know the size
+    votes_.assign(trees, {});
+    vote_rows_.assign(trees, {});
+    weights_.assign(trees, {});
+    tbb::parallel_for(size_t(0), trees, [&](size_t t) {
+      std::vector<Vote>& out = votes_[t];
+      out.reserve(patches_.size() * 2);
+      for (size_t i = 0; i < patches_.size(); ++i) {
+        const TestPatch& p = patches_[i];
+        const int l = leaves_[i * trees + t];
+        for (const VoteMode& m : forest_.trees[t].leaves[l].modes) {
+          Vote c;
+          c.patch = static_cast<int>(i);
+          c.centre = p.point + p.ray * m.offset_in_ray;
+          c.rotation = p.ray * m.rotation_in_ray;
+          if (!(c.centre.z() > 0.0f)) continue;
+          c.u = static_cast<float>(k_.fx * c.centre.x() / c.centre.z() + k_.cx);
+          c.v = static_cast<float>(k_.fy * c.centre.y() / c.centre.z() + k_.cy);
+          const int u = static_cast<int>(std::lround(c.u));
+          const int w = static_cast<int>(std::lround(c.v));
+          if (u < 0 || w < 0 || u >= cols || w >= rows) continue;
+          c.pixel = w * cols + u;
+          c.leaf = l;
+          c.mode_weight = m.weight;
+          out.push_back(c);
+        }
+      }
+      std::stable_sort(out.begin(), out.end(), [](const Vote& a, const Vote& b) { return a.pixel < b.pixel; });
+      std::vector<int>& starts = vote_rows_[t];
+      starts.assign(rows + 1, 0);
+      for (const Vote& c : out) ++starts[c.pixel / cols + 1];
+      for (int y = 0; y < rows; ++y) starts[y + 1] += starts[y];
+      weights_[t].assign(out.size(), 0.0f);
+    });
+  }
+
+  // The round's weights of the voting trees' votes and the 2D vote map (with the weighted
+  // depth, for each peak's distance).
+  void castVotes(const std::vector<int>& voting, cv::Mat* vote_map, cv::Mat* z_map) {
     *vote_map = cv::Mat::zeros(image_.depth_mm.size(), CV_32F);
     *z_map = cv::Mat::zeros(image_.depth_mm.size(), CV_32F);
+    float* mass = vote_map->ptr<float>();
+    float* depth = z_map->ptr<float>();
     const float per_tree = 1.0f / static_cast<float>(voting.size());
-    for (size_t i = 0; i < patches_.size(); ++i) {
-      const TestPatch& p = patches_[i];
-      for (int t : voting) {
-        const int l = leaves_[i * trees + t];
-        const float pfg = p_fg_[t][l];
-        if (pfg <= 0.0f) continue;
-        for (const VoteMode& m : forest_.trees[t].leaves[l].modes) {
-          Vote v;
-          v.patch = static_cast<int>(i);
-          v.centre = p.point + p.ray * m.offset_in_ray;
-          v.rotation = p.ray * m.rotation_in_ray;
-          v.weight = pfg * m.weight * per_tree;  // Eq. 6-7: p(E | fg) p(fg), averaged over trees
-          if (!(v.centre.z() > 0.0f)) continue;
-          v.u = static_cast<float>(k_.fx * v.centre.x() / v.centre.z() + k_.cx);
-          v.v = static_cast<float>(k_.fy * v.centre.y() / v.centre.z() + k_.cy);
-          const int u = static_cast<int>(std::lround(v.u));
-          const int w = static_cast<int>(std::lround(v.v));
-          if (u < 0 || w < 0 || u >= vote_map->cols || w >= vote_map->rows) continue;
-          vote_map->at<float>(w, u) += v.weight;
-          z_map->at<float>(w, u) += v.weight * v.centre.z();
-          votes->push_back(v);
-        }
+    for (int t : voting) {
+      const std::vector<float>& p_fg = p_fg_[t];
+      const std::vector<Vote>& votes = votes_[t];
+      std::vector<float>& weights = weights_[t];
+      for (size_t i = 0; i < votes.size(); ++i) {
+        const Vote& c = votes[i];
+        const float w = p_fg[c.leaf] * c.mode_weight * per_tree;  // Eq. 6-7: p(E | fg) p(fg), averaged over trees
+        weights[i] = w;
+        mass[c.pixel] += w;
+        depth[c.pixel] += w * c.centre.z();
       }
     }
     if (options_.vote_sigma_px > 0.0) {
@@ -247,124 +350,186 @@ class Inference {
     return std::max(1.0, M_PI * r_px * r_px / (options_.stride_px * options_.stride_px));
   }
 
-  std::vector<Hypothesis> localise(const std::vector<Vote>& votes, const cv::Mat& vote_map, const cv::Mat& z_map) {
-    std::vector<Hypothesis> out;
-    std::vector<std::vector<int>> supports;  // patches supporting each of `out`
+  // One vote peak on its way to a hypothesis.
+  struct Peak {
+    cv::Point pixel;
+    double radius_px = 0.0;
+    bool found = false;                   // votes converged to a translation
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    std::vector<VoteRef> support;
+    std::vector<Eigen::Quaternionf> candidates;
+    std::vector<double> agreement;        // verification score of each candidate
+  };
+
+  // Stage 1: the top N peaks of the 2D vote map with non-maximum suppression (a disc of the
+  // object's half diameter at the peak's depth), in order of mass.
+  std::vector<Peak> findPeaks(const cv::Mat& vote_map, const cv::Mat& z_map) const {
+    std::vector<Peak> peaks;
     cv::Mat remaining = vote_map.clone();
+    for (int n = 0; n < options_.max_hypotheses; ++n) {
+      double max_value;
+      Peak p;
+      cv::minMaxLoc(remaining, nullptr, &max_value, nullptr, &p.pixel);
+      if (max_value <= 0.0) break;
+      const double z_peak = z_map.at<float>(p.pixel) / std::max(1e-9f, vote_map.at<float>(p.pixel));
+      p.radius_px = 0.5 * forest_.diameter_mm * k_.fx / std::max(50.0, z_peak);
+      cv::circle(remaining, p.pixel, static_cast<int>(std::ceil(p.radius_px)), cv::Scalar(0), cv::FILLED);
+      peaks.push_back(std::move(p));
+    }
+    return peaks;
+  }
+
+  // Stages 2 and 3 for one peak: mean shift in 3D over the votes that project near it, then
+  // the rotation modes given the translation (kernel density over the supporting votes'
+  // rotations, the densest first; `wanted` of them, plus their half turns when verifying).
+  void shiftToMode(const std::vector<int>& voting, int wanted, bool with_half_turns, std::mt19937_64& rng, Peak* p) const {
     const double h = options_.translation_bandwidth * forest_.diameter_mm;
     const double rot_sigma = options_.rotation_bandwidth_deg * M_PI / 180.0;
     const double cos_half_sigma = std::cos(0.5 * std::min(rot_sigma, M_PI));
-    const double cos_half_agreeing = std::cos(0.5 * std::min(1.5 * rot_sigma, M_PI));
-    for (int n = 0; n < options_.max_hypotheses; ++n) {
-      double max_value;
-      cv::Point peak;
-      cv::minMaxLoc(remaining, nullptr, &max_value, nullptr, &peak);
-      if (max_value <= 0.0) break;
-      const double z_peak = z_map.at<float>(peak) / std::max(1e-9f, vote_map.at<float>(peak));
-      const double radius_px = 0.5 * forest_.diameter_mm * k_.fx / std::max(50.0, z_peak);
-      cv::circle(remaining, peak, static_cast<int>(std::ceil(radius_px)), cv::Scalar(0), cv::FILLED);  // NMS
-      // Stage 2: mean shift in 3D over the votes that project near the peak.
-      std::vector<const Vote*> near;
-      const double r2 = radius_px * radius_px;
-      for (const Vote& v : votes) {
+    std::vector<VoteRef> near;
+    const double r2 = p->radius_px * p->radius_px;
+    const cv::Point peak = p->pixel;
+    const int rows = image_.depth_mm.rows;
+    const int first_row = std::clamp(static_cast<int>(std::floor(peak.y - p->radius_px)), 0, rows - 1);
+    const int last_row = std::clamp(static_cast<int>(std::ceil(peak.y + p->radius_px)), 0, rows - 1);
+    for (int tree : voting) {
+      const std::vector<Vote>& votes = votes_[tree];
+      const std::vector<float>& weights = weights_[tree];
+      for (int i = vote_rows_[tree][first_row]; i < vote_rows_[tree][last_row + 1]; ++i) {
+        const Vote& v = votes[i];
         const double du = v.u - peak.x, dw = v.v - peak.y;
-        if (du * du + dw * dw <= r2) near.push_back(&v);
+        if (weights[i] > 0.0f && du * du + dw * dw <= r2) near.push_back({&v, weights[i]});
       }
-      if (near.empty()) continue;
-      Eigen::Vector3d t = Eigen::Vector3d::Zero();
-      double wsum = 0.0;
-      for (const Vote* v : near) t += v->weight * v->centre.cast<double>(), wsum += v->weight;
-      t /= wsum;
-      for (int iter = 0; iter < 30; ++iter) {
-        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-        double ws = 0.0;
-        for (const Vote* v : near) {
-          const double k = v->weight * std::exp(-(v->centre.cast<double>() - t).squaredNorm() / (2 * h * h));
-          sum += k * v->centre.cast<double>(), ws += k;
-        }
-        if (ws <= 0.0) break;
-        const Eigen::Vector3d next = sum / ws;
-        const bool done = (next - t).norm() < 0.01 * h;
-        t = next;
-        if (done) break;
+    }
+    if (near.empty()) return;
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    double wsum = 0.0;
+    for (const VoteRef& v : near) t += v.weight * v->centre.cast<double>(), wsum += v.weight;
+    t /= wsum;
+    const float inv_h2 = static_cast<float>(1.0 / (h * h));
+    for (int iter = 0; iter < 30; ++iter) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      double ws = 0.0;
+      const Eigen::Vector3f tf = t.cast<float>();
+      for (const VoteRef& v : near) {
+        const float k = v.weight * translation_kernel_((v->centre - tf).squaredNorm() * inv_h2);
+        if (k == 0.0f) continue;
+        sum += static_cast<double>(k) * v->centre.cast<double>(), ws += k;
       }
-      std::vector<const Vote*> support;
-      for (const Vote* v : near) {
-        if ((v->centre.cast<double>() - t).norm() <= 2.0 * h) support.push_back(v);
+      if (ws <= 0.0) break;
+      const Eigen::Vector3d next = sum / ws;
+      const bool done = (next - t).norm() < 0.01 * h;
+      t = next;
+      if (done) break;
+    }
+    std::vector<VoteRef>& support = p->support;
+    for (const VoteRef& v : near) {
+      if ((v->centre.cast<double>() - t).norm() <= 2.0 * h) support.push_back(v);
+    }
+    if (support.empty()) return;
+    std::vector<VoteRef> sample = support;
+    if (sample.size() > 300) {
+      std::shuffle(sample.begin(), sample.end(), rng);
+      sample.resize(300);
+    }
+    std::vector<double> density(sample.size(), 0.0);
+    for (size_t i = 0; i < sample.size(); ++i) {
+      double sum = 0.0;
+      for (const VoteRef& v : sample) sum += v.weight * rotation_kernel_(sample[i]->rotation, v->rotation);
+      density[i] = sum;
+    }
+    std::vector<Eigen::Quaternionf>& candidates = p->candidates;
+    std::vector<bool> taken(sample.size(), false);
+    while (static_cast<int>(candidates.size()) < wanted) {
+      int best = -1;
+      for (size_t i = 0; i < sample.size(); ++i)
+        if (!taken[i] && (best < 0 || density[i] > density[best])) best = static_cast<int>(i);
+      if (best < 0) break;
+      const Eigen::Quaternionf ref = sample[best]->rotation;
+      QuaternionMean mode(ref);
+      for (const VoteRef& v : support) {
+        if (withinAngle(ref, v->rotation, cos_half_sigma)) mode.add(v->rotation, v.weight);
       }
-      if (support.empty()) continue;
-      // Stage 3: the rotation mode given the translation: kernel density over the supporting
-      // votes' rotations, the densest first; with a mesh, several modes are verified against
-      // the depth and the best kept.
-      std::vector<const Vote*> sample = support;
-      if (sample.size() > 300) {
-        std::shuffle(sample.begin(), sample.end(), rng_);
-        sample.resize(300);
+      candidates.push_back(mode.mean());
+      for (size_t i = 0; i < sample.size(); ++i) taken[i] = taken[i] || withinAngle(ref, sample[i]->rotation, cos_half_sigma);
+    }
+    if (candidates.empty()) return;
+    if (with_half_turns) {
+      // Half turns about the model axes: the poses that orientation-only features confuse
+      // with the true one on box- and cylinder-like objects.
+      const size_t modes = candidates.size();
+      for (size_t c = 0; c < modes; ++c) {
+        for (int a = 0; a < 3; ++a)
+          candidates.push_back(candidates[c] * Eigen::Quaternionf(Eigen::AngleAxisf(float(M_PI), Eigen::Vector3f::Unit(a))));
       }
-      std::vector<double> density(sample.size(), 0.0);
-      for (size_t i = 0; i < sample.size(); ++i) {
-        double sum = 0.0;
-        for (const Vote* v : sample) sum += v->weight * rotation_kernel_(sample[i]->rotation, v->rotation);
-        density[i] = sum;
+    }
+    p->centre = t;
+    p->found = true;
+  }
+
+  Rigid3d poseOf(const Eigen::Quaternionf& rotation, const Eigen::Vector3d& centre) const {
+    const Eigen::Matrix3d r = rotation.toRotationMatrix().cast<double>();
+    return Rigid3d(r, centre - r * forest_.centre_in_model.cast<double>());
+  }
+
+  // The peaks are independent once found: their mean shifts, and then every verification
+  // render, run in parallel (each peak its own random stream, so results do not depend on
+  // the scheduling).
+  std::vector<Hypothesis> localise(const std::vector<int>& voting, int round, const cv::Mat& vote_map, const cv::Mat& z_map) {
+    std::vector<Peak> peaks = findPeaks(vote_map, z_map);
+    const bool verify = verify_now_ && model_ != nullptr && options_.verify_rotations > 0;
+    const int wanted = verify ? options_.verify_rotations : 1;
+    tbb::parallel_for(size_t(0), peaks.size(), [&](size_t n) {
+      std::mt19937_64 rng(options_.seed * 1000003u + static_cast<uint64_t>(round) * 1009u + n);
+      shiftToMode(voting, wanted, verify, rng, &peaks[n]);
+    });
+    if (verify) {
+      Stopwatch verifying;
+      std::vector<std::pair<size_t, size_t>> jobs;  // (peak, candidate)
+      for (size_t n = 0; n < peaks.size(); ++n) {
+        peaks[n].agreement.assign(peaks[n].candidates.size(), -1.0);
+        for (size_t c = 0; c < peaks[n].candidates.size(); ++c) jobs.emplace_back(n, c);
       }
-      const bool verify = verify_now_ && model_ != nullptr && options_.verify_rotations > 0;
-      const int wanted = verify ? options_.verify_rotations : 1;
-      std::vector<Eigen::Quaternionf> candidates;
-      std::vector<bool> taken(sample.size(), false);
-      while (static_cast<int>(candidates.size()) < wanted) {
-        int best = -1;
-        for (size_t i = 0; i < sample.size(); ++i)
-          if (!taken[i] && (best < 0 || density[i] > density[best])) best = static_cast<int>(i);
-        if (best < 0) break;
-        const Eigen::Quaternionf ref = sample[best]->rotation;
-        QuaternionMean mode(ref);
-        for (const Vote* v : support) {
-          if (withinAngle(ref, v->rotation, cos_half_sigma)) mode.add(v->rotation, v->weight);
-        }
-        candidates.push_back(mode.mean());
-        for (size_t i = 0; i < sample.size(); ++i) taken[i] = taken[i] || withinAngle(ref, sample[i]->rotation, cos_half_sigma);
-      }
-      if (candidates.empty()) continue;
-      Eigen::Quaternionf rotation = candidates.front();
+      tbb::enumerable_thread_specific<RenderResult> buffers;
+      tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
+        Peak& p = peaks[jobs[j].first];
+        p.agreement[jobs[j].second] = verificationScore(*model_, poseOf(p.candidates[jobs[j].second], p.centre), image_, k_,
+                                                        forest_.modalities, options_.verify_tolerance_mm, &buffers.local());
+      });
+      verification_seconds_ += verifying.lap();
+    }
+    const double rot_sigma = options_.rotation_bandwidth_deg * M_PI / 180.0;
+    const double cos_half_agreeing = std::cos(0.5 * std::min(1.5 * rot_sigma, M_PI));
+    std::vector<Hypothesis> out;
+    std::vector<std::vector<int>> supports;  // patches supporting each of `out`
+    for (Peak& p : peaks) {
+      if (!p.found) continue;
+      Eigen::Quaternionf rotation = p.candidates.front();
       double agreement = 1.0;
       if (verify) {
-        // Half turns about the model axes: the poses that orientation-only features confuse
-        // with the true one on box- and cylinder-like objects.
-        const size_t modes = candidates.size();
-        for (size_t c = 0; c < modes; ++c) {
-          for (int a = 0; a < 3; ++a) {
-            const Eigen::Vector3f axis = Eigen::Vector3f::Unit(a);
-            candidates.push_back(candidates[c] * Eigen::Quaternionf(Eigen::AngleAxisf(float(M_PI), axis)));
-          }
-        }
         agreement = -1.0;
-        for (const Eigen::Quaternionf& c : candidates) {
-          const double a = verificationScore(c, t);
-          if (a > agreement) agreement = a, rotation = c;
-        }
+        for (size_t c = 0; c < p.candidates.size(); ++c)
+          if (p.agreement[c] > agreement) agreement = p.agreement[c], rotation = p.candidates[c];
       }
       // The score counts the votes that agree on the whole pose: near in translation and
       // within the rotation kernel of the chosen rotation. Clutter can pile translation
       // votes on a peak; it rarely agrees on the rotation too.
       double mass = 0.0;
-      std::vector<const Vote*> agreeing;
-      for (const Vote* v : support) {
-        if (withinAngle(rotation, v->rotation, cos_half_agreeing)) agreeing.push_back(v), mass += v->weight;
+      std::vector<int> agreeing;
+      for (const VoteRef& v : p.support) {
+        if (withinAngle(rotation, v->rotation, cos_half_agreeing)) agreeing.push_back(v->patch), mass += v.weight;
       }
-      support = std::move(agreeing);
       Hypothesis hyp;
       hyp.obj_id = forest_.obj_id;
-      hyp.centre_in_cam = t;
-      const Eigen::Matrix3d r = rotation.toRotationMatrix().cast<double>();
-      hyp.cam_from_model = Rigid3d(r, t - r * forest_.centre_in_model.cast<double>());
-      hyp.vote_score = mass / expectedPatches(t.z());
+      hyp.centre_in_cam = p.centre;
+      hyp.cam_from_model = poseOf(rotation, p.centre);
+      hyp.vote_score = mass / expectedPatches(p.centre.z());
       hyp.depth_agreement = agreement;
       hyp.score = hyp.vote_score * agreement;
       hyp.valid = verify ? agreement >= options_.min_verification && hyp.vote_score >= options_.min_vote_score
                          : hyp.vote_score >= options_.min_score;
       out.push_back(hyp);
-      supports.emplace_back();  // remembered for Eq. 8
-      for (const Vote* v : support) supports.back().push_back(v->patch);
+      supports.push_back(std::move(agreeing));  // remembered for Eq. 8
     }
     // Two peaks on the same object: keep the stronger.
     std::vector<size_t> order(out.size());
@@ -383,86 +548,22 @@ class Inference {
     return kept;
   }
 
-  // How well the model rendered at a pose explains the image: the product of
-  //  - depth: of the rendered pixels with a measurement, the fraction within tolerance,
-  //    counting measurements in front (an occluder) as neither for nor against and behind
-  //    (seeing through where the object should be) as against;
-  //  - appearance: LINEMOD's holistic test on the render, the mean response of the rendered
-  //    gradient and normal labels against the image's spread labels at the same pixels.
-  // Depth alone cannot tell a cup's handle side (a few percent of its pixels); the edges can.
-  double verificationScore(const Eigen::Quaternionf& rotation, const Eigen::Vector3d& centre) {
-    const Eigen::Matrix3d r = rotation.toRotationMatrix().cast<double>();
-    const Rigid3d pose(r, centre - r * forest_.centre_in_model.cast<double>());
-    RenderOptions render_options;
-    render_options.want_colour = true;
-    renderInto(k_, {{model_, pose}}, render_options, &verify_buffer_);
-    const cv::Rect box = verify_buffer_.drawn;
-    if (box.area() == 0) return 0.0;
-    long inliers = 0, against = 0;
-    const float tol = static_cast<float>(options_.verify_tolerance_mm);
-    for (int y = box.y; y < box.y + box.height; ++y) {
-      const float* rendered = verify_buffer_.depth_mm.ptr<float>(y);
-      const float* measured = image_.depth_mm.ptr<float>(y);
-      for (int x = box.x; x < box.x + box.width; ++x) {
-        if (!(rendered[x] > 0.0f) || !(measured[x] > 0.0f)) continue;
-        const float d = measured[x] - rendered[x];
-        if (std::abs(d) <= tol) ++inliers;
-        else if (d > tol) ++against;
-      }
-    }
-    const double depth = inliers + against > 0 ? static_cast<double>(inliers) / static_cast<double>(inliers + against) : 0.0;
-    // Appearance on the render's own crop (cheap: the object's box only).
-    const cv::Rect crop = (box + cv::Size(4, 4) - cv::Point(2, 2)) & cv::Rect(0, 0, k_.width, k_.height);
-    Intrinsics kc = k_;
-    kc.cx -= crop.x, kc.cy -= crop.y, kc.width = crop.width, kc.height = crop.height;
-    const Modalities rendered = computeModalities(verify_buffer_.colour(crop).clone(), verify_buffer_.depth_mm(crop).clone(), kc, forest_.modalities);
-    const ResponseTable& lut = responseTable();
-    double sum = 0.0;
-    long n = 0;
-    for (int y = 0; y < crop.height; y += 2) {
-      for (int x = 0; x < crop.width; x += 2) {
-        const uint8_t g = rendered.gradient.at<uint8_t>(y, x), nn = rendered.normal.at<uint8_t>(y, x);
-        if (g) sum += lut.gradient[std::countr_zero(g)][image_.gradient_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;
-        if (nn) sum += lut.normal[std::countr_zero(nn)][image_.normal_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;
-      }
-    }
-    const double appearance = n > 0 ? sum / static_cast<double>(n) : 0.0;
-    // Colour, as LINEMOD's final colour check: on pixels where the depth agrees, the fraction
-    // whose chromaticity (r, g, b) / (r + g + b) matches the render's within 0.08. Gradients
-    // are orientation-only (mod 180 degrees), so a box turned half a turn looks the same to
-    // them; a red button on the wrong side does not look the same to this.
-    long colour_match = 0, colour_total = 0;
-    if (!image_.colour.empty()) {
-      for (int y = box.y; y < box.y + box.height; y += 2) {
-        for (int x = box.x; x < box.x + box.width; x += 2) {
-          const float rz = verify_buffer_.depth_mm.at<float>(y, x), mz = image_.depth_mm.at<float>(y, x);
-          if (!(rz > 0.0f) || !(mz > 0.0f) || std::abs(mz - rz) > tol) continue;
-          const cv::Vec3b a = verify_buffer_.colour.at<cv::Vec3b>(y, x), b = image_.colour.at<cv::Vec3b>(y, x);
-          const float sa = 1.0f + a[0] + a[1] + a[2], sb = 1.0f + b[0] + b[1] + b[2];
-          const float d = std::abs(a[0] / sa - b[0] / sb) + std::abs(a[1] / sa - b[1] / sb) + std::abs(a[2] / sa - b[2] / sb);
-          colour_match += d < 0.08f;
-          ++colour_total;
-        }
-      }
-    }
-    const double colour = colour_total > 0 ? static_cast<double>(colour_match) / colour_total : appearance;
-    return depth * (0.5 * appearance + 0.5 * colour);
-  }
-
   // Eq. 8: a patch is foreground when it voted for a valid hypothesis and lies within the
   // foreground radius of its centre; consensus masks are painted on the way.
-  void labelForeground(std::vector<Hypothesis>& hypotheses, std::vector<uint8_t>* fg) {
+  // The masks are painted only when someone will look at them (the trace, the final answer).
+  void labelForeground(std::vector<Hypothesis>& hypotheses, bool paint_masks, std::vector<uint8_t>* fg) {
     fg->assign(patches_.size(), 0);
     const double radius = options_.foreground_radius * forest_.diameter_mm;
     const int half = options_.stride_px / 2;
     for (size_t h = 0; h < hypotheses.size(); ++h) {
       Hypothesis& hyp = hypotheses[h];
-      hyp.consensus_mask = cv::Mat::zeros(image_.depth_mm.size(), CV_8U);
+      if (paint_masks) hyp.consensus_mask = cv::Mat::zeros(image_.depth_mm.size(), CV_8U);
       for (int p : hypothesis_support_[h]) {
         if ((patches_[p].point.cast<double>() - hyp.centre_in_cam).norm() > radius) continue;
+        if (hyp.valid) (*fg)[p] = 1;
+        if (!paint_masks) continue;
         const cv::Rect cell(patches_[p].pixel.x - half, patches_[p].pixel.y - half, options_.stride_px, options_.stride_px);
         hyp.consensus_mask(cell & cv::Rect(0, 0, hyp.consensus_mask.cols, hyp.consensus_mask.rows)).setTo(255);
-        if (hyp.valid) (*fg)[p] = 1;
       }
     }
   }
@@ -532,12 +633,16 @@ class Inference {
   const Intrinsics& k_;
   const DetectorOptions& options_;
   const ObjectModel* model_;
-  RenderResult verify_buffer_;
   bool verify_now_ = false;
   std::mt19937_64 rng_;
   RotationKernel rotation_kernel_;
+  TranslationKernel translation_kernel_;
   std::vector<TestPatch> patches_;
   std::vector<int> leaves_;                // [patch * trees + tree]
+  std::vector<std::vector<Vote>> votes_;   // [tree], in pixel order
+  std::vector<std::vector<int>> vote_rows_;  // [tree][row]: where the row's votes start (rows + 1)
+  std::vector<std::vector<float>> weights_;  // [tree][vote]: the current round's weights
+  double verification_seconds_ = 0.0;      // of the current localise()
   std::vector<std::vector<float>> p_fg_;   // [tree][leaf]
   std::vector<std::vector<int>> hypothesis_support_;  // of the last localise()
 };

@@ -87,11 +87,22 @@ struct IterationTrace {
   std::vector<Hypothesis> hypotheses;
 };
 
+// Where the time of one detection went, in seconds (the bench prints it; the inspector shows it).
+struct StageSeconds {
+  double descent = 0.0;       // sampling the patches and passing them down every tree, once
+  double voting = 0.0;        // the votes of every leaf reached, once; per round their weights, the 2D vote map
+  double localisation = 0.0;  // all rounds: peaks, 3D mean shift, rotation modes (without verification)
+  double verification = 0.0;  // final round: rendering and scoring the rotation candidates
+  double labelling = 0.0;     // all rounds: Eq. 8 labels, Eq. 9 updates, the trace's maps
+  double refinement = 0.0;    // final round: segmentation and ICP
+};
+
 struct DetectionResult {
   std::vector<Hypothesis> hypotheses;  // final, sorted by score (valid and not)
   std::vector<IterationTrace> trace;   // iterations 0..K (K = the final vote), when kept
   int patches = 0;
   double seconds = 0.0;
+  StageSeconds stages;
 };
 
 // Eq. 9 for one tree: each leaf reached by at least one patch gets the fraction of those

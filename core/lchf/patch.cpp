@@ -1,5 +1,6 @@
 #include "lchf/patch.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <opencv2/imgproc.hpp>

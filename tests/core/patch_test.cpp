@@ -1,4 +1,5 @@
 #include "lchf/patch.h"
+#include "lchf/patch_probe.h"
 
 #include <gtest/gtest.h>
 
@@ -166,6 +167,38 @@ TEST(Patch, EarlyExitDecidesLikeTheFullSum) {
     }
   }
   EXPECT_GT(checked, 500);
+}
+
+// The packed probe the descent uses decides exactly as the reference sum, on every pixel of
+// the image (borders, no depth, features outside), with the z-check on and off, on its AVX2
+// path (where the CPU has it) and its scalar path.
+TEST(Patch, PackedProbeDecidesLikeTheFullSum) {
+  const CupPatch c = cupPatch();
+  const PackedTemplate packed(c.templ);
+  int checked = 0, above = 0;
+  for (bool simd : {true, false}) {
+    for (double z_check : {c.options.z_check_mm, 0.0}) {
+      PatchOptions options = c.options;
+      options.z_check_mm = z_check;
+      const PatchProbe probe(c.modalities, kCamera, options, simd);
+      if (simd && !probe.usesSimd()) std::printf("no AVX2 on this CPU: the scalar path twice\n");
+      for (int y = 0; y < c.modalities.depth_mm.rows; y += 5) {
+        for (int x = 0; x < c.modalities.depth_mm.cols; x += 5) {
+          const float s = patchSimilarity(c.templ, c.modalities, kCamera, {x, y}, options);
+          for (float tau : {0.0f, 0.2f, 0.45f, 0.7f, 0.95f}) {
+            if (std::abs(s - tau) < 2e-4f) continue;
+            ASSERT_EQ(probe.exceeds(packed, {x, y}, tau), s > tau)
+                << x << "," << y << " tau " << tau << " z-check " << z_check << " simd " << probe.usesSimd();
+            ++checked;
+            above += s > tau;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 100000);
+  EXPECT_GT(above, 600);  // both answers occur
+  EXPECT_LT(above, checked - 600);
 }
 
 }  // namespace lchf::detector

@@ -1,0 +1,143 @@
+#include "lchf/patch_probe.h"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace lchf::detector {
+
+namespace {
+
+constexpr int kBlock = 8;
+
+// As patch.cpp rounds feature offsets (halves away from zero), so both decide alike.
+inline int roundToInt(float v) { return static_cast<int>(v + (v >= 0.0f ? 0.5f : -0.5f)); }
+
+}  // namespace
+
+PackedTemplate::PackedTemplate(const PatchTemplate& templ) : count(static_cast<int>(templ.features.size())) {
+  const size_t padded = (templ.features.size() + kBlock - 1) / kBlock * kBlock;
+  dx_mm.assign(padded, 0.0f), dy_mm.assign(padded, 0.0f), dz_mm.assign(padded, 0.0f);
+  lut_offset.assign(padded, 0), byte_shift.assign(padded, 0);
+  for (size_t i = 0; i < templ.features.size(); ++i) {
+    const PatchFeature& f = templ.features[i];
+    const int m = static_cast<int>(f.modality);
+    dx_mm[i] = f.dx_mm, dy_mm[i] = f.dy_mm, dz_mm[i] = f.dz_mm;
+    lut_offset[i] = (m * kBins + f.bin) * 256;
+    byte_shift[i] = 8 * m;
+  }
+}
+
+PatchProbe::PatchProbe(const Modalities& image, const Intrinsics& k, const PatchOptions& options, bool allow_simd)
+    : cols_(image.depth_mm.cols), rows_(image.depth_mm.rows), fx_(static_cast<float>(k.fx)), fy_(static_cast<float>(k.fy)),
+      tolerance_(static_cast<float>(options.z_check_mm)) {
+  static_assert(sizeof(ResponseTable) == 2 * kBins * 256 * sizeof(float), "the table is read as one array");
+  lut_ = &responseTable().gradient[0][0];
+  simd_ = allow_simd && __builtin_cpu_supports("avx2");
+  cells_.resize(static_cast<size_t>(cols_) * rows_);
+  for (int y = 0; y < rows_; ++y) {
+    const float* z = image.depth_mm.ptr<float>(y);
+    const uint8_t* g = image.gradient_spread.empty() ? nullptr : image.gradient_spread.ptr<uint8_t>(y);
+    const uint8_t* n = image.normal_spread.empty() ? nullptr : image.normal_spread.ptr<uint8_t>(y);
+    Cell* out = &cells_[static_cast<size_t>(y) * cols_];
+    for (int x = 0; x < cols_; ++x) {
+      out[x].z = z[x];
+      out[x].spread[0] = g ? g[x] : 0;
+      out[x].spread[1] = n ? n[x] : 0;
+    }
+  }
+}
+
+bool PatchProbe::exceeds(const PackedTemplate& templ, cv::Point centre, float tau) const {
+  if (templ.count == 0) return 0.0f > tau;
+  const float zc = cells_[static_cast<size_t>(centre.y) * cols_ + centre.x].z;
+  if (!(zc > 0.0f)) return 0.0f > tau;  // no depth, no scale (Eq. 5): similarity 0
+  return simd_ ? exceedsAvx2(templ, centre, zc, tau) : exceedsScalar(templ, centre, zc, tau);
+}
+
+bool PatchProbe::exceedsScalar(const PackedTemplate& t, cv::Point centre, float zc, float tau) const {
+  // patchSimilarityExceeds's decisions (sum / n against tau +- 1e-4) as sums, tested after
+  // each block of 8 so the loads of a block overlap.
+  const size_t n = static_cast<size_t>(t.count);
+  const float nf = static_cast<float>(n);
+  const float above = (tau + 1e-4f) * nf, below = (tau - 1e-4f) * nf;
+  const float sx = fx_ / zc, sy = fy_ / zc;
+  float sum = 0.0f;
+  size_t i = 0;
+  while (i < n) {
+    const size_t end = std::min(n, i + kBlock);
+    for (; i < end; ++i) {
+      const int x = centre.x + roundToInt(t.dx_mm[i] * sx);
+      const int y = centre.y + roundToInt(t.dy_mm[i] * sy);
+      const bool inside = x >= 0 && y >= 0 && x < cols_ && y < rows_;
+      const Cell& c = cells_[inside ? static_cast<size_t>(y) * cols_ + x : 0];
+      // Eq. 4: the depth profile must agree.
+      const bool depth_ok = tolerance_ <= 0.0f || (c.z > 0.0f && std::abs((zc - c.z) - t.dz_mm[i]) < tolerance_);
+      const float response = lut_[t.lut_offset[i] + c.spread[t.byte_shift[i] / 8]];
+      sum += inside && depth_ok ? response : 0.0f;
+    }
+    if (sum > above) return true;
+    if (sum + static_cast<float>(n - i) < below) return false;
+  }
+  return sum / nf > tau;
+}
+
+// Eight features at a time: offsets scaled and rounded exactly as the scalar path (separate
+// multiply and add, no fused multiply-add), the cells and the responses gathered. The running
+// sum used for the early exits is added in a different order (error ~1e-5, far inside the
+// 1e-4 x n margin); an undecided patch is summed again in feature order.
+__attribute__((target("avx2"))) bool PatchProbe::exceedsAvx2(const PackedTemplate& t, cv::Point centre, float zc,
+                                                               float tau) const {
+  const int n = t.count;
+  const float nf = static_cast<float>(n);
+  const float above = (tau + 1e-4f) * nf, below = (tau - 1e-4f) * nf;
+  const __m256 sx = _mm256_set1_ps(fx_ / zc), sy = _mm256_set1_ps(fy_ / zc);
+  const __m256 half = _mm256_set1_ps(0.5f), minus_half = _mm256_set1_ps(-0.5f), zero = _mm256_setzero_ps();
+  const __m256i cx = _mm256_set1_epi32(centre.x), cy = _mm256_set1_epi32(centre.y);
+  const __m256i cols = _mm256_set1_epi32(cols_), rows = _mm256_set1_epi32(rows_), minus_one = _mm256_set1_epi32(-1);
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), byte_mask = _mm256_set1_epi32(0xFF);
+  const __m256 zcv = _mm256_set1_ps(zc), tol = _mm256_set1_ps(tolerance_);
+  const __m256 sign = _mm256_set1_ps(-0.0f);
+  const bool check_depth = tolerance_ > 0.0f;
+  const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
+  const int* cell_words = reinterpret_cast<const int*>(cells_.data());
+  alignas(32) float responses[128];  // PatchOptions allows 63 + 63 features
+  float sum = 0.0f;
+  for (int i = 0; i < n; i += kBlock) {
+    const __m256 rx = _mm256_mul_ps(_mm256_loadu_ps(&t.dx_mm[i]), sx);
+    const __m256 ry = _mm256_mul_ps(_mm256_loadu_ps(&t.dy_mm[i]), sy);
+    const __m256i x = _mm256_add_epi32(cx, _mm256_cvttps_epi32(_mm256_add_ps(rx, _mm256_blendv_ps(minus_half, half, _mm256_cmp_ps(rx, zero, _CMP_GE_OQ)))));
+    const __m256i y = _mm256_add_epi32(cy, _mm256_cvttps_epi32(_mm256_add_ps(ry, _mm256_blendv_ps(minus_half, half, _mm256_cmp_ps(ry, zero, _CMP_GE_OQ)))));
+    __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(x, minus_one), _mm256_cmpgt_epi32(y, minus_one));
+    inside = _mm256_and_si256(inside, _mm256_and_si256(_mm256_cmpgt_epi32(cols, x), _mm256_cmpgt_epi32(rows, y)));
+    inside = _mm256_and_si256(inside, _mm256_cmpgt_epi32(_mm256_set1_epi32(n - i), lanes));  // padding lanes
+    const __m256i cell = _mm256_and_si256(inside, _mm256_add_epi32(_mm256_mullo_epi32(y, cols), x));
+    const __m256i word = _mm256_add_epi32(cell, cell);  // a cell is two 32-bit words
+    __m256 valid = _mm256_castsi256_ps(inside);
+    if (check_depth) {
+      const __m256 z = _mm256_i32gather_ps(cell_floats, word, 4);
+      const __m256 diff = _mm256_sub_ps(_mm256_sub_ps(zcv, z), _mm256_loadu_ps(&t.dz_mm[i]));
+      const __m256 ok = _mm256_and_ps(_mm256_cmp_ps(z, zero, _CMP_GT_OQ), _mm256_cmp_ps(_mm256_andnot_ps(sign, diff), tol, _CMP_LT_OQ));
+      valid = _mm256_and_ps(valid, ok);
+    }
+    const __m256i spread = _mm256_i32gather_epi32(cell_words + 1, word, 4);
+    const __m256i byte = _mm256_and_si256(_mm256_srlv_epi32(spread, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.byte_shift[i]))), byte_mask);
+    const __m256i entry = _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.lut_offset[i])), byte);
+    const __m256 response = _mm256_and_ps(valid, _mm256_i32gather_ps(lut_, entry, 4));
+    _mm256_store_ps(&responses[i], response);
+    // Horizontal sum of the block.
+    __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(response), _mm256_extractf128_ps(response, 1));
+    s4 = _mm_add_ps(s4, _mm_movehl_ps(s4, s4));
+    s4 = _mm_add_ss(s4, _mm_shuffle_ps(s4, s4, 1));
+    sum += _mm_cvtss_f32(s4);
+    const int remaining = std::max(0, n - i - kBlock);
+    if (sum > above) return true;
+    if (sum + static_cast<float>(remaining) < below) return false;
+  }
+  float ordered = 0.0f;
+  for (int i = 0; i < n; ++i) ordered += responses[i];
+  return ordered / nf > tau;
+}
+
+}  // namespace lchf::detector

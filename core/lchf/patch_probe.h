@@ -1,0 +1,55 @@
+#pragma once
+// The tree descent's patch test, S(X, T) > tau (Eq. 1 with Eq. 4-5), for many patches of one
+// image: what inference asks 30 million times per frame, so it is laid out for speed.
+//  - The image: each pixel's depth and both spread bytes packed into one 8-byte cell.
+//  - A template: its features as arrays (structure of arrays), padded to blocks of 8, so eight
+//    features are evaluated at once with AVX2 gathers where the CPU has them (checked at run
+//    time; the scalar path computes the same).
+// Decisions are exactly patchSimilarityExceeds()'s (tested on every pixel and threshold):
+// the early exits are taken only when certain, and an undecided patch ends with the sum in
+// feature order, as patchSimilarity() adds it. Hand-written because no library evaluates
+// LINEMOD features at per-patch scales.
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "geometry/camera.h"
+#include "lchf/modalities.h"
+#include "lchf/patch.h"
+
+namespace lchf::detector {
+
+struct PackedTemplate {
+  int count = 0;                      // features; the arrays are padded to a multiple of 8
+  std::vector<float> dx_mm, dy_mm, dz_mm;
+  std::vector<int32_t> lut_offset;    // (modality x kBins + bin) x 256 into the response table
+  std::vector<int32_t> byte_shift;    // 8 x modality: which spread byte of the cell
+  explicit PackedTemplate(const PatchTemplate& templ);
+  PackedTemplate() = default;
+};
+
+class PatchProbe {
+ public:
+  // `allow_simd` false forces the scalar path (the tests compare both).
+  PatchProbe(const Modalities& image, const Intrinsics& intrinsics, const PatchOptions& options, bool allow_simd = true);
+  bool exceeds(const PackedTemplate& templ, cv::Point centre, float tau) const;
+  bool usesSimd() const { return simd_; }
+
+ private:
+  struct Cell {
+    float z = 0.0f;
+    uint8_t spread[4] = {0, 0, 0, 0};  // [Modality]: gradient, normal; 2 bytes of padding
+  };
+  static_assert(sizeof(Cell) == 8);
+  bool exceedsScalar(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
+  bool exceedsAvx2(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
+
+  std::vector<Cell> cells_;
+  int cols_ = 0, rows_ = 0;
+  float fx_ = 0.0f, fy_ = 0.0f, tolerance_ = 0.0f;
+  const float* lut_ = nullptr;  // ResponseTable as one array: gradient rows, then normal rows
+  bool simd_ = false;
+};
+
+}  // namespace lchf::detector

@@ -1,0 +1,67 @@
+#include "lchf/verification.h"
+
+#include <bit>
+#include <cmath>
+
+namespace lchf::detector {
+
+double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Modalities& image, const Intrinsics& k,
+                         const ModalityOptions& modalities, double tolerance_mm, RenderResult* buffer) {
+  RenderResult& render = *buffer;
+  RenderOptions render_options;
+  render_options.want_colour = true;
+  renderInto(k, {{&model, pose}}, render_options, &render);
+  const cv::Rect box = render.drawn;
+  if (box.area() == 0) return 0.0;
+  long inliers = 0, against = 0;
+  const float tol = static_cast<float>(tolerance_mm);
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const float* rendered = render.depth_mm.ptr<float>(y);
+    const float* measured = image.depth_mm.ptr<float>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (!(rendered[x] > 0.0f) || !(measured[x] > 0.0f)) continue;
+      const float d = measured[x] - rendered[x];
+      if (std::abs(d) <= tol) ++inliers;
+      else if (d > tol) ++against;
+    }
+  }
+  const double depth = inliers + against > 0 ? static_cast<double>(inliers) / static_cast<double>(inliers + against) : 0.0;
+  // Appearance on the render's own crop (cheap: the object's box only).
+  const cv::Rect crop = (box + cv::Size(4, 4) - cv::Point(2, 2)) & cv::Rect(0, 0, k.width, k.height);
+  Intrinsics kc = k;
+  kc.cx -= crop.x, kc.cy -= crop.y, kc.width = crop.width, kc.height = crop.height;
+  const Modalities rendered = computeModalities(render.colour(crop).clone(), render.depth_mm(crop).clone(), kc, modalities);
+  const ResponseTable& lut = responseTable();
+  double sum = 0.0;
+  long n = 0;
+  for (int y = 0; y < crop.height; y += 2) {
+    for (int x = 0; x < crop.width; x += 2) {
+      const uint8_t g = rendered.gradient.at<uint8_t>(y, x), nn = rendered.normal.at<uint8_t>(y, x);
+      if (g) sum += lut.gradient[std::countr_zero(g)][image.gradient_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;
+      if (nn) sum += lut.normal[std::countr_zero(nn)][image.normal_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;
+    }
+  }
+  const double appearance = n > 0 ? sum / static_cast<double>(n) : 0.0;
+  // Colour, as LINEMOD's final colour check: on pixels where the depth agrees, the fraction
+  // whose chromaticity (r, g, b) / (r + g + b) matches the render's within 0.08. Gradients
+  // are orientation-only (mod 180 degrees), so a box turned half a turn looks the same to
+  // them; a red button on the wrong side does not look the same to this.
+  long colour_match = 0, colour_total = 0;
+  if (!image.colour.empty()) {
+    for (int y = box.y; y < box.y + box.height; y += 2) {
+      for (int x = box.x; x < box.x + box.width; x += 2) {
+        const float rz = render.depth_mm.at<float>(y, x), mz = image.depth_mm.at<float>(y, x);
+        if (!(rz > 0.0f) || !(mz > 0.0f) || std::abs(mz - rz) > tol) continue;
+        const cv::Vec3b a = render.colour.at<cv::Vec3b>(y, x), b = image.colour.at<cv::Vec3b>(y, x);
+        const float sa = 1.0f + a[0] + a[1] + a[2], sb = 1.0f + b[0] + b[1] + b[2];
+        const float d = std::abs(a[0] / sa - b[0] / sb) + std::abs(a[1] / sa - b[1] / sb) + std::abs(a[2] / sa - b[2] / sb);
+        colour_match += d < 0.08f;
+        ++colour_total;
+      }
+    }
+  }
+  const double colour = colour_total > 0 ? static_cast<double>(colour_match) / colour_total : appearance;
+  return depth * (0.5 * appearance + 0.5 * colour);
+}
+
+}  // namespace lchf::detector
