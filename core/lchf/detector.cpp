@@ -158,14 +158,14 @@ class Inference {
       reportProgress(progress_, "latent-class iterations", it, options_.iterations + 1);
       const bool final_round = it == options_.iterations;
       const std::vector<int> voting = final_round ? allTrees() : treesForIteration(it);
-      cv::Mat vote_map, z_map;
-      castVotes(voting, &vote_map, &z_map);
+      cv::Mat vote_map, raw_mass, z_map;
+      castVotes(voting, &vote_map, &raw_mass, &z_map);
       times.voting += clock.lap();
       // Rendering-based verification only for the final answer: the iterations only need
       // to know which patches are consensus, and the paper's single mode serves that.
       verify_now_ = final_round;
       verification_seconds_ = 0.0;
-      std::vector<Hypothesis> hypotheses = localise(voting, it, vote_map, z_map);
+      std::vector<Hypothesis> hypotheses = localise(voting, it, vote_map, raw_mass, z_map);
       times.verification += verification_seconds_;
       times.localisation += clock.lap() - verification_seconds_;
       for (Hypothesis& h : hypotheses) {
@@ -277,7 +277,7 @@ class Inference {
 
   // Every (patch, tree, leaf mode) vote's centre, rotation and pixel, computed once. Votes
   // whose centre falls behind the camera or outside the image are dropped here, once. Each
-  // tree's votes are kept in pixel order, with where each image row starts: a round's
+  // tree's votes are kept grouped by image row, with where each row starts: a round's
   // accumulation into the vote map then walks the map once (random pixels per vote made it
   // the slowest part), and gathering the votes near a peak reads only the rows around it.
   void cacheVotes() {
@@ -287,7 +287,7 @@ class Inference {
     vote_rows_.assign(trees, {});
     weights_.assign(trees, {});
     tbb::parallel_for(size_t(0), trees, [&](size_t t) {
-      std::vector<Vote>& out = votes_[t];
+      std::vector<Vote> out;
       out.reserve(patches_.size() * 2);
       for (size_t i = 0; i < patches_.size(); ++i) {
         const TestPatch& p = patches_[i];
@@ -309,21 +309,25 @@ class Inference {
           out.push_back(c);
         }
       }
-      std::stable_sort(out.begin(), out.end(), [](const Vote& a, const Vote& b) { return a.pixel < b.pixel; });
+      // Grouped by row (a counting sort): within a row the map's pixels are a few cache lines.
       std::vector<int>& starts = vote_rows_[t];
       starts.assign(rows + 1, 0);
       for (const Vote& c : out) ++starts[c.pixel / cols + 1];
       for (int y = 0; y < rows; ++y) starts[y + 1] += starts[y];
+      std::vector<int> next(starts.begin(), starts.end() - 1);
+      std::vector<Vote>& grouped = votes_[t];
+      grouped.resize(out.size());
+      for (const Vote& c : out) grouped[next[c.pixel / cols]++] = c;
       weights_[t].assign(out.size(), 0.0f);
     });
   }
 
   // The round's weights of the voting trees' votes and the 2D vote map (with the weighted
   // depth, for each peak's distance).
-  void castVotes(const std::vector<int>& voting, cv::Mat* vote_map, cv::Mat* z_map) {
-    *vote_map = cv::Mat::zeros(image_.depth_mm.size(), CV_32F);
+  void castVotes(const std::vector<int>& voting, cv::Mat* vote_map, cv::Mat* raw_mass, cv::Mat* z_map) {
+    *raw_mass = cv::Mat::zeros(image_.depth_mm.size(), CV_32F);
     *z_map = cv::Mat::zeros(image_.depth_mm.size(), CV_32F);
-    float* mass = vote_map->ptr<float>();
+    float* mass = raw_mass->ptr<float>();
     float* depth = z_map->ptr<float>();
     const float per_tree = 1.0f / static_cast<float>(voting.size());
     for (int t : voting) {
@@ -338,10 +342,25 @@ class Inference {
         depth[c.pixel] += w * c.centre.z();
       }
     }
-    if (options_.vote_sigma_px > 0.0) {
-      cv::GaussianBlur(*vote_map, *vote_map, cv::Size(), options_.vote_sigma_px);
-      cv::GaussianBlur(*z_map, *z_map, cv::Size(), options_.vote_sigma_px);
+    // Only the mass is smoothed: the depth of a peak is read from the raw sums around it
+    // (peakDepth), which needs no second image-wide blur per round.
+    if (options_.vote_sigma_px > 0.0) cv::GaussianBlur(*raw_mass, *vote_map, cv::Size(), options_.vote_sigma_px);
+    else *vote_map = *raw_mass;
+  }
+
+  // The vote-weighted depth of the centres voting at `peak`: the raw depth and mass sums
+  // (`z_map` holds weight x depth per pixel) under the same Gaussian window as the vote map.
+  double peakDepth(const cv::Mat& raw_mass, const cv::Mat& z_map, cv::Point peak) const {
+    const double sigma = std::max(0.3, options_.vote_sigma_px);
+    const int r = static_cast<int>(std::ceil(3.0 * sigma));
+    double mass = 0.0, depth = 0.0;
+    for (int y = std::max(0, peak.y - r); y <= std::min(z_map.rows - 1, peak.y + r); ++y) {
+      for (int x = std::max(0, peak.x - r); x <= std::min(z_map.cols - 1, peak.x + r); ++x) {
+        const double w = std::exp(-0.5 * ((x - peak.x) * (x - peak.x) + (y - peak.y) * (y - peak.y)) / (sigma * sigma));
+        mass += w * raw_mass.at<float>(y, x), depth += w * z_map.at<float>(y, x);
+      }
     }
+    return mass > 0.0 ? depth / mass : 0.0;
   }
 
   // Number of stride cells the object's silhouette covers at depth z (a disc of 0.6 x diameter).
@@ -363,17 +382,29 @@ class Inference {
 
   // Stage 1: the top N peaks of the 2D vote map with non-maximum suppression (a disc of the
   // object's half diameter at the peak's depth), in order of mass.
-  std::vector<Peak> findPeaks(const cv::Mat& vote_map, const cv::Mat& z_map) const {
+  std::vector<Peak> findPeaks(const cv::Mat& vote_map, const cv::Mat& raw_mass, const cv::Mat& z_map) const {
     std::vector<Peak> peaks;
     cv::Mat remaining = vote_map.clone();
+    // The maximum of each row, refreshed only for the rows a suppression disc touched: the
+    // same peaks as a minMaxLoc of the whole map per peak, at a fraction of the reads.
+    std::vector<float> row_max(remaining.rows);
+    std::vector<int> row_arg(remaining.rows);
+    auto refresh = [&](int y) {
+      const float* r = remaining.ptr<float>(y);
+      const float* best = std::max_element(r, r + remaining.cols);
+      row_max[y] = *best, row_arg[y] = static_cast<int>(best - r);
+    };
+    for (int y = 0; y < remaining.rows; ++y) refresh(y);
     for (int n = 0; n < options_.max_hypotheses; ++n) {
-      double max_value;
+      const int y = static_cast<int>(std::max_element(row_max.begin(), row_max.end()) - row_max.begin());
+      if (!(row_max[y] > 0.0f)) break;
       Peak p;
-      cv::minMaxLoc(remaining, nullptr, &max_value, nullptr, &p.pixel);
-      if (max_value <= 0.0) break;
-      const double z_peak = z_map.at<float>(p.pixel) / std::max(1e-9f, vote_map.at<float>(p.pixel));
+      p.pixel = {row_arg[y], y};
+      const double z_peak = peakDepth(raw_mass, z_map, p.pixel);
       p.radius_px = 0.5 * forest_.diameter_mm * k_.fx / std::max(50.0, z_peak);
-      cv::circle(remaining, p.pixel, static_cast<int>(std::ceil(p.radius_px)), cv::Scalar(0), cv::FILLED);
+      const int r = static_cast<int>(std::ceil(p.radius_px));
+      cv::circle(remaining, p.pixel, r, cv::Scalar(0), cv::FILLED);
+      for (int yy = std::max(0, y - r - 1); yy <= std::min(remaining.rows - 1, y + r + 1); ++yy) refresh(yy);
       peaks.push_back(std::move(p));
     }
     return peaks;
@@ -475,8 +506,9 @@ class Inference {
   // The peaks are independent once found: their mean shifts, and then every verification
   // render, run in parallel (each peak its own random stream, so results do not depend on
   // the scheduling).
-  std::vector<Hypothesis> localise(const std::vector<int>& voting, int round, const cv::Mat& vote_map, const cv::Mat& z_map) {
-    std::vector<Peak> peaks = findPeaks(vote_map, z_map);
+  std::vector<Hypothesis> localise(const std::vector<int>& voting, int round, const cv::Mat& vote_map, const cv::Mat& raw_mass,
+                                   const cv::Mat& z_map) {
+    std::vector<Peak> peaks = findPeaks(vote_map, raw_mass, z_map);
     const bool verify = verify_now_ && model_ != nullptr && options_.verify_rotations > 0;
     const int wanted = verify ? options_.verify_rotations : 1;
     tbb::parallel_for(size_t(0), peaks.size(), [&](size_t n) {

@@ -1,7 +1,11 @@
 #include "lchf/modalities.h"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 namespace lchf::detector {
 
@@ -69,6 +73,30 @@ const ResponseTable& responseTable() {
 
 namespace {
 
+// gradientBinOf() without the atan2: the direction is folded into the upper half plane
+// (opposite directions are the same edge) and compared with the 8 bin boundaries at
+// 11.25 + 22.5 k degrees by the sign of a cross product.
+struct GradientBinner {
+  float cos_b[kBins], sin_b[kBins];
+  GradientBinner() {
+    for (int b = 0; b < kBins; ++b) {
+      const double a = (b + 0.5) * M_PI / kBins;
+      cos_b[b] = static_cast<float>(std::cos(a)), sin_b[b] = static_cast<float>(std::sin(a));
+    }
+  }
+  int operator()(float gx, float gy) const {
+    if (gy < 0.0f) gx = -gx, gy = -gy;
+    int passed = 0;
+    for (int b = 0; b < kBins; ++b) passed += cos_b[b] * gy - sin_b[b] * gx > 0.0f;
+    return passed % kBins;
+  }
+};
+
+const GradientBinner& gradientBinner() {
+  static const GradientBinner binner;
+  return binner;
+}
+
 cv::Mat quantiseGradients(const cv::Mat& bgr, double threshold) {
   cv::Mat smooth;
   cv::GaussianBlur(bgr, smooth, cv::Size(5, 5), 0);
@@ -77,6 +105,7 @@ cv::Mat quantiseGradients(const cv::Mat& bgr, double threshold) {
   cv::Sobel(smooth, dy, CV_32F, 0, 1, 3);
   cv::Mat raw = cv::Mat::zeros(bgr.size(), CV_8U);  // bin + 1, 0 = none
   const float t2 = static_cast<float>(threshold * threshold);
+  const GradientBinner& binner = gradientBinner();
   for (int y = 0; y < bgr.rows; ++y) {
     const cv::Vec3f* gx = dx.ptr<cv::Vec3f>(y);
     const cv::Vec3f* gy = dy.ptr<cv::Vec3f>(y);
@@ -89,19 +118,20 @@ cv::Mat quantiseGradients(const cv::Mat& bgr, double threshold) {
         if (m > best_m) best_m = m, best = c;
       }
       if (best_m < t2) continue;
-      out[x] = static_cast<uint8_t>(1 + gradientBin(std::atan2(gy[x][best], gx[x][best])));
+      out[x] = static_cast<uint8_t>(1 + binner(gx[x][best], gy[x][best]));
     }
   }
   // 3x3 vote: keep the label at least 5 of the 9 neighbours share (LINEMOD's rule).
   cv::Mat voted = cv::Mat::zeros(bgr.size(), CV_8U);
   for (int y = 1; y + 1 < bgr.rows; ++y) {
+    const uint8_t* rows[3] = {raw.ptr<uint8_t>(y - 1), raw.ptr<uint8_t>(y), raw.ptr<uint8_t>(y + 1)};
+    uint8_t* out = voted.ptr<uint8_t>(y);
     for (int x = 1; x + 1 < bgr.cols; ++x) {
-      if (raw.at<uint8_t>(y, x) == 0) continue;
+      if (rows[1][x] == 0) continue;
       int counts[kBins + 1] = {0};
-      for (int dy2 = -1; dy2 <= 1; ++dy2)
-        for (int dx2 = -1; dx2 <= 1; ++dx2) ++counts[raw.at<uint8_t>(y + dy2, x + dx2)];
+      for (const uint8_t* r : rows) ++counts[r[x - 1]], ++counts[r[x]], ++counts[r[x + 1]];
       for (int b = 1; b <= kBins; ++b) {
-        if (counts[b] >= 5) voted.at<uint8_t>(y, x) = static_cast<uint8_t>(1 << (b - 1));
+        if (counts[b] >= 5) out[x] = static_cast<uint8_t>(1 << (b - 1));
       }
     }
   }
@@ -110,45 +140,46 @@ cv::Mat quantiseGradients(const cv::Mat& bgr, double threshold) {
 
 cv::Mat quantiseNormals(const cv::Mat& depth, const Intrinsics& k, int step, double max_jump) {
   cv::Mat out = cv::Mat::zeros(depth.size(), CV_8U);
-  auto point = [&](int x, int y) {
-    const float z = depth.at<float>(y, x);
-    return cv::Vec3f(static_cast<float>((x - k.cx) * z / k.fx), static_cast<float>((y - k.cy) * z / k.fy), z);
-  };
-  for (int y = step; y + step < depth.rows; ++y) {
-    for (int x = step; x + step < depth.cols; ++x) {
-      const float z = depth.at<float>(y, x);
-      if (!(z > 0.0f)) continue;
-      const float zl = depth.at<float>(y, x - step), zr = depth.at<float>(y, x + step);
-      const float zu = depth.at<float>(y - step, x), zd = depth.at<float>(y + step, x);
-      if (!(zl > 0 && zr > 0 && zu > 0 && zd > 0)) continue;
-      if (std::abs(zl - z) > max_jump || std::abs(zr - z) > max_jump || std::abs(zu - z) > max_jump ||
-          std::abs(zd - z) > max_jump) {
-        continue;
+  const float ifx = static_cast<float>(1.0 / k.fx), ify = static_cast<float>(1.0 / k.fy);
+  const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy), jump = static_cast<float>(max_jump);
+  auto point = [&](int x, int y, float z) { return cv::Vec3f((static_cast<float>(x) - cx) * z * ifx, (static_cast<float>(y) - cy) * z * ify, z); };
+  // Rows in parallel (the normals are the larger half of the modalities' time).
+  tbb::parallel_for(tbb::blocked_range<int>(step, std::max(step, depth.rows - step), 16), [&](const tbb::blocked_range<int>& range) {
+    for (int y = range.begin(); y != range.end(); ++y) {
+      const float* row = depth.ptr<float>(y);
+      const float* up = depth.ptr<float>(y - step);
+      const float* down = depth.ptr<float>(y + step);
+      uint8_t* o = out.ptr<uint8_t>(y);
+      for (int x = step; x + step < depth.cols; ++x) {
+        const float z = row[x];
+        if (!(z > 0.0f)) continue;
+        const float zl = row[x - step], zr = row[x + step], zu = up[x], zd = down[x];
+        if (!(zl > 0 && zr > 0 && zu > 0 && zd > 0)) continue;
+        if (std::abs(zl - z) > jump || std::abs(zr - z) > jump || std::abs(zu - z) > jump || std::abs(zd - z) > jump) continue;
+        cv::Vec3f n = (point(x + step, y, zr) - point(x - step, y, zl)).cross(point(x, y + step, zd) - point(x, y - step, zu));
+        if (!(n.dot(n) > 0.0f)) continue;
+        // Not normalised: the nearest bin direction and the side facing the camera do not
+        // depend on the length.
+        if (n.dot(point(x, y, z)) > 0.0f) n = -n;  // towards the camera
+        o[x] = static_cast<uint8_t>(1 << normalBin(n));
       }
-      cv::Vec3f n = (point(x + step, y) - point(x - step, y)).cross(point(x, y + step) - point(x, y - step));
-      const float len = static_cast<float>(cv::norm(n));
-      if (len <= 0.0f) continue;
-      n /= len;
-      if (n.dot(point(x, y)) > 0.0f) n = -n;  // towards the camera
-      out.at<uint8_t>(y, x) = static_cast<uint8_t>(1 << normalBin(n));
     }
-  }
+  });
   return out;
 }
 
 // OR over the T x T block centred on each pixel: the bit-parallel "spreading" of LINEMOD.
 cv::Mat spread(const cv::Mat& labels, int t) {
   const int lo = -(t / 2), hi = lo + t - 1;
+  const int cols = labels.cols;
   cv::Mat rows = cv::Mat::zeros(labels.size(), CV_8U), out = cv::Mat::zeros(labels.size(), CV_8U);
   for (int y = 0; y < labels.rows; ++y) {
     const uint8_t* in = labels.ptr<uint8_t>(y);
     uint8_t* r = rows.ptr<uint8_t>(y);
-    for (int x = 0; x < labels.cols; ++x) {
+    for (int x = 0; x < cols; ++x) {
       uint8_t v = 0;
-      for (int d = lo; d <= hi; ++d) {
-        const int xx = x + d;
-        if (xx >= 0 && xx < labels.cols) v |= in[xx];
-      }
+      const int from = std::max(0, x + lo), to = std::min(cols - 1, x + hi);
+      for (int xx = from; xx <= to; ++xx) v |= in[xx];
       r[x] = v;
     }
   }
@@ -158,7 +189,7 @@ cv::Mat spread(const cv::Mat& labels, int t) {
       const int yy = y + d;
       if (yy < 0 || yy >= labels.rows) continue;
       const uint8_t* r = rows.ptr<uint8_t>(yy);
-      for (int x = 0; x < labels.cols; ++x) o[x] |= r[x];
+      for (int x = 0; x < cols; ++x) o[x] |= r[x];
     }
   }
   return out;
@@ -166,16 +197,24 @@ cv::Mat spread(const cv::Mat& labels, int t) {
 
 }  // namespace
 
+int gradientBinOf(float gx, float gy) { return gradientBinner()(gx, gy); }
+
 Modalities computeModalities(const cv::Mat& bgr, const cv::Mat& depth_mm, const Intrinsics& k,
                              const ModalityOptions& options) {
   CV_Assert(bgr.type() == CV_8UC3);
   CV_Assert(depth_mm.empty() || (depth_mm.type() == CV_32FC1 && depth_mm.size() == bgr.size()));
   Modalities m;
-  m.gradient = quantiseGradients(bgr, options.gradient_threshold);
-  m.normal = depth_mm.empty() ? cv::Mat::zeros(bgr.size(), CV_8U)
-                              : quantiseNormals(depth_mm, k, options.normal_step_px, options.normal_max_jump_mm);
-  m.gradient_spread = spread(m.gradient, options.spread_t);
-  m.normal_spread = spread(m.normal, options.spread_t);
+  // The two modalities are independent: one core each.
+  tbb::parallel_invoke(
+      [&] {
+        m.gradient = quantiseGradients(bgr, options.gradient_threshold);
+        m.gradient_spread = spread(m.gradient, options.spread_t);
+      },
+      [&] {
+        m.normal = depth_mm.empty() ? cv::Mat::zeros(bgr.size(), CV_8U)
+                                    : quantiseNormals(depth_mm, k, options.normal_step_px, options.normal_max_jump_mm);
+        m.normal_spread = spread(m.normal, options.spread_t);
+      });
   m.depth_mm = depth_mm;
   m.colour = bgr;
   return m;

@@ -46,6 +46,8 @@ Modalities computeModalities(const cv::Mat& bgr, const cv::Mat& depth_mm, const 
 
 // Gradient bins (8 over 180 degrees) for an orientation in radians.
 int gradientBin(double angle_rad);
+// gradientBin(atan2(gy, gx)) without the atan2 (what computeModalities uses per pixel).
+int gradientBinOf(float gx, float gy);
 // Normal bins: the 8 cone directions (unit, camera frame, pointing towards the camera).
 const std::array<cv::Vec3f, kBins>& normalDirections();
 int normalBin(const cv::Vec3f& unit_normal);

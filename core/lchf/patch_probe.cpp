@@ -19,13 +19,15 @@ inline int roundToInt(float v) { return static_cast<int>(v + (v >= 0.0f ? 0.5f :
 PackedTemplate::PackedTemplate(const PatchTemplate& templ) : count(static_cast<int>(templ.features.size())) {
   const size_t padded = (templ.features.size() + kBlock - 1) / kBlock * kBlock;
   dx_mm.assign(padded, 0.0f), dy_mm.assign(padded, 0.0f), dz_mm.assign(padded, 0.0f);
-  lut_offset.assign(padded, 0), byte_shift.assign(padded, 0);
+  lut_offset.assign(padded, 0), byte_shift.assign(padded, 0), bin_bit.assign(padded, 0), neighbour_bits.assign(padded, 0);
   for (size_t i = 0; i < templ.features.size(); ++i) {
     const PatchFeature& f = templ.features[i];
     const int m = static_cast<int>(f.modality);
     dx_mm[i] = f.dx_mm, dy_mm[i] = f.dy_mm, dz_mm[i] = f.dz_mm;
     lut_offset[i] = (m * kBins + f.bin) * 256;
     byte_shift[i] = 8 * m;
+    bin_bit[i] = 1 << f.bin;
+    neighbour_bits[i] = (1 << ((f.bin + 1) % kBins)) | (1 << ((f.bin + kBins - 1) % kBins));
   }
 }
 
@@ -84,7 +86,7 @@ bool PatchProbe::exceedsScalar(const PackedTemplate& t, cv::Point centre, float 
 }
 
 // Eight features at a time: offsets scaled and rounded exactly as the scalar path (separate
-// multiply and add, no fused multiply-add), the cells and the responses gathered. The running
+// multiply and add, no fused multiply-add), the cells gathered, the responses by bit tests. The running
 // sum used for the early exits is added in a different order (error ~1e-5, far inside the
 // 1e-4 x n margin); an undecided patch is summed again in feature order.
 __attribute__((target("avx2"))) bool PatchProbe::exceedsAvx2(const PackedTemplate& t, cv::Point centre, float zc,
@@ -98,7 +100,7 @@ __attribute__((target("avx2"))) bool PatchProbe::exceedsAvx2(const PackedTemplat
   const __m256i cols = _mm256_set1_epi32(cols_), rows = _mm256_set1_epi32(rows_), minus_one = _mm256_set1_epi32(-1);
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), byte_mask = _mm256_set1_epi32(0xFF);
   const __m256 zcv = _mm256_set1_ps(zc), tol = _mm256_set1_ps(tolerance_);
-  const __m256 sign = _mm256_set1_ps(-0.0f);
+  const __m256 sign = _mm256_set1_ps(-0.0f), one = _mm256_set1_ps(1.0f), quarter = _mm256_set1_ps(0.25f);
   const bool check_depth = tolerance_ > 0.0f;
   const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
   const int* cell_words = reinterpret_cast<const int*>(cells_.data());
@@ -123,8 +125,12 @@ __attribute__((target("avx2"))) bool PatchProbe::exceedsAvx2(const PackedTemplat
     }
     const __m256i spread = _mm256_i32gather_epi32(cell_words + 1, word, 4);
     const __m256i byte = _mm256_and_si256(_mm256_srlv_epi32(spread, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.byte_shift[i]))), byte_mask);
-    const __m256i entry = _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.lut_offset[i])), byte);
-    const __m256 response = _mm256_and_ps(valid, _mm256_i32gather_ps(lut_, entry, 4));
+    // The table's values by bit tests (one gather fewer than reading the table).
+    const __m256i zero_i = _mm256_setzero_si256();
+    const __m256i exact = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.bin_bit[i]))), zero_i);
+    const __m256i near = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.neighbour_bits[i]))), zero_i);
+    const __m256 table_value = _mm256_blendv_ps(_mm256_and_ps(_mm256_castsi256_ps(near), quarter), one, _mm256_castsi256_ps(exact));
+    const __m256 response = _mm256_and_ps(valid, table_value);
     _mm256_store_ps(&responses[i], response);
     // Horizontal sum of the block.
     __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(response), _mm256_extractf128_ps(response, 1));

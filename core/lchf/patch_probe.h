@@ -25,6 +25,9 @@ struct PackedTemplate {
   std::vector<float> dx_mm, dy_mm, dz_mm;
   std::vector<int32_t> lut_offset;    // (modality x kBins + bin) x 256 into the response table
   std::vector<int32_t> byte_shift;    // 8 x modality: which spread byte of the cell
+  // The response table's rule without the table: 1 when the spread byte holds the feature's
+  // bin, 0.25 when it holds a neighbouring bin (circular), else 0.
+  std::vector<int32_t> bin_bit, neighbour_bits;
   explicit PackedTemplate(const PatchTemplate& templ);
   PackedTemplate() = default;
 };

@@ -45,6 +45,25 @@ TEST(Modalities, EdgeOrientationsFallInTheirBins) {
   EXPECT_EQ(gradientBin(M_PI / 2), 4);
 }
 
+// The per-pixel binning without atan2 gives the bins of the definition on every direction
+// (3600 around the circle, at three magnitudes), except within 1e-4 rad of a bin boundary.
+TEST(Modalities, FastGradientBinsEqualTheDefinition) {
+  const double boundary = M_PI / 16.0;
+  int checked = 0;
+  for (int i = 0; i < 3600; ++i) {
+    const double a = -M_PI + 2.0 * M_PI * i / 3600.0 + 1e-5;
+    const double to_boundary = std::remainder(a - boundary, M_PI / 8.0);
+    if (std::abs(to_boundary) < 1e-4) continue;
+    for (double magnitude : {1.0, 40.0, 900.0}) {
+      const float gx = static_cast<float>(magnitude * std::cos(a)), gy = static_cast<float>(magnitude * std::sin(a));
+      ASSERT_EQ(gradientBinOf(gx, gy), gradientBin(std::atan2(gy, gx))) << a * 180 / M_PI << " deg";
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10000);
+  EXPECT_EQ(gradientBinOf(-5.0f, 0.0f), gradientBin(M_PI));  // the fold's edge: pointing left is bin 0
+}
+
 TEST(Modalities, PlaneNormalsFallInTheBinOfTheirDirection) {
   ObjectModel plane;
   plane.vertices = {{-2000, -2000, 0}, {2000, -2000, 0}, {2000, 2000, 0}, {-2000, 2000, 0}};
