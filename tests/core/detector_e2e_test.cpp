@@ -132,6 +132,17 @@ TEST(DetectorEndToEnd, TraceHasEveryIterationAndForegroundMapsAreProbabilities) 
   EXPECT_EQ(lo0, 1.0);
   EXPECT_EQ(hi0, 1.0);
   EXPECT_GT(cv::countNonZero(fg0), frame.colour.total() / 4);
+  // The stage times account for the detection: each stage ran, and together they are the
+  // whole time but for bookkeeping between them.
+  const StageSeconds& st = result.stages;
+  EXPECT_GT(st.descent, 0.0);
+  EXPECT_GT(st.voting, 0.0);
+  EXPECT_GT(st.localisation, 0.0);
+  EXPECT_GT(st.verification, 0.0);  // the mesh was given: the final round verified
+  EXPECT_GT(st.labelling, 0.0);
+  const double sum = st.descent + st.voting + st.localisation + st.verification + st.labelling + st.refinement;
+  EXPECT_LE(sum, result.seconds + 1e-6);
+  EXPECT_GE(sum, 0.8 * result.seconds);
 }
 
 TEST(DetectorEndToEnd, IterationsDoNotLowerPrecisionOnTheOccludedScene) {
