@@ -76,10 +76,11 @@ int main() {
     double total = 0.0;
     StageSeconds stages;  // medians of each stage
   };
-  auto run = [&](const Forest& forest, int iterations, int verify) {
+  auto run = [&](const Forest& forest, int iterations, int verify, int in_plane_search = 1) {
     DetectorOptions options;
     options.iterations = iterations;
     options.verify_rotations = verify;
+    options.in_plane_search = in_plane_search;
     options.keep_trace = false;
     std::vector<double> times, descent, voting, localisation, verification, labelling, refinement;
     for (int rep = 0; rep < 2; ++rep) {
@@ -104,6 +105,7 @@ int main() {
   };
   const double features = median(feature_times);
   const Timing full_run = run(full, 10, 0), verified_run = run(full, 10, 5), fast_run = run(fast, 0, 0);
+  const Timing searched_run = run(full, 10, 5, 8);
   const double t_full = full_run.total, t_full_verified = verified_run.total, t_fast = fast_run.total;
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -114,6 +116,9 @@ int main() {
   stages(full_run);
   std::printf("  full + rotation verification (5 modes):          %7.1f ms + features\n", 1e3 * t_full_verified);
   stages(verified_run);
+  std::printf("  full + verification + in-plane search (8 turns): %7.1f ms + features  %.1fx the verified run\n", 1e3 * searched_run.total,
+              searched_run.total / verified_run.total);
+  stages(searched_run);
   std::printf("  fast (2 trees, 1/2 patch, no iterations):        %7.1f ms + features  target 30 ms:  %.2fx of target, paper 1 s: %.1fx faster\n",
               1e3 * t_fast, (t_fast + features) / 0.030, 1.0 / (t_fast + features));
   stages(fast_run);

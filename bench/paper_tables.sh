@@ -35,11 +35,14 @@ run_set() {  # name, synth args..., then -- objects
   "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --out "$r/lchf.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${forests_rgb[@]}" --iterations 10 --out "$r/lchf-rgb.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${forests_depth[@]}" --iterations 10 --out "$r/lchf-depth.csv" >/dev/null
+  # Beyond the paper: the in-plane search (templates turned in 8 steps of 45 degrees).
+  "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --in-plane-search 8 --out "$r/lchf-in-plane.csv" >/dev/null
   "$lchf" baseline --method linemod --dataset "$set" --obj-id "${objects[@]}" --out "$r/linemod.csv" >/dev/null
   "$lchf" baseline --method ppf --dataset "$set" --obj-id "${objects[@]}" --out "$r/ppf.csv" >/dev/null
   echo "== $name"
   "$lchf" eval --dataset "$set" --all-images --out "$out/$name" \
-    --results "$r/lchf.csv" "$r/lchf-no-iterations.csv" "$r/lchf-rgb.csv" "$r/lchf-depth.csv" "$r/linemod.csv" "$r/ppf.csv"
+    --results "$r/lchf.csv" "$r/lchf-no-iterations.csv" "$r/lchf-rgb.csv" "$r/lchf-depth.csv" "$r/lchf-in-plane.csv" \
+    "$r/linemod.csv" "$r/ppf.csv"
 }
 
 sets=${SETS:-"bin-picking household"}  # SETS=bin-picking runs one

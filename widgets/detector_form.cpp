@@ -1,9 +1,11 @@
 #include "detector_form.h"
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QSpinBox>
+#include <algorithm>
 
 namespace lchf::widgets {
 namespace {
@@ -42,6 +44,10 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   verify_ = intField(0, 20, "Rotation modes per hypothesis verified by rendering against the depth (0 = the "
                             "paper's single rotation mode)");
   min_verification_ = realField(0.0, 1.0, 0.05, 2, "With verification: score a final hypothesis needs to be valid");
+  in_plane_search_ = new QComboBox;
+  for (int n : {1, 2, 4, 8}) in_plane_search_->addItem(n == 1 ? QString("off (the paper)") : QString("%1 turns of %2 deg").arg(n).arg(360 / n), n);
+  in_plane_search_->setToolTip("Also match the templates turned about the viewing ray: finds objects at in-plane "
+                               "rotations the training views do not show (lying in a bin), at a multiple of the time");
   icp_ = new QCheckBox;
   icp_->setToolTip("Refine final hypotheses with ICP (PCL) on the scene points of their occlusion-aware masks");
   seed_ = intField(0, 1 << 30, "Random seed of the tree bagging");
@@ -54,6 +60,7 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   form->addRow("Min score", min_score_);
   form->addRow("Verified rotations", verify_);
   form->addRow("Min verification", min_verification_);
+  form->addRow("In-plane search", in_plane_search_);
   form->addRow("ICP refinement", icp_);
   form->addRow("Seed", seed_);
   setOptions({});
@@ -62,6 +69,7 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   }
   for (QDoubleSpinBox* box : {min_score_, min_verification_, update_rate_}) connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
   connect(icp_, &QCheckBox::toggled, this, &DetectorForm::changed);
+  connect(in_plane_search_, &QComboBox::currentIndexChanged, this, &DetectorForm::changed);
 }
 
 detector::DetectorOptions DetectorForm::options() const {
@@ -74,6 +82,7 @@ detector::DetectorOptions DetectorForm::options() const {
   o.min_score = min_score_->value();
   o.verify_rotations = verify_->value();
   o.min_verification = min_verification_->value();
+  o.in_plane_search = in_plane_search_->currentData().toInt();
   o.icp_refine = icp_->isChecked();
   o.seed = static_cast<uint64_t>(seed_->value());
   o.keep_trace = true;  // the inspector shows it
@@ -89,6 +98,7 @@ void DetectorForm::setOptions(const detector::DetectorOptions& o) {
   min_score_->setValue(o.min_score);
   verify_->setValue(o.verify_rotations);
   min_verification_->setValue(o.min_verification);
+  in_plane_search_->setCurrentIndex(std::max(0, in_plane_search_->findData(o.in_plane_search)));
   icp_->setChecked(o.icp_refine);
   seed_->setValue(static_cast<int>(o.seed));
 }

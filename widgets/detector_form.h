@@ -8,6 +8,7 @@
 class QCheckBox;
 class QDoubleSpinBox;
 class QSpinBox;
+class QComboBox;
 
 namespace lchf::widgets {
 
@@ -33,6 +34,7 @@ class DetectorForm : public QWidget {
   QSpinBox* stride_ = nullptr;
   QDoubleSpinBox* min_score_ = nullptr;
   QSpinBox* verify_ = nullptr;
+  QComboBox* in_plane_search_ = nullptr;
   QDoubleSpinBox* min_verification_ = nullptr;
   QCheckBox* icp_ = nullptr;
   QSpinBox* seed_ = nullptr;

@@ -98,6 +98,10 @@ std::function<int()> addDetectCommand(CLI::App& app) {
   cmd->add_option("--stride", o->detector.stride_px, "patch stride in pixels")->capture_default_str();
   cmd->add_option("--trees-per-iteration", o->detector.trees_per_iteration, "0: alternate halves (co-training); k: bagging of k trees")->capture_default_str();
   cmd->add_option("--update-rate", o->detector.foreground_update_rate, "damping of the p_fg update (1: the paper's Eq. 9)")->capture_default_str();
+  cmd->add_option("--in-plane-search", o->detector.in_plane_search,
+                  "also match the templates turned by 360/n degrees about the viewing ray (1, 2, 4 or 8; 1: the paper's "
+                  "detector; 8 finds objects at any in-plane rotation at about 3x the time)")
+      ->capture_default_str();
   cmd->add_option("--verify", o->detector.verify_rotations, "rotation modes verified against the depth by rendering (0: the paper's single mode)")->capture_default_str();
   cmd->add_option("--min-verification", o->detector.min_verification, "with --verify: verification score a hypothesis needs to be valid")->capture_default_str();
   cmd->add_flag("--icp", o->detector.icp_refine, "refine final hypotheses with ICP on their masked scene points");

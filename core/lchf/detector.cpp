@@ -33,6 +33,8 @@ std::string DetectorOptions::validate() const {
   if (trees_per_iteration < 0) return "trees_per_iteration: must be >= 0";
   if (!(foreground_update_rate > 0.0 && foreground_update_rate <= 1.0)) return "foreground_update_rate: must be in (0, 1]";
   if (verify_rotations < 0 || verify_rotations > 20) return "verify_rotations: must be 0 to 20";
+  if (in_plane_search != 1 && in_plane_search != 2 && in_plane_search != 4 && in_plane_search != 8)
+    return "in_plane_search: must be 1, 2, 4 or 8";
   if (!(min_verification >= 0.0 && min_verification <= 1.0)) return "min_verification: must be in [0, 1]";
   if (!(min_vote_score >= 0.0)) return "min_vote_score: must be >= 0";
   if (!(verify_tolerance_mm > 0.0)) return "verify_tolerance_mm: must be positive";
@@ -136,7 +138,12 @@ class Inference {
   Inference(const Forest& forest, const Modalities& image, const Intrinsics& k, const DetectorOptions& options,
             const ObjectModel* model)
       : forest_(forest), image_(image), k_(k), options_(options), model_(model), rng_(options.seed),
-        rotation_kernel_(options.rotation_bandwidth_deg * M_PI / 180.0) {}
+        rotation_kernel_(options.rotation_bandwidth_deg * M_PI / 180.0), rotations_(options.in_plane_search) {
+    // The ray frame's x and y are the image's (x right, y down, z along the ray): the turn by
+    // +angle about z is the image turn PackedTemplate applies.
+    for (int r = 0; r < rotations_; ++r)
+      turns_.emplace_back(Eigen::AngleAxisf(static_cast<float>(2.0 * M_PI * r / rotations_), Eigen::Vector3f::UnitZ()));
+  }
   ProgressSink* progress_ = nullptr;
 
   DetectionResult run() {
@@ -158,14 +165,15 @@ class Inference {
       reportProgress(progress_, "latent-class iterations", it, options_.iterations + 1);
       const bool final_round = it == options_.iterations;
       const std::vector<int> voting = final_round ? allTrees() : treesForIteration(it);
-      cv::Mat vote_map, raw_mass, z_map;
-      castVotes(voting, &vote_map, &raw_mass, &z_map);
+      VoteMaps maps;
+      castVotes(voting, &maps);
+      const cv::Mat vote_map = maps.total();
       times.voting += clock.lap();
       // Rendering-based verification only for the final answer: the iterations only need
       // to know which patches are consensus, and the paper's single mode serves that.
       verify_now_ = final_round;
       verification_seconds_ = 0.0;
-      std::vector<Hypothesis> hypotheses = localise(voting, it, vote_map, raw_mass, z_map);
+      std::vector<Hypothesis> hypotheses = localise(voting, it, maps);
       times.verification += verification_seconds_;
       times.localisation += clock.lap() - verification_seconds_;
       for (Hypothesis& h : hypotheses) {
@@ -250,23 +258,26 @@ class Inference {
 
   void descendOnce() {
     const size_t trees = forest_.trees.size();
-    leaves_.assign(patches_.size() * trees, 0);
+    const size_t count = patches_.size();
+    leaves_.assign(count * rotations_ * trees, 0);
     const PatchProbe probe(image_, k_, forest_.patch);
-    // One tree at a time over all patches (in image order): that tree's templates stay in
-    // cache while the patches go down it.
-    for (size_t t = 0; t < trees; ++t) {
-      const Tree& tree = forest_.trees[t];
-      std::vector<PackedTemplate> packed(tree.nodes.size());
-      for (size_t n = 0; n < tree.nodes.size(); ++n)
-        if (!tree.nodes[n].isLeaf()) packed[n] = PackedTemplate(tree.nodes[n].templ);
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, patches_.size(), 256), [&](const tbb::blocked_range<size_t>& range) {
-        for (size_t i = range.begin(); i != range.end(); ++i) {
-          const cv::Point c = patches_[i].pixel;
-          int n = 0;
-          while (!tree.nodes[n].isLeaf()) n = probe.exceeds(packed[n], c, tree.nodes[n].tau) ? tree.nodes[n].right : tree.nodes[n].left;
-          leaves_[i * trees + t] = tree.nodes[n].leaf;
-        }
-      });
+    // One tree (and turn) at a time over all patches (in image order): that tree's templates
+    // stay in cache while the patches go down it.
+    for (int r = 0; r < rotations_; ++r) {
+      for (size_t t = 0; t < trees; ++t) {
+        const Tree& tree = forest_.trees[t];
+        std::vector<PackedTemplate> packed(tree.nodes.size());
+        for (size_t n = 0; n < tree.nodes.size(); ++n)
+          if (!tree.nodes[n].isLeaf()) packed[n] = PackedTemplate(tree.nodes[n].templ, r * (8 / rotations_));
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 256), [&](const tbb::blocked_range<size_t>& range) {
+          for (size_t i = range.begin(); i != range.end(); ++i) {
+            const cv::Point c = patches_[i].pixel;
+            int n = 0;
+            while (!tree.nodes[n].isLeaf()) n = probe.exceeds(packed[n], c, tree.nodes[n].tau) ? tree.nodes[n].right : tree.nodes[n].left;
+            leaves_[(r * count + i) * trees + t] = tree.nodes[n].leaf;
+          }
+        });
+      }
     }
   }
 
@@ -288,15 +299,16 @@ class Inference {
     weights_.assign(trees, {});
     tbb::parallel_for(size_t(0), trees, [&](size_t t) {
       std::vector<Vote> out;
-      out.reserve(patches_.size() * 2);
-      for (size_t i = 0; i < patches_.size(); ++i) {
-        const TestPatch& p = patches_[i];
-        const int l = leaves_[i * trees + t];
+      out.reserve(virtualPatches() * 2);
+      for (size_t v = 0; v < virtualPatches(); ++v) {
+        const TestPatch& p = patchOf(v);
+        const Eigen::Quaternionf frame = p.ray * turns_[v / patches_.size()];  // the ray frame, turned
+        const int l = leaves_[v * trees + t];
         for (const VoteMode& m : forest_.trees[t].leaves[l].modes) {
           Vote c;
-          c.patch = static_cast<int>(i);
-          c.centre = p.point + p.ray * m.offset_in_ray;
-          c.rotation = p.ray * m.rotation_in_ray;
+          c.patch = static_cast<int>(v);
+          c.centre = p.point + frame * m.offset_in_ray;
+          c.rotation = frame * m.rotation_in_ray;
           if (!(c.centre.z() > 0.0f)) continue;
           c.u = static_cast<float>(k_.fx * c.centre.x() / c.centre.z() + k_.cx);
           c.v = static_cast<float>(k_.fy * c.centre.y() / c.centre.z() + k_.cy);
@@ -322,13 +334,30 @@ class Inference {
     });
   }
 
-  // The round's weights of the voting trees' votes and the 2D vote map (with the weighted
-  // depth, for each peak's distance).
-  void castVotes(const std::vector<int>& voting, cv::Mat* vote_map, cv::Mat* raw_mass, cv::Mat* z_map) {
-    *raw_mass = cv::Mat::zeros(image_.depth_mm.size(), CV_32F);
-    *z_map = cv::Mat::zeros(image_.depth_mm.size(), CV_32F);
-    float* mass = raw_mass->ptr<float>();
-    float* depth = z_map->ptr<float>();
+  // The round's weights of the voting trees' votes and the 2D vote maps, one per turn of the
+  // in-plane search: each turn is its own Hough space (pooled, the object's own patches voting
+  // under wrong turns bias the peak of the right one; measured on the joystick scene).
+  struct VoteMaps {
+    std::vector<cv::Mat> mass;   // [turn] CV_32F, smoothed
+    std::vector<cv::Mat> raw;    // [turn] CV_32F, the unsmoothed sums
+    std::vector<cv::Mat> depth;  // [turn] CV_32F, weight x depth sums
+    cv::Mat total() const {
+      if (mass.size() == 1) return mass.front();
+      cv::Mat sum = mass.front().clone();
+      for (size_t r = 1; r < mass.size(); ++r) sum += mass[r];
+      return sum;
+    }
+  };
+
+  void castVotes(const std::vector<int>& voting, VoteMaps* maps) {
+    std::vector<float*> mass(rotations_), depth(rotations_);
+    for (int r = 0; r < rotations_; ++r) {
+      maps->raw.push_back(cv::Mat::zeros(image_.depth_mm.size(), CV_32F));
+      maps->depth.push_back(cv::Mat::zeros(image_.depth_mm.size(), CV_32F));
+      mass[r] = maps->raw.back().ptr<float>();
+      depth[r] = maps->depth.back().ptr<float>();
+    }
+    const size_t count = patches_.size();
     const float per_tree = 1.0f / static_cast<float>(voting.size());
     for (int t : voting) {
       const std::vector<float>& p_fg = p_fg_[t];
@@ -337,15 +366,20 @@ class Inference {
       for (size_t i = 0; i < votes.size(); ++i) {
         const Vote& c = votes[i];
         const float w = p_fg[c.leaf] * c.mode_weight * per_tree;  // Eq. 6-7: p(E | fg) p(fg), averaged over trees
+        const size_t turn = static_cast<size_t>(c.patch) / count;
         weights[i] = w;
-        mass[c.pixel] += w;
-        depth[c.pixel] += w * c.centre.z();
+        mass[turn][c.pixel] += w;
+        depth[turn][c.pixel] += w * c.centre.z();
       }
     }
     // Only the mass is smoothed: the depth of a peak is read from the raw sums around it
     // (peakDepth), which needs no second image-wide blur per round.
-    if (options_.vote_sigma_px > 0.0) cv::GaussianBlur(*raw_mass, *vote_map, cv::Size(), options_.vote_sigma_px);
-    else *vote_map = *raw_mass;
+    for (int r = 0; r < rotations_; ++r) {
+      cv::Mat smoothed;
+      if (options_.vote_sigma_px > 0.0) cv::GaussianBlur(maps->raw[r], smoothed, cv::Size(), options_.vote_sigma_px);
+      else smoothed = maps->raw[r];
+      maps->mass.push_back(smoothed);
+    }
   }
 
   // The vote-weighted depth of the centres voting at `peak`: the raw depth and mass sums
@@ -371,6 +405,8 @@ class Inference {
 
   // One vote peak on its way to a hypothesis.
   struct Peak {
+    int turn = 0;                         // of the in-plane search: whose votes it gathers
+    float mass = 0.0f;                    // the smoothed vote map at the peak
     cv::Point pixel;
     double radius_px = 0.0;
     bool found = false;                   // votes converged to a translation
@@ -382,7 +418,7 @@ class Inference {
 
   // Stage 1: the top N peaks of the 2D vote map with non-maximum suppression (a disc of the
   // object's half diameter at the peak's depth), in order of mass.
-  std::vector<Peak> findPeaks(const cv::Mat& vote_map, const cv::Mat& raw_mass, const cv::Mat& z_map) const {
+  std::vector<Peak> findPeaks(const cv::Mat& vote_map, const cv::Mat& raw_mass, const cv::Mat& z_map, int turn) const {
     std::vector<Peak> peaks;
     cv::Mat remaining = vote_map.clone();
     // The maximum of each row, refreshed only for the rows a suppression disc touched: the
@@ -399,6 +435,8 @@ class Inference {
       const int y = static_cast<int>(std::max_element(row_max.begin(), row_max.end()) - row_max.begin());
       if (!(row_max[y] > 0.0f)) break;
       Peak p;
+      p.turn = turn;
+      p.mass = row_max[y];
       p.pixel = {row_arg[y], y};
       const double z_peak = peakDepth(raw_mass, z_map, p.pixel);
       p.radius_px = 0.5 * forest_.diameter_mm * k_.fx / std::max(50.0, z_peak);
@@ -423,13 +461,15 @@ class Inference {
     const int rows = image_.depth_mm.rows;
     const int first_row = std::clamp(static_cast<int>(std::floor(peak.y - p->radius_px)), 0, rows - 1);
     const int last_row = std::clamp(static_cast<int>(std::ceil(peak.y + p->radius_px)), 0, rows - 1);
+    const size_t count = patches_.size();
     for (int tree : voting) {
       const std::vector<Vote>& votes = votes_[tree];
       const std::vector<float>& weights = weights_[tree];
       for (int i = vote_rows_[tree][first_row]; i < vote_rows_[tree][last_row + 1]; ++i) {
         const Vote& v = votes[i];
         const double du = v.u - peak.x, dw = v.v - peak.y;
-        if (weights[i] > 0.0f && du * du + dw * dw <= r2) near.push_back({&v, weights[i]});
+        if (weights[i] > 0.0f && du * du + dw * dw <= r2 && static_cast<size_t>(v.patch) / count == static_cast<size_t>(p->turn))
+          near.push_back({&v, weights[i]});
       }
     }
     if (near.empty()) return;
@@ -506,9 +546,15 @@ class Inference {
   // The peaks are independent once found: their mean shifts, and then every verification
   // render, run in parallel (each peak its own random stream, so results do not depend on
   // the scheduling).
-  std::vector<Hypothesis> localise(const std::vector<int>& voting, int round, const cv::Mat& vote_map, const cv::Mat& raw_mass,
-                                   const cv::Mat& z_map) {
-    std::vector<Peak> peaks = findPeaks(vote_map, raw_mass, z_map);
+  std::vector<Hypothesis> localise(const std::vector<int>& voting, int round, const VoteMaps& maps) {
+    // The N strongest peaks over every turn's map.
+    std::vector<Peak> peaks;
+    for (int r = 0; r < rotations_; ++r) {
+      std::vector<Peak> more = findPeaks(maps.mass[r], maps.raw[r], maps.depth[r], r);
+      peaks.insert(peaks.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+    }
+    std::stable_sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.mass > b.mass; });
+    if (static_cast<int>(peaks.size()) > options_.max_hypotheses) peaks.resize(options_.max_hypotheses);
     const bool verify = verify_now_ && model_ != nullptr && options_.verify_rotations > 0;
     const int wanted = verify ? options_.verify_rotations : 1;
     tbb::parallel_for(size_t(0), peaks.size(), [&](size_t n) {
@@ -584,17 +630,18 @@ class Inference {
   // foreground radius of its centre; consensus masks are painted on the way.
   // The masks are painted only when someone will look at them (the trace, the final answer).
   void labelForeground(std::vector<Hypothesis>& hypotheses, bool paint_masks, std::vector<uint8_t>* fg) {
-    fg->assign(patches_.size(), 0);
+    fg->assign(virtualPatches(), 0);
     const double radius = options_.foreground_radius * forest_.diameter_mm;
     const int half = options_.stride_px / 2;
     for (size_t h = 0; h < hypotheses.size(); ++h) {
       Hypothesis& hyp = hypotheses[h];
       if (paint_masks) hyp.consensus_mask = cv::Mat::zeros(image_.depth_mm.size(), CV_8U);
       for (int p : hypothesis_support_[h]) {
-        if ((patches_[p].point.cast<double>() - hyp.centre_in_cam).norm() > radius) continue;
+        const TestPatch& patch = patchOf(p);
+        if ((patch.point.cast<double>() - hyp.centre_in_cam).norm() > radius) continue;
         if (hyp.valid) (*fg)[p] = 1;
         if (!paint_masks) continue;
-        const cv::Rect cell(patches_[p].pixel.x - half, patches_[p].pixel.y - half, options_.stride_px, options_.stride_px);
+        const cv::Rect cell(patch.pixel.x - half, patch.pixel.y - half, options_.stride_px, options_.stride_px);
         hyp.consensus_mask(cell & cv::Rect(0, 0, hyp.consensus_mask.cols, hyp.consensus_mask.rows)).setTo(255);
       }
     }
@@ -602,9 +649,9 @@ class Inference {
 
   void updateLeafProbabilities(const std::vector<int>& trees_to_update, const std::vector<uint8_t>& fg) {
     const size_t trees = forest_.trees.size();
-    std::vector<int> leaf_of_patch(patches_.size());
+    std::vector<int> leaf_of_patch(virtualPatches());
     for (int t : trees_to_update) {
-      for (size_t i = 0; i < patches_.size(); ++i) leaf_of_patch[i] = leaves_[i * trees + t];
+      for (size_t i = 0; i < leaf_of_patch.size(); ++i) leaf_of_patch[i] = leaves_[i * trees + t];
       updateLeafForegroundProbabilities(leaf_of_patch, fg, &p_fg_[t], options_.foreground_update_rate);
     }
   }
@@ -614,10 +661,16 @@ class Inference {
     const size_t trees = forest_.trees.size();
     const int half = options_.stride_px / 2;
     for (size_t i = 0; i < patches_.size(); ++i) {
-      float sum = 0.0f;
-      for (size_t t = 0; t < trees; ++t) sum += p_fg_[t][leaves_[i * trees + t]];
+      // With the in-plane search: the turn whose leaves say foreground most.
+      float best = 0.0f;
+      for (int r = 0; r < rotations_; ++r) {
+        const size_t v = r * patches_.size() + i;
+        float sum = 0.0f;
+        for (size_t t = 0; t < trees; ++t) sum += p_fg_[t][leaves_[v * trees + t]];
+        best = std::max(best, sum / static_cast<float>(trees));
+      }
       const cv::Rect cell(patches_[i].pixel.x - half, patches_[i].pixel.y - half, options_.stride_px, options_.stride_px);
-      map(cell & cv::Rect(0, 0, map.cols, map.rows)).setTo(sum / static_cast<float>(trees));
+      map(cell & cv::Rect(0, 0, map.cols, map.rows)).setTo(best);
     }
     return map;
   }
@@ -669,8 +722,15 @@ class Inference {
   std::mt19937_64 rng_;
   RotationKernel rotation_kernel_;
   TranslationKernel translation_kernel_;
+  // (patch, turn) pairs of the in-plane search are "virtual patches" v = turn x P + patch:
+  // each reaches its own leaves, casts its own votes and gets its own Eq. 8 label.
+  size_t virtualPatches() const { return patches_.size() * rotations_; }
+  const TestPatch& patchOf(size_t v) const { return patches_[v % patches_.size()]; }
+
   std::vector<TestPatch> patches_;
-  std::vector<int> leaves_;                // [patch * trees + tree]
+  int rotations_ = 1;                       // DetectorOptions::in_plane_search
+  std::vector<Eigen::Quaternionf> turns_;   // [turn]: about the ray, by 360 / rotations_ each
+  std::vector<int> leaves_;                // [virtual patch * trees + tree]
   std::vector<std::vector<Vote>> votes_;   // [tree], in pixel order
   std::vector<std::vector<int>> vote_rows_;  // [tree][row]: where the row's votes start (rows + 1)
   std::vector<std::vector<float>> weights_;  // [tree][vote]: the current round's weights

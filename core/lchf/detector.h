@@ -43,6 +43,13 @@ struct DetectorOptions {
   // set (18 instances): F1 0.24 without iterations, 0.33 with 10 at rate 1, 0.50 at rate 0.5,
   // 0.44 at 0.25; on a second set 0.33 / 0.35 / 0.35.
   double foreground_update_rate = 0.5;
+  // Beyond the paper: in-plane rotation search. The forest is trained from views with one
+  // camera roll, so an object turned about the viewing ray (lying in a bin, or on its side on
+  // a table at any yaw) matches no template. With n > 1 every patch also goes down the forest
+  // with the templates turned by 360/n degrees (n = 2, 4 or 8: 8 x 45 degrees is exact for the
+  // quantised labels) and votes with the vote turned alike; the leaves' p_fg are shared. Costs
+  // n times the descent and the votes. 1: the paper's detector.
+  int in_plane_search = 1;
   bool keep_trace = true;
   // Beyond the paper: when the object's mesh is given to detect(), the best `verify_rotations`
   // rotation modes of each hypothesis are rendered and the one that explains the image best

@@ -16,18 +16,26 @@ inline int roundToInt(float v) { return static_cast<int>(v + (v >= 0.0f ? 0.5f :
 
 }  // namespace
 
-PackedTemplate::PackedTemplate(const PatchTemplate& templ) : count(static_cast<int>(templ.features.size())) {
+PackedTemplate::PackedTemplate(const PatchTemplate& templ, int eighths) : count(static_cast<int>(templ.features.size())) {
+  const int turn = ((eighths % kBins) + kBins) % kBins;
+  const float angle = static_cast<float>(turn * M_PI / 4.0);
+  const float c = std::cos(angle), s = std::sin(angle);
   const size_t padded = (templ.features.size() + kBlock - 1) / kBlock * kBlock;
   dx_mm.assign(padded, 0.0f), dy_mm.assign(padded, 0.0f), dz_mm.assign(padded, 0.0f);
   lut_offset.assign(padded, 0), byte_shift.assign(padded, 0), bin_bit.assign(padded, 0), neighbour_bits.assign(padded, 0);
   for (size_t i = 0; i < templ.features.size(); ++i) {
     const PatchFeature& f = templ.features[i];
     const int m = static_cast<int>(f.modality);
-    dx_mm[i] = f.dx_mm, dy_mm[i] = f.dy_mm, dz_mm[i] = f.dz_mm;
-    lut_offset[i] = (m * kBins + f.bin) * 256;
+    // Image coordinates (x right, y down): turning by +angle takes x towards y, and the
+    // gradient and normal directions turn with it.
+    dx_mm[i] = turn == 0 ? f.dx_mm : c * f.dx_mm - s * f.dy_mm;
+    dy_mm[i] = turn == 0 ? f.dy_mm : s * f.dx_mm + c * f.dy_mm;
+    dz_mm[i] = f.dz_mm;
+    const int bin = (f.bin + (f.modality == Modality::kGradient ? 2 * turn : turn)) % kBins;
+    lut_offset[i] = (m * kBins + bin) * 256;
     byte_shift[i] = 8 * m;
-    bin_bit[i] = 1 << f.bin;
-    neighbour_bits[i] = (1 << ((f.bin + 1) % kBins)) | (1 << ((f.bin + kBins - 1) % kBins));
+    bin_bit[i] = 1 << bin;
+    neighbour_bits[i] = (1 << ((bin + 1) % kBins)) | (1 << ((bin + kBins - 1) % kBins));
   }
 }
 
@@ -58,6 +66,26 @@ bool PatchProbe::exceeds(const PackedTemplate& templ, cv::Point centre, float ta
   return simd_ ? exceedsAvx2(templ, centre, zc, tau) : exceedsScalar(templ, centre, zc, tau);
 }
 
+float PatchProbe::response(const PackedTemplate& t, size_t i, cv::Point centre, float zc, float sx, float sy) const {
+  const int x = centre.x + roundToInt(t.dx_mm[i] * sx);
+  const int y = centre.y + roundToInt(t.dy_mm[i] * sy);
+  const bool inside = x >= 0 && y >= 0 && x < cols_ && y < rows_;
+  const Cell& c = cells_[inside ? static_cast<size_t>(y) * cols_ + x : 0];
+  // Eq. 4: the depth profile must agree.
+  const bool depth_ok = tolerance_ <= 0.0f || (c.z > 0.0f && std::abs((zc - c.z) - t.dz_mm[i]) < tolerance_);
+  return inside && depth_ok ? lut_[t.lut_offset[i] + c.spread[t.byte_shift[i] / 8]] : 0.0f;
+}
+
+float PatchProbe::similarity(const PackedTemplate& t, cv::Point centre) const {
+  if (t.count == 0) return 0.0f;
+  const float zc = cells_[static_cast<size_t>(centre.y) * cols_ + centre.x].z;
+  if (!(zc > 0.0f)) return 0.0f;
+  const float sx = fx_ / zc, sy = fy_ / zc;
+  float sum = 0.0f;
+  for (size_t i = 0; i < static_cast<size_t>(t.count); ++i) sum += response(t, i, centre, zc, sx, sy);
+  return sum / static_cast<float>(t.count);
+}
+
 bool PatchProbe::exceedsScalar(const PackedTemplate& t, cv::Point centre, float zc, float tau) const {
   // patchSimilarityExceeds's decisions (sum / n against tau +- 1e-4) as sums, tested after
   // each block of 8 so the loads of a block overlap.
@@ -69,16 +97,7 @@ bool PatchProbe::exceedsScalar(const PackedTemplate& t, cv::Point centre, float 
   size_t i = 0;
   while (i < n) {
     const size_t end = std::min(n, i + kBlock);
-    for (; i < end; ++i) {
-      const int x = centre.x + roundToInt(t.dx_mm[i] * sx);
-      const int y = centre.y + roundToInt(t.dy_mm[i] * sy);
-      const bool inside = x >= 0 && y >= 0 && x < cols_ && y < rows_;
-      const Cell& c = cells_[inside ? static_cast<size_t>(y) * cols_ + x : 0];
-      // Eq. 4: the depth profile must agree.
-      const bool depth_ok = tolerance_ <= 0.0f || (c.z > 0.0f && std::abs((zc - c.z) - t.dz_mm[i]) < tolerance_);
-      const float response = lut_[t.lut_offset[i] + c.spread[t.byte_shift[i] / 8]];
-      sum += inside && depth_ok ? response : 0.0f;
-    }
+    for (; i < end; ++i) sum += response(t, i, centre, zc, sx, sy);
     if (sum > above) return true;
     if (sum + static_cast<float>(n - i) < below) return false;
   }

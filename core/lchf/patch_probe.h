@@ -28,7 +28,11 @@ struct PackedTemplate {
   // The response table's rule without the table: 1 when the spread byte holds the feature's
   // bin, 0.25 when it holds a neighbouring bin (circular), else 0.
   std::vector<int32_t> bin_bit, neighbour_bits;
-  explicit PackedTemplate(const PatchTemplate& templ);
+  // `eighths` turns the template in the image plane by eighths x 45 degrees: offsets rotated,
+  // gradient bins shifted by 2 per eighth (8 bins over 180 degrees) and normal bins by 1 (8
+  // azimuths over 360 degrees), so the turned template is exactly the template of the turned
+  // image. What DetectorOptions::in_plane_search evaluates.
+  explicit PackedTemplate(const PatchTemplate& templ, int eighths = 0);
   PackedTemplate() = default;
 };
 
@@ -37,6 +41,8 @@ class PatchProbe {
   // `allow_simd` false forces the scalar path (the tests compare both).
   PatchProbe(const Modalities& image, const Intrinsics& intrinsics, const PatchOptions& options, bool allow_simd = true);
   bool exceeds(const PackedTemplate& templ, cv::Point centre, float tau) const;
+  // S(X, T) itself (patchSimilarity()'s value for an unturned template).
+  float similarity(const PackedTemplate& templ, cv::Point centre) const;
   bool usesSimd() const { return simd_; }
 
  private:
@@ -46,6 +52,7 @@ class PatchProbe {
   };
   static_assert(sizeof(Cell) == 8);
   bool exceedsScalar(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
+  float response(const PackedTemplate& templ, size_t i, cv::Point centre, float zc, float sx, float sy) const;
   bool exceedsAvx2(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
 
   std::vector<Cell> cells_;

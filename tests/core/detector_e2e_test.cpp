@@ -53,12 +53,13 @@ struct FrameOutcome {
   double fg_inside = 0, fg_outside = 0;  // mean foreground probability on / off the instances
 };
 
-FrameOutcome runFrame(int im_id, int iterations) {
+FrameOutcome runFrame(int im_id, int iterations, int in_plane_search = 1) {
   Fixture& fx = fixture();
   const Frame frame = fx.dataset->loadFrame(0, im_id);
   const Modalities m = computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, fx.forest.modalities);
   DetectorOptions options;
   options.iterations = iterations;
+  options.in_plane_search = in_plane_search;
   options.icp_refine = true;
   const DetectionResult result = detect(fx.forest, m, frame.camera.intrinsics, options, &fx.model);
   const auto points = eval::evaluationPoints(fx.model);
@@ -90,17 +91,22 @@ FrameOutcome runFrame(int im_id, int iterations) {
 
 }  // namespace
 
+// The issue's target: at least 2 of the 3 instances per frame within ADD 0.15 x diameter. Two of
+// the joysticks lie on their sides at yaws that turn them about the viewing ray, which the
+// single-roll training views do not show: the paper's detector finds the standing one only
+// (1 of 3 per frame, kept as a regression bound); the in-plane search (8 turns of 45 degrees,
+// beyond the paper) reaches the target in every frame.
 TEST(DetectorEndToEnd, FindsInstancesInAClutteredScene) {
-  int found = 0, instances = 0;
+  int found_paper = 0;
   for (int im_id = 0; im_id < 3; ++im_id) {
-    const FrameOutcome o = runFrame(im_id, 0);
-    found += o.found;
-    instances += 3;
-    std::printf("frame %d: %d of 3 instances found, %d of %d valid hypotheses correct\n", im_id, o.found, o.correct, o.valid);
+    const FrameOutcome paper = runFrame(im_id, 0);
+    const FrameOutcome searched = runFrame(im_id, 0, 8);
+    found_paper += paper.found;
+    std::printf("frame %d: paper's detector %d of 3 found (%d of %d valid correct); in-plane search %d of 3 (%d of %d)\n", im_id,
+                paper.found, paper.correct, paper.valid, searched.found, searched.correct, searched.valid);
+    EXPECT_GE(searched.found, 2) << "frame " << im_id;
   }
-  // The issue's target is 2 of 3 per frame; measured now: 1 of 3 per frame (see the issue
-  // notes). This asserts what is reached, so a regression fails.
-  EXPECT_GE(found, 3) << found << " of " << instances;
+  EXPECT_GE(found_paper, 3);
 }
 
 TEST(DetectorEndToEnd, TraceHasEveryIterationAndForegroundMapsAreProbabilities) {

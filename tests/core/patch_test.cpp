@@ -202,3 +202,39 @@ TEST(Patch, PackedProbeDecidesLikeTheFullSum) {
 }
 
 }  // namespace lchf::detector
+
+namespace lchf::detector {
+
+// A template turned by k x 45 degrees is the template of the view turned about the optical
+// axis by as much (x towards y in the image): it matches the turned view as well as the
+// original matches its own view, while the unturned template and the opposite turn do not.
+TEST(Patch, TurnedTemplateMatchesTheTurnedView) {
+  const ObjectModel cup = synth::bundledObject(1).model;
+  const Rigid3d pose(Eigen::AngleAxisd(-1.9, Eigen::Vector3d::UnitX()).toRotationMatrix(), {0, 0, 600});
+  PatchOptions options;
+  options.side_mm = 80.0;
+  const View view = renderView(cup, pose);
+  const PatchTemplate templ = extractTemplate(view.modalities, view.mask, kCamera, projectedCentre(pose), options);
+  ASSERT_GE(templ.features.size(), 30u);
+  const float own = PatchProbe(view.modalities, kCamera, options).similarity(PackedTemplate(templ), projectedCentre(pose));
+  EXPECT_GT(own, 0.9f);
+  EXPECT_FLOAT_EQ(own, patchSimilarity(templ, view.modalities, kCamera, projectedCentre(pose), options));
+  for (int eighths : {2, 4}) {
+    const Rigid3d turn(Eigen::AngleAxisd(eighths * M_PI / 4.0, Eigen::Vector3d::UnitZ()).toRotationMatrix(), Eigen::Vector3d::Zero());
+    const Rigid3d turned_pose = turn * pose;
+    const View turned = renderView(cup, turned_pose);
+    const PatchProbe probe(turned.modalities, kCamera, options);
+    const cv::Point centre = projectedCentre(turned_pose);
+    const float matched = probe.similarity(PackedTemplate(templ, eighths), centre);
+    const float unturned = probe.similarity(PackedTemplate(templ, 0), centre);
+    const float opposite = probe.similarity(PackedTemplate(templ, -eighths), centre);
+    std::printf("turn %d x 45 deg: turned template %.2f, unturned %.2f, turned the other way %.2f\n", eighths, matched, unturned, opposite);
+    EXPECT_GT(matched, own - 0.15f);  // rasterised anew: edges fall on other pixels
+    EXPECT_LT(unturned, matched - 0.2f);
+    if (eighths != 4) {  // a half turn is its own opposite
+      EXPECT_LT(opposite, matched - 0.2f);
+    }
+  }
+}
+
+}  // namespace lchf::detector
