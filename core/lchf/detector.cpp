@@ -133,6 +133,39 @@ class TranslationKernel {
   std::vector<float> table_;
 };
 
+class Inference;
+
+// A round's 2D vote maps, one per turn of the in-plane search.
+struct VoteMaps {
+  std::vector<cv::Mat> mass;   // [turn] CV_32F, smoothed
+  std::vector<cv::Mat> raw;    // [turn] CV_32F, the unsmoothed sums
+  std::vector<cv::Mat> depth;  // [turn] CV_32F, weight x depth sums
+  cv::Mat total() const {
+    if (mass.size() == 1) return mass.front();
+    cv::Mat sum = mass.front().clone();
+    for (size_t r = 1; r < mass.size(); ++r) sum += mass[r];
+    return sum;
+  }
+};
+
+// The vote buffers and maps of a detection, kept per thread between detections: a 640x480
+// frame's votes are 15 MB (120 MB with the in-plane search) and its maps 2.4 MB per turn, and on
+// this machine fresh pages cost more than computing the votes (measured: a round of the in-plane
+// search 100 ms with fresh maps, about 20 with reused ones). The next detection on the thread
+// takes them over (an Inference swaps them in and back out, so nested or concurrent detections
+// stay independent).
+struct Workspace {
+  VoteMaps maps;
+  std::vector<std::vector<Vote>> votes;
+  std::vector<std::vector<int>> vote_rows;
+  std::vector<std::vector<float>> weights;
+};
+
+Workspace& threadWorkspace() {
+  thread_local Workspace workspace;
+  return workspace;
+}
+
 class Inference {
  public:
   Inference(const Forest& forest, const Modalities& image, const Intrinsics& k, const DetectorOptions& options,
@@ -143,7 +176,15 @@ class Inference {
     // +angle about z is the image turn PackedTemplate applies.
     for (int r = 0; r < rotations_; ++r)
       turns_.emplace_back(Eigen::AngleAxisf(static_cast<float>(2.0 * M_PI * r / rotations_), Eigen::Vector3f::UnitZ()));
+    Workspace& w = threadWorkspace();
+    std::swap(votes_, w.votes), std::swap(vote_rows_, w.vote_rows), std::swap(weights_, w.weights), std::swap(maps_, w.maps);
   }
+  ~Inference() {
+    Workspace& w = threadWorkspace();
+    std::swap(votes_, w.votes), std::swap(vote_rows_, w.vote_rows), std::swap(weights_, w.weights), std::swap(maps_, w.maps);
+  }
+  Inference(const Inference&) = delete;
+  Inference& operator=(const Inference&) = delete;
   ProgressSink* progress_ = nullptr;
 
   DetectionResult run() {
@@ -165,9 +206,10 @@ class Inference {
       reportProgress(progress_, "latent-class iterations", it, options_.iterations + 1);
       const bool final_round = it == options_.iterations;
       const std::vector<int> voting = final_round ? allTrees() : treesForIteration(it);
-      VoteMaps maps;
+      VoteMaps& maps = maps_;
       castVotes(voting, &maps);
-      const cv::Mat vote_map = maps.total();
+      cv::Mat vote_map;  // the trace's: the workspace's maps are overwritten next round
+      if (options_.keep_trace) vote_map = maps.total().clone();
       times.voting += clock.lap();
       // Rendering-based verification only for the final answer: the iterations only need
       // to know which patches are consensus, and the paper's single mode serves that.
@@ -294,68 +336,68 @@ class Inference {
   void cacheVotes() {
     const size_t trees = forest_.trees.size();
     const int cols = image_.depth_mm.cols, rows = image_.depth_mm.rows;  // Intrinsics may not know the size
-    votes_.assign(trees, {});
-    vote_rows_.assign(trees, {});
-    weights_.assign(trees, {});
+    // Resized, not reassigned: the inner vectors keep the capacity of the thread's previous
+    // detection (see Workspace).
+    votes_.resize(trees), vote_rows_.resize(trees), weights_.resize(trees);
     tbb::parallel_for(size_t(0), trees, [&](size_t t) {
-      std::vector<Vote> out;
-      out.reserve(virtualPatches() * 2);
-      for (size_t v = 0; v < virtualPatches(); ++v) {
-        const TestPatch& p = patchOf(v);
-        const Eigen::Quaternionf frame = p.ray * turns_[v / patches_.size()];  // the ray frame, turned
-        const int l = leaves_[v * trees + t];
-        for (const VoteMode& m : forest_.trees[t].leaves[l].modes) {
-          Vote c;
-          c.patch = static_cast<int>(v);
-          c.centre = p.point + frame * m.offset_in_ray;
-          c.rotation = frame * m.rotation_in_ray;
-          if (!(c.centre.z() > 0.0f)) continue;
-          c.u = static_cast<float>(k_.fx * c.centre.x() / c.centre.z() + k_.cx);
-          c.v = static_cast<float>(k_.fy * c.centre.y() / c.centre.z() + k_.cy);
-          const int u = static_cast<int>(std::lround(c.u));
-          const int w = static_cast<int>(std::lround(c.v));
-          if (u < 0 || w < 0 || u >= cols || w >= rows) continue;
-          c.pixel = w * cols + u;
-          c.leaf = l;
-          c.mode_weight = m.weight;
-          out.push_back(c);
-        }
-      }
-      // Grouped by row (a counting sort): within a row the map's pixels are a few cache lines.
+      // Two passes over the same votes, both computing them: the first counts each image row's
+      // votes, the second writes each vote into its row's place (a counting sort without a
+      // second copy of the votes; tens of MB with the in-plane search).
       std::vector<int>& starts = vote_rows_[t];
       starts.assign(rows + 1, 0);
-      for (const Vote& c : out) ++starts[c.pixel / cols + 1];
+      auto forEachVote = [&](auto&& take) {
+        for (size_t v = 0; v < virtualPatches(); ++v) {
+          const TestPatch& p = patchOf(v);
+          const Eigen::Quaternionf frame = p.ray * turns_[v / patches_.size()];  // the ray frame, turned
+          const int l = leaves_[v * trees + t];
+          for (const VoteMode& m : forest_.trees[t].leaves[l].modes) {
+            const Eigen::Vector3f centre = p.point + frame * m.offset_in_ray;
+            if (!(centre.z() > 0.0f)) continue;
+            const float u = static_cast<float>(k_.fx * centre.x() / centre.z() + k_.cx);
+            const float w = static_cast<float>(k_.fy * centre.y() / centre.z() + k_.cy);
+            const int x = static_cast<int>(std::lround(u)), y = static_cast<int>(std::lround(w));
+            if (x < 0 || y < 0 || x >= cols || y >= rows) continue;
+            take(v, l, m, frame, centre, u, w, y * cols + x);
+          }
+        }
+      };
+      forEachVote([&](size_t, int, const VoteMode&, const Eigen::Quaternionf&, const Eigen::Vector3f&, float, float, int pixel) {
+        ++starts[pixel / cols + 1];
+      });
       for (int y = 0; y < rows; ++y) starts[y + 1] += starts[y];
       std::vector<int> next(starts.begin(), starts.end() - 1);
       std::vector<Vote>& grouped = votes_[t];
-      grouped.resize(out.size());
-      for (const Vote& c : out) grouped[next[c.pixel / cols]++] = c;
-      weights_[t].assign(out.size(), 0.0f);
+      grouped.resize(starts[rows]);
+      forEachVote([&](size_t v, int l, const VoteMode& m, const Eigen::Quaternionf& frame, const Eigen::Vector3f& centre, float u,
+                      float w, int pixel) {
+        Vote& c = grouped[next[pixel / cols]++];
+        c.patch = static_cast<int>(v);
+        c.centre = centre;
+        c.rotation = frame * m.rotation_in_ray;
+        c.u = u, c.v = w;
+        c.pixel = pixel;
+        c.leaf = l;
+        c.mode_weight = m.weight;
+      });
+      weights_[t].assign(grouped.size(), 0.0f);
     });
   }
+
 
   // The round's weights of the voting trees' votes and the 2D vote maps, one per turn of the
   // in-plane search: each turn is its own Hough space (pooled, the object's own patches voting
   // under wrong turns bias the peak of the right one; measured on the joystick scene).
-  struct VoteMaps {
-    std::vector<cv::Mat> mass;   // [turn] CV_32F, smoothed
-    std::vector<cv::Mat> raw;    // [turn] CV_32F, the unsmoothed sums
-    std::vector<cv::Mat> depth;  // [turn] CV_32F, weight x depth sums
-    cv::Mat total() const {
-      if (mass.size() == 1) return mass.front();
-      cv::Mat sum = mass.front().clone();
-      for (size_t r = 1; r < mass.size(); ++r) sum += mass[r];
-      return sum;
-    }
-  };
 
   void castVotes(const std::vector<int>& voting, VoteMaps* maps) {
     std::vector<float*> mass(rotations_), depth(rotations_);
+    maps->raw.resize(rotations_), maps->depth.resize(rotations_), maps->mass.resize(rotations_);
     for (int r = 0; r < rotations_; ++r) {
-      maps->raw.push_back(cv::Mat::zeros(image_.depth_mm.size(), CV_32F));
-      maps->depth.push_back(cv::Mat::zeros(image_.depth_mm.size(), CV_32F));
-      mass[r] = maps->raw.back().ptr<float>();
-      depth[r] = maps->depth.back().ptr<float>();
+      // create() keeps the buffers of the last round (and detection) when the size matches.
+      maps->raw[r].create(image_.depth_mm.size(), CV_32F);
+      maps->depth[r].create(image_.depth_mm.size(), CV_32F);
+      maps->raw[r].setTo(0), maps->depth[r].setTo(0);
+      mass[r] = maps->raw[r].ptr<float>();
+      depth[r] = maps->depth[r].ptr<float>();
     }
     const size_t count = patches_.size();
     const float per_tree = 1.0f / static_cast<float>(voting.size());
@@ -375,10 +417,10 @@ class Inference {
     // Only the mass is smoothed: the depth of a peak is read from the raw sums around it
     // (peakDepth), which needs no second image-wide blur per round.
     for (int r = 0; r < rotations_; ++r) {
-      cv::Mat smoothed;
+      cv::Mat& smoothed = maps->mass[r];
+      if (smoothed.data == maps->raw[r].data) smoothed.release();  // was shared when unsmoothed
       if (options_.vote_sigma_px > 0.0) cv::GaussianBlur(maps->raw[r], smoothed, cv::Size(), options_.vote_sigma_px);
       else smoothed = maps->raw[r];
-      maps->mass.push_back(smoothed);
     }
   }
 
@@ -731,6 +773,7 @@ class Inference {
   int rotations_ = 1;                       // DetectorOptions::in_plane_search
   std::vector<Eigen::Quaternionf> turns_;   // [turn]: about the ray, by 360 / rotations_ each
   std::vector<int> leaves_;                // [virtual patch * trees + tree]
+  VoteMaps maps_;                          // of the current round
   std::vector<std::vector<Vote>> votes_;   // [tree], in pixel order
   std::vector<std::vector<int>> vote_rows_;  // [tree][row]: where the row's votes start (rows + 1)
   std::vector<std::vector<float>> weights_;  // [tree][vote]: the current round's weights

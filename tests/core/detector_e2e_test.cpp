@@ -172,3 +172,35 @@ TEST(DetectorEndToEnd, IterationsMoveForegroundProbabilityOntoTheInstances) {
 }
 
 }  // namespace lchf::detector
+
+namespace lchf::detector {
+
+// Detections reuse their thread's vote buffers (detector.cpp, Workspace): a detection after
+// others with different settings and frames gives exactly what it gives on its own.
+TEST(DetectorEndToEnd, ReusedBuffersGiveTheSameDetections) {
+  Fixture& fx = fixture();
+  auto run = [&](int im_id, int search) {
+    const Frame frame = fx.dataset->loadFrame(0, im_id);
+    const Modalities m = computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, fx.forest.modalities);
+    DetectorOptions options;
+    options.iterations = 2;
+    options.in_plane_search = search;
+    return detect(fx.forest, m, frame.camera.intrinsics, options, &fx.model);
+  };
+  const DetectionResult first = run(0, 1);
+  run(1, 8);
+  run(2, 2);
+  const DetectionResult again = run(0, 1);
+  ASSERT_EQ(first.hypotheses.size(), again.hypotheses.size());
+  ASSERT_FALSE(first.hypotheses.empty());
+  for (size_t i = 0; i < first.hypotheses.size(); ++i) {
+    EXPECT_EQ(first.hypotheses[i].score, again.hypotheses[i].score);
+    EXPECT_EQ((first.hypotheses[i].cam_from_model.matrix() - again.hypotheses[i].cam_from_model.matrix()).norm(), 0.0);
+  }
+  ASSERT_EQ(first.trace.size(), again.trace.size());
+  for (size_t i = 0; i < first.trace.size(); ++i) EXPECT_EQ(cv::norm(first.trace[i].vote_map, again.trace[i].vote_map, cv::NORM_INF), 0.0);
+  // The trace's maps are its own, not the buffers the next round overwrote.
+  EXPECT_GT(cv::norm(first.trace.front().vote_map, first.trace.back().vote_map, cv::NORM_INF), 0.0);
+}
+
+}  // namespace lchf::detector
