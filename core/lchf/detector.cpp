@@ -16,6 +16,9 @@
 #include "lchf/icp_refine.h"
 #include "lchf/patch_probe.h"
 #include "lchf/verification.h"
+#include "lchf/vote_kernels.h"
+#include "lchf/votes.h"
+#include "util/stopwatch.h"
 #include "lchf/training_data.h"
 #include "render/rasterizer.h"
 
@@ -43,128 +46,13 @@ std::string DetectorOptions::validate() const {
 
 namespace {
 
+using namespace detail;
+
 struct TestPatch {
   cv::Point pixel;
   Eigen::Vector3f point;     // camera frame
   Eigen::Quaternionf ray;    // ray frame
 };
-
-// A vote of one (patch, tree, leaf mode): computed once per frame, as they do not change
-// between iterations; only their weights p_fg x mode weight do (Eq. 6-7).
-struct Vote {
-  Eigen::Vector3f centre;
-  Eigen::Quaternionf rotation;  // cam_from_model
-  float u = 0.0f, v = 0.0f;     // where the centre projects
-  int patch = 0;
-  int pixel = 0;                // row-major index of the pixel nearest (u, v)
-  int leaf = 0;
-  float mode_weight = 0.0f;
-};
-
-// A vote with its weight in the current round, as the localisation passes them around.
-struct VoteRef {
-  const Vote* vote;
-  float weight;
-  const Vote* operator->() const { return vote; }
-};
-
-// Seconds since the last lap (or construction).
-class Stopwatch {
- public:
-  double lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    return s;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
-
-// Whether two rotations are within `angle` of each other: quaternionAngle(a, b) <= angle
-// without the acos (|a . b| = cos(half the angle)); the localisation asks this millions of
-// times per frame.
-inline bool withinAngle(const Eigen::Quaternionf& a, const Eigen::Quaternionf& b, double cos_half_angle) {
-  return std::abs(static_cast<double>(a.dot(b))) >= cos_half_angle;
-}
-
-// The rotation kernel exp(-0.5 (angle / sigma)^2) as a function of |a . b|, tabulated: the
-// rotation density of a peak sums it over all pairs of its votes (90,000 per peak), where
-// acos and exp dominated the localisation's time.
-class RotationKernel {
- public:
-  explicit RotationKernel(double sigma) : table_(kBins + 1) {
-    for (int i = 0; i <= kBins; ++i) {
-      const double angle = 2.0 * std::acos(std::min(1.0, static_cast<double>(i) / kBins));
-      table_[i] = static_cast<float>(std::exp(-0.5 * (angle / sigma) * (angle / sigma)));
-    }
-  }
-  float operator()(const Eigen::Quaternionf& a, const Eigen::Quaternionf& b) const {
-    const float x = std::min(1.0f, std::abs(a.dot(b))) * kBins;
-    const int i = std::min(kBins - 1, static_cast<int>(x));
-    const float f = x - static_cast<float>(i);
-    return table_[i] + f * (table_[i + 1] - table_[i]);
-  }
-
- private:
-  static constexpr int kBins = 8192;
-  std::vector<float> table_;
-};
-
-// The mean shift kernel exp(-d^2 / 2h^2) as a function of d^2 / h^2, tabulated and cut at 4h
-// (where it is 3e-4): 30 iterations over thousands of votes per peak called exp() 15 million
-// times a frame.
-class TranslationKernel {
- public:
-  TranslationKernel() : table_(kBins + 1) {
-    for (int i = 0; i <= kBins; ++i) table_[i] = static_cast<float>(std::exp(-0.5 * kMax * i / kBins));
-  }
-  float operator()(float d2_over_h2) const {
-    if (!(d2_over_h2 < kMax)) return 0.0f;
-    const float x = d2_over_h2 * (kBins / kMax);
-    const int i = static_cast<int>(x);
-    return table_[i] + (x - static_cast<float>(i)) * (table_[i + 1] - table_[i]);
-  }
-
- private:
-  static constexpr int kBins = 4096;
-  static constexpr float kMax = 16.0f;
-  std::vector<float> table_;
-};
-
-class Inference;
-
-// A round's 2D vote maps, one per turn of the in-plane search.
-struct VoteMaps {
-  std::vector<cv::Mat> mass;   // [turn] CV_32F, smoothed
-  std::vector<cv::Mat> raw;    // [turn] CV_32F, the unsmoothed sums
-  std::vector<cv::Mat> depth;  // [turn] CV_32F, weight x depth sums
-  cv::Mat total() const {
-    if (mass.size() == 1) return mass.front();
-    cv::Mat sum = mass.front().clone();
-    for (size_t r = 1; r < mass.size(); ++r) sum += mass[r];
-    return sum;
-  }
-};
-
-// The vote buffers and maps of a detection, kept per thread between detections: a 640x480
-// frame's votes are 15 MB (120 MB with the in-plane search) and its maps 2.4 MB per turn, and on
-// this machine fresh pages cost more than computing the votes (measured: a round of the in-plane
-// search 100 ms with fresh maps, about 20 with reused ones). The next detection on the thread
-// takes them over (an Inference swaps them in and back out, so nested or concurrent detections
-// stay independent).
-struct Workspace {
-  VoteMaps maps;
-  std::vector<std::vector<Vote>> votes;
-  std::vector<std::vector<int>> vote_rows;
-  std::vector<std::vector<float>> weights;
-};
-
-Workspace& threadWorkspace() {
-  thread_local Workspace workspace;
-  return workspace;
-}
 
 class Inference {
  public:
