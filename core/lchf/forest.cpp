@@ -10,6 +10,7 @@
 #include <random>
 
 #include "geometry/quaternions.h"
+#include "lchf/patch_probe.h"
 
 namespace lchf::detector {
 
@@ -90,8 +91,9 @@ std::vector<std::vector<const TrainingPatch*>> rotationClusters(std::vector<cons
 
 class TreeTrainer {
  public:
-  TreeTrainer(const TrainingData& data, const ForestOptions& options, const PatchOptions& patch, uint64_t seed)
-      : data_(data), options_(options), patch_(patch), rng_(seed) {}
+  TreeTrainer(const TrainingData& data, const std::vector<PatchProbe>& probes, const ForestOptions& options,
+              const PatchOptions& patch, uint64_t seed)
+      : data_(data), probes_(probes), options_(options), patch_(patch), rng_(seed) {}
 
   Tree train(const std::vector<uint32_t>& indices) {
     Tree tree;
@@ -131,10 +133,11 @@ class TreeTrainer {
   }
 
  private:
-  float similarityOf(const PatchTemplate& t, uint32_t index) const {
+  // patchSimilarity() of the patch, bit for bit, through its view's packed probe (the probe
+  // test checks they are equal): training evaluates it for every patch at every node.
+  float similarityOf(const PackedTemplate& t, uint32_t index) const {
     const TrainingPatch& x = data_.patches[index];
-    const TrainingView& v = data_.views[x.view];
-    return patchSimilarity(t, v.modalities, v.intrinsics, x.centre, patch_);
+    return probes_[x.view].similarity(t, x.centre);
   }
 
   bool findSplit(const std::vector<uint32_t>& indices, PatchTemplate* best_templ, float* best_tau,
@@ -147,9 +150,10 @@ class TreeTrainer {
     std::vector<const TrainingPatch*> left, right;
     for (int c = 0; c < options_.candidate_templates; ++c) {
       const PatchTemplate& templ = data_.patches[indices[pick(rng_)]].templ;
+      const PackedTemplate packed(templ);
       float lo = 1e9f, hi = -1e9f;
       for (size_t i = 0; i < indices.size(); ++i) {
-        sims[i] = similarityOf(templ, indices[i]);
+        sims[i] = similarityOf(packed, indices[i]);
         lo = std::min(lo, sims[i]), hi = std::max(hi, sims[i]);
       }
       if (hi - lo < 1e-6f) continue;
@@ -192,6 +196,7 @@ class TreeTrainer {
   }
 
   const TrainingData& data_;
+  const std::vector<PatchProbe>& probes_;  // [view]
   const ForestOptions& options_;
   const PatchOptions& patch_;
   std::mt19937_64 rng_;
@@ -266,6 +271,9 @@ Forest trainForest(const ObjectModel& model, int obj_id, const TrainingData& dat
   std::atomic<bool> cancelled{false};
   const int threads = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  std::vector<PatchProbe> probes;
+  probes.reserve(data.views.size());
+  for (const TrainingView& v : data.views) probes.emplace_back(v.modalities, v.intrinsics, patch_options);
   tbb::parallel_for(0, options.trees, [&](int t) {
     if (cancelled.load()) return;
     // Each tree has its own generator seeded from (seed, tree): the forest does not depend on
@@ -276,7 +284,7 @@ Forest trainForest(const ObjectModel& model, int obj_id, const TrainingData& dat
     std::shuffle(all.begin(), all.end(), rng);
     all.resize(std::max<size_t>(1, static_cast<size_t>(all.size() * options.tree_subset_fraction)));
     std::sort(all.begin(), all.end());
-    TreeTrainer trainer(data, options, patch_options, rng());
+    TreeTrainer trainer(data, probes, options, patch_options, rng());
     forest.trees[t] = trainer.train(all);
     const long finished = ++done;
     if (progress != nullptr) {

@@ -60,7 +60,7 @@ PatchProbe::PatchProbe(const Modalities& image, const Intrinsics& k, const Patch
 }
 
 bool PatchProbe::exceeds(const PackedTemplate& templ, cv::Point centre, float tau) const {
-  if (templ.count == 0) return 0.0f > tau;
+  if (templ.count == 0 || cells_.empty()) return 0.0f > tau;
   const float zc = cells_[static_cast<size_t>(centre.y) * cols_ + centre.x].z;
   if (!(zc > 0.0f)) return 0.0f > tau;  // no depth, no scale (Eq. 5): similarity 0
   return simd_ ? exceedsAvx2(templ, centre, zc, tau) : exceedsScalar(templ, centre, zc, tau);
@@ -77,9 +77,10 @@ float PatchProbe::response(const PackedTemplate& t, size_t i, cv::Point centre, 
 }
 
 float PatchProbe::similarity(const PackedTemplate& t, cv::Point centre) const {
-  if (t.count == 0) return 0.0f;
+  if (t.count == 0 || cells_.empty()) return 0.0f;
   const float zc = cells_[static_cast<size_t>(centre.y) * cols_ + centre.x].z;
   if (!(zc > 0.0f)) return 0.0f;
+  if (simd_) return similarityAvx2(t, centre, zc);
   const float sx = fx_ / zc, sy = fy_ / zc;
   float sum = 0.0f;
   for (size_t i = 0; i < static_cast<size_t>(t.count); ++i) sum += response(t, i, centre, zc, sx, sy);
@@ -105,57 +106,66 @@ bool PatchProbe::exceedsScalar(const PackedTemplate& t, cv::Point centre, float 
 }
 
 // Eight features at a time: offsets scaled and rounded exactly as the scalar path (separate
-// multiply and add, no fused multiply-add), the cells gathered, the responses by bit tests. The running
-// sum used for the early exits is added in a different order (error ~1e-5, far inside the
-// 1e-4 x n margin); an undecided patch is summed again in feature order.
+// multiply and add, no fused multiply-add), the cells gathered, the responses by bit tests.
+// Writes the responses of features [i, i + 8) to `out` and returns their sum.
+__attribute__((target("avx2"))) static inline float responseBlockAvx2(const PackedTemplate& t, int i, const __m256 sx,
+                                                                      const __m256 sy, const __m256i cx, const __m256i cy,
+                                                                      const __m256 zcv, const __m256 tol, bool check_depth,
+                                                                      int cols_, int rows_, const float* cell_floats,
+                                                                      const int* cell_words, float* out) {
+  const int n = t.count;
+  const __m256 half = _mm256_set1_ps(0.5f), minus_half = _mm256_set1_ps(-0.5f), zero = _mm256_setzero_ps();
+  const __m256i cols = _mm256_set1_epi32(cols_), rows = _mm256_set1_epi32(rows_), minus_one = _mm256_set1_epi32(-1);
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), byte_mask = _mm256_set1_epi32(0xFF);
+  const __m256 sign = _mm256_set1_ps(-0.0f), one = _mm256_set1_ps(1.0f), quarter = _mm256_set1_ps(0.25f);
+  const __m256 rx = _mm256_mul_ps(_mm256_loadu_ps(&t.dx_mm[i]), sx);
+  const __m256 ry = _mm256_mul_ps(_mm256_loadu_ps(&t.dy_mm[i]), sy);
+  const __m256i x = _mm256_add_epi32(cx, _mm256_cvttps_epi32(_mm256_add_ps(rx, _mm256_blendv_ps(minus_half, half, _mm256_cmp_ps(rx, zero, _CMP_GE_OQ)))));
+  const __m256i y = _mm256_add_epi32(cy, _mm256_cvttps_epi32(_mm256_add_ps(ry, _mm256_blendv_ps(minus_half, half, _mm256_cmp_ps(ry, zero, _CMP_GE_OQ)))));
+  __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(x, minus_one), _mm256_cmpgt_epi32(y, minus_one));
+  inside = _mm256_and_si256(inside, _mm256_and_si256(_mm256_cmpgt_epi32(cols, x), _mm256_cmpgt_epi32(rows, y)));
+  inside = _mm256_and_si256(inside, _mm256_cmpgt_epi32(_mm256_set1_epi32(n - i), lanes));  // padding lanes
+  const __m256i cell = _mm256_and_si256(inside, _mm256_add_epi32(_mm256_mullo_epi32(y, cols), x));
+  const __m256i word = _mm256_add_epi32(cell, cell);  // a cell is two 32-bit words
+  __m256 valid = _mm256_castsi256_ps(inside);
+  if (check_depth) {
+    const __m256 z = _mm256_i32gather_ps(cell_floats, word, 4);
+    const __m256 diff = _mm256_sub_ps(_mm256_sub_ps(zcv, z), _mm256_loadu_ps(&t.dz_mm[i]));
+    const __m256 ok = _mm256_and_ps(_mm256_cmp_ps(z, zero, _CMP_GT_OQ), _mm256_cmp_ps(_mm256_andnot_ps(sign, diff), tol, _CMP_LT_OQ));
+    valid = _mm256_and_ps(valid, ok);
+  }
+  const __m256i spread = _mm256_i32gather_epi32(cell_words + 1, word, 4);
+  const __m256i byte = _mm256_and_si256(_mm256_srlv_epi32(spread, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.byte_shift[i]))), byte_mask);
+  // The table's values by bit tests (one gather fewer than reading the table).
+  const __m256i zero_i = _mm256_setzero_si256();
+  const __m256i exact = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.bin_bit[i]))), zero_i);
+  const __m256i near = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.neighbour_bits[i]))), zero_i);
+  const __m256 table_value = _mm256_blendv_ps(_mm256_and_ps(_mm256_castsi256_ps(near), quarter), one, _mm256_castsi256_ps(exact));
+  const __m256 response = _mm256_and_ps(valid, table_value);
+  _mm256_storeu_ps(out, response);
+  __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(response), _mm256_extractf128_ps(response, 1));
+  s4 = _mm_add_ps(s4, _mm_movehl_ps(s4, s4));
+  s4 = _mm_add_ss(s4, _mm_shuffle_ps(s4, s4, 1));
+  return _mm_cvtss_f32(s4);
+}
+
+// The running sum used for the early exits is added in a different order than feature order
+// (error ~1e-5, far inside the 1e-4 x n margin); an undecided patch is summed again in feature
+// order.
 __attribute__((target("avx2"))) bool PatchProbe::exceedsAvx2(const PackedTemplate& t, cv::Point centre, float zc,
                                                                float tau) const {
   const int n = t.count;
   const float nf = static_cast<float>(n);
   const float above = (tau + 1e-4f) * nf, below = (tau - 1e-4f) * nf;
   const __m256 sx = _mm256_set1_ps(fx_ / zc), sy = _mm256_set1_ps(fy_ / zc);
-  const __m256 half = _mm256_set1_ps(0.5f), minus_half = _mm256_set1_ps(-0.5f), zero = _mm256_setzero_ps();
   const __m256i cx = _mm256_set1_epi32(centre.x), cy = _mm256_set1_epi32(centre.y);
-  const __m256i cols = _mm256_set1_epi32(cols_), rows = _mm256_set1_epi32(rows_), minus_one = _mm256_set1_epi32(-1);
-  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), byte_mask = _mm256_set1_epi32(0xFF);
   const __m256 zcv = _mm256_set1_ps(zc), tol = _mm256_set1_ps(tolerance_);
-  const __m256 sign = _mm256_set1_ps(-0.0f), one = _mm256_set1_ps(1.0f), quarter = _mm256_set1_ps(0.25f);
-  const bool check_depth = tolerance_ > 0.0f;
   const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
   const int* cell_words = reinterpret_cast<const int*>(cells_.data());
   alignas(32) float responses[128];  // PatchOptions allows 63 + 63 features
   float sum = 0.0f;
   for (int i = 0; i < n; i += kBlock) {
-    const __m256 rx = _mm256_mul_ps(_mm256_loadu_ps(&t.dx_mm[i]), sx);
-    const __m256 ry = _mm256_mul_ps(_mm256_loadu_ps(&t.dy_mm[i]), sy);
-    const __m256i x = _mm256_add_epi32(cx, _mm256_cvttps_epi32(_mm256_add_ps(rx, _mm256_blendv_ps(minus_half, half, _mm256_cmp_ps(rx, zero, _CMP_GE_OQ)))));
-    const __m256i y = _mm256_add_epi32(cy, _mm256_cvttps_epi32(_mm256_add_ps(ry, _mm256_blendv_ps(minus_half, half, _mm256_cmp_ps(ry, zero, _CMP_GE_OQ)))));
-    __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(x, minus_one), _mm256_cmpgt_epi32(y, minus_one));
-    inside = _mm256_and_si256(inside, _mm256_and_si256(_mm256_cmpgt_epi32(cols, x), _mm256_cmpgt_epi32(rows, y)));
-    inside = _mm256_and_si256(inside, _mm256_cmpgt_epi32(_mm256_set1_epi32(n - i), lanes));  // padding lanes
-    const __m256i cell = _mm256_and_si256(inside, _mm256_add_epi32(_mm256_mullo_epi32(y, cols), x));
-    const __m256i word = _mm256_add_epi32(cell, cell);  // a cell is two 32-bit words
-    __m256 valid = _mm256_castsi256_ps(inside);
-    if (check_depth) {
-      const __m256 z = _mm256_i32gather_ps(cell_floats, word, 4);
-      const __m256 diff = _mm256_sub_ps(_mm256_sub_ps(zcv, z), _mm256_loadu_ps(&t.dz_mm[i]));
-      const __m256 ok = _mm256_and_ps(_mm256_cmp_ps(z, zero, _CMP_GT_OQ), _mm256_cmp_ps(_mm256_andnot_ps(sign, diff), tol, _CMP_LT_OQ));
-      valid = _mm256_and_ps(valid, ok);
-    }
-    const __m256i spread = _mm256_i32gather_epi32(cell_words + 1, word, 4);
-    const __m256i byte = _mm256_and_si256(_mm256_srlv_epi32(spread, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.byte_shift[i]))), byte_mask);
-    // The table's values by bit tests (one gather fewer than reading the table).
-    const __m256i zero_i = _mm256_setzero_si256();
-    const __m256i exact = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.bin_bit[i]))), zero_i);
-    const __m256i near = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.neighbour_bits[i]))), zero_i);
-    const __m256 table_value = _mm256_blendv_ps(_mm256_and_ps(_mm256_castsi256_ps(near), quarter), one, _mm256_castsi256_ps(exact));
-    const __m256 response = _mm256_and_ps(valid, table_value);
-    _mm256_store_ps(&responses[i], response);
-    // Horizontal sum of the block.
-    __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(response), _mm256_extractf128_ps(response, 1));
-    s4 = _mm_add_ps(s4, _mm_movehl_ps(s4, s4));
-    s4 = _mm_add_ss(s4, _mm_shuffle_ps(s4, s4, 1));
-    sum += _mm_cvtss_f32(s4);
+    sum += responseBlockAvx2(t, i, sx, sy, cx, cy, zcv, tol, tolerance_ > 0.0f, cols_, rows_, cell_floats, cell_words, &responses[i]);
     const int remaining = std::max(0, n - i - kBlock);
     if (sum > above) return true;
     if (sum + static_cast<float>(remaining) < below) return false;
@@ -163,6 +173,21 @@ __attribute__((target("avx2"))) bool PatchProbe::exceedsAvx2(const PackedTemplat
   float ordered = 0.0f;
   for (int i = 0; i < n; ++i) ordered += responses[i];
   return ordered / nf > tau;
+}
+
+__attribute__((target("avx2"))) float PatchProbe::similarityAvx2(const PackedTemplate& t, cv::Point centre, float zc) const {
+  const int n = t.count;
+  const __m256 sx = _mm256_set1_ps(fx_ / zc), sy = _mm256_set1_ps(fy_ / zc);
+  const __m256i cx = _mm256_set1_epi32(centre.x), cy = _mm256_set1_epi32(centre.y);
+  const __m256 zcv = _mm256_set1_ps(zc), tol = _mm256_set1_ps(tolerance_);
+  const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
+  const int* cell_words = reinterpret_cast<const int*>(cells_.data());
+  alignas(32) float responses[128];
+  for (int i = 0; i < n; i += kBlock)
+    responseBlockAvx2(t, i, sx, sy, cx, cy, zcv, tol, tolerance_ > 0.0f, cols_, rows_, cell_floats, cell_words, &responses[i]);
+  float sum = 0.0f;  // in feature order, as patchSimilarity adds them
+  for (int i = 0; i < n; ++i) sum += responses[i];
+  return sum / static_cast<float>(n);
 }
 
 }  // namespace lchf::detector

@@ -41,7 +41,8 @@ class PatchProbe {
   // `allow_simd` false forces the scalar path (the tests compare both).
   PatchProbe(const Modalities& image, const Intrinsics& intrinsics, const PatchOptions& options, bool allow_simd = true);
   bool exceeds(const PackedTemplate& templ, cv::Point centre, float tau) const;
-  // S(X, T) itself (patchSimilarity()'s value for an unturned template).
+  // S(X, T) itself: bit for bit patchSimilarity()'s value for an unturned template (what
+  // training evaluates for every patch at every node).
   float similarity(const PackedTemplate& templ, cv::Point centre) const;
   bool usesSimd() const { return simd_; }
 
@@ -54,6 +55,7 @@ class PatchProbe {
   bool exceedsScalar(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
   float response(const PackedTemplate& templ, size_t i, cv::Point centre, float zc, float sx, float sy) const;
   bool exceedsAvx2(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
+  float similarityAvx2(const PackedTemplate& templ, cv::Point centre, float zc) const;
 
   std::vector<Cell> cells_;
   int cols_ = 0, rows_ = 0;

@@ -169,9 +169,10 @@ TEST(Patch, EarlyExitDecidesLikeTheFullSum) {
   EXPECT_GT(checked, 500);
 }
 
-// The packed probe the descent uses decides exactly as the reference sum, on every pixel of
-// the image (borders, no depth, features outside), with the z-check on and off, on its AVX2
-// path (where the CPU has it) and its scalar path.
+// The packed probe the descent uses decides exactly as the reference sum, and the similarity
+// training takes from it is the reference's bit for bit, on every pixel of the image (borders,
+// no depth, features outside), with the z-check on and off, on its AVX2 path (where the CPU has
+// it) and its scalar path.
 TEST(Patch, PackedProbeDecidesLikeTheFullSum) {
   const CupPatch c = cupPatch();
   const PackedTemplate packed(c.templ);
@@ -185,6 +186,7 @@ TEST(Patch, PackedProbeDecidesLikeTheFullSum) {
       for (int y = 0; y < c.modalities.depth_mm.rows; y += 5) {
         for (int x = 0; x < c.modalities.depth_mm.cols; x += 5) {
           const float s = patchSimilarity(c.templ, c.modalities, kCamera, {x, y}, options);
+          ASSERT_EQ(probe.similarity(packed, {x, y}), s) << x << "," << y;  // bit for bit: training uses it
           for (float tau : {0.0f, 0.2f, 0.45f, 0.7f, 0.95f}) {
             if (std::abs(s - tau) < 2e-4f) continue;
             ASSERT_EQ(probe.exceeds(packed, {x, y}, tau), s > tau)
