@@ -60,6 +60,8 @@ InspectorView::InspectorView(QWidget* parent) : QWidget(parent) {
   slider_->setToolTip("Iteration (0 .. K; K is the final vote). [ and ] step, P plays");
   iteration_label_ = new QLabel("-");
   iteration_label_->setMinimumWidth(60);
+  timing_label_ = new QLabel;
+  timing_label_->setToolTip("Time of the shown object's detection by stage (DetectionResult::stages)");
   play_ = new QPushButton("Play");
   play_->setCheckable(true);
   play_->setToolTip("Step through the iterations (P)");
@@ -89,6 +91,7 @@ InspectorView::InspectorView(QWidget* parent) : QWidget(parent) {
   looks->addWidget(new QLabel("Masks"));
   looks->addWidget(opacity_[2]);
   looks->addWidget(show_rejected_);
+  looks->addWidget(timing_label_, 1);
 
   auto* grid_widget = new QWidget;
   auto* grid = new QGridLayout(grid_widget);
@@ -331,7 +334,22 @@ void InspectorView::refresh() {
   const int last = iterationCount() - 1;
   iteration_label_->setText(iteration() == last ? QString("%1 / %2 final").arg(iteration()).arg(last)
                                                 : QString("%1 / %2").arg(iteration()).arg(last));
+  timing_label_->setText(timingText());
   emit iterationShown(iteration());
+}
+
+QString InspectorView::timingText() const {
+  if (!detection_ || objectIndex() >= static_cast<int>(detection_->objects.size())) return {};
+  const detector::DetectionResult& r = detection_->objects[objectIndex()].result;
+  const detector::StageSeconds& s = r.stages;
+  return QString("%1 ms: descent %2, voting %3, localisation %4, verification %5, labelling %6, segmentation %7")
+      .arg(r.seconds * 1e3, 0, 'f', 0)
+      .arg(s.descent * 1e3, 0, 'f', 0)
+      .arg(s.voting * 1e3, 0, 'f', 0)
+      .arg(s.localisation * 1e3, 0, 'f', 0)
+      .arg(s.verification * 1e3, 0, 'f', 0)
+      .arg(s.labelling * 1e3, 0, 'f', 0)
+      .arg(s.refinement * 1e3, 0, 'f', 0);
 }
 
 QString InspectorView::describePixel(QPoint p) const {

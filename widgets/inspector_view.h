@@ -28,6 +28,7 @@ class ImageView;
 class InspectorView : public QWidget {
   Q_OBJECT
  public:
+  QString timingText() const;  // what the timing line under the controls says
   explicit InspectorView(QWidget* parent = nullptr);
 
   // Shows `detection` of `frame`; keeps the iteration when it still exists, else the last.
@@ -90,6 +91,7 @@ class InspectorView : public QWidget {
   ImageView* views_[4] = {};
   QSlider* slider_ = nullptr;
   QLabel* iteration_label_ = nullptr;
+  QLabel* timing_label_ = nullptr;  // where the shown object's detection spent its time
   QPushButton* play_ = nullptr;
   QTimer* play_timer_ = nullptr;
   QComboBox* object_ = nullptr;

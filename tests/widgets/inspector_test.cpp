@@ -118,6 +118,11 @@ TEST(Inspector, TrainDetectAndStepThroughTheIterations) {
   ASSERT_EQ(static_cast<int>(trace.size()), options.iterations + 1);
   EXPECT_EQ(inspector->iterationCount(), options.iterations + 1);
   EXPECT_EQ(inspector->iterationSlider()->maximum(), options.iterations);
+  // The timing line says where the detection's time went, in whole milliseconds.
+  const auto& result = detection->objects[0].result;
+  EXPECT_TRUE(inspector->timingText().startsWith(QString("%1 ms: descent %2,").arg(result.seconds * 1e3, 0, 'f', 0)
+                                                     .arg(result.stages.descent * 1e3, 0, 'f', 0)))
+      << inspector->timingText().toStdString();
   const cv::Mat colour = window.currentFrame()->colour;
 
   // Every iteration: the views show exactly this iteration's maps of the trace.
