@@ -40,9 +40,11 @@ run_set() {  # name, synth args..., then -- objects
   "$lchf" baseline --method linemod --dataset "$set" --obj-id "${objects[@]}" --out "$r/linemod.csv" >/dev/null
   "$lchf" baseline --method ppf --dataset "$set" --obj-id "${objects[@]}" --out "$r/ppf.csv" >/dev/null
   echo "== $name"
-  "$lchf" eval --dataset "$set" --all-images --out "$out/$name" \
-    --results "$r/lchf.csv" "$r/lchf-no-iterations.csv" "$r/lchf-rgb.csv" "$r/lchf-depth.csv" "$r/lchf-in-plane.csv" \
-    "$r/linemod.csv" "$r/ppf.csv"
+  local all=("$r/lchf.csv" "$r/lchf-no-iterations.csv" "$r/lchf-rgb.csv" "$r/lchf-depth.csv" "$r/lchf-in-plane.csv"
+             "$r/linemod.csv" "$r/ppf.csv")
+  "$lchf" eval --dataset "$set" --all-images --out "$out/$name" --results "${all[@]}"
+  # The same results under BOP's Visible Surface Discrepancy (correct below 0.3).
+  "$lchf" eval --dataset "$set" --all-images --metric vsd --out "$out/$name/vsd" --results "${all[@]}" >/dev/null
 }
 
 sets=${SETS:-"bin-picking household"}  # SETS=bin-picking runs one

@@ -43,6 +43,7 @@ add_library(lchf_core STATIC
   baselines/linemod_baseline.cpp
   baselines/ppf_baseline.cpp
   eval/pose_error.cpp
+  eval/vsd.cpp
   eval/matching.cpp
   eval/evaluate.cpp
   eval/plots.cpp

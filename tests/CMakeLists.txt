@@ -46,6 +46,7 @@ add_executable(core_tests
   core/annotation_overlay_test.cpp
   core/add_model_test.cpp
   core/eval_metrics_test.cpp
+  core/vsd_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs opencv_videoio)

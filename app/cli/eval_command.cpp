@@ -1,6 +1,9 @@
 // `lchf eval`: scores BOP results CSVs against a dataset's ground truth.
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <memory>
+#include <string>
 
 #include "commands.h"
 #include "dataset/dataset.h"
@@ -31,13 +34,16 @@ int runEval(const EvalOptions& o) {
     const auto rows = readResultsCsv(file);
     const eval::EvaluationReport report = eval::evaluate(*dataset, rows, o.match, o.all_gt_images);
     reports.push_back({o.names.empty() ? std::filesystem::path(file).stem().string() : o.names[i], report});
-    std::printf("%s: %d images, k_m %.2f, median %.3f s per image (p90 %.3f)\n", file.c_str(), report.images, o.match.k_m,
+    const bool vsd = o.match.metric == eval::PoseMetric::kVsd;
+    const std::string criterion = vsd ? "VSD < " + std::to_string(o.match.vsd.threshold).substr(0, 4) : "k_m " + std::to_string(o.match.k_m).substr(0, 4);
+    std::printf("%s: %d images, %s, median %.3f s per image (p90 %.3f)\n", file.c_str(), report.images, criterion.c_str(),
                 report.median_time_s, report.p90_time_s);
     std::printf("  %-6s %9s %9s %6s %10s %8s %12s\n", "obj", "precision", "recall", "F1", "threshold", "top-1 %",
-                "mean err mm");
+                vsd ? "mean VSD" : "mean err mm");
     for (const auto& [obj_id, r] : report.objects) {
-      std::printf("  %-6d %9.3f %9.3f %6.3f %10.4f %8.1f %12.1f%s\n", obj_id, r.pr.precision_at_best, r.pr.recall_at_best,
-                  r.pr.best_f1, r.pr.best_threshold, 100.0 * r.top1Rate(), r.mean_tp_error_mm, r.symmetric ? "  (ADI)" : "");
+      std::printf("  %-6d %9.3f %9.3f %6.3f %10.4f %8.1f %12.*f%s\n", obj_id, r.pr.precision_at_best, r.pr.recall_at_best,
+                  r.pr.best_f1, r.pr.best_threshold, 100.0 * r.top1Rate(), vsd ? 3 : 1, r.mean_tp_error_mm,
+                  r.symmetric && !vsd ? "  (ADI)" : "");
     }
     std::printf("  mean F1 %.3f\n", report.meanF1());
   }
@@ -52,11 +58,17 @@ int runEval(const EvalOptions& o) {
 
 std::function<int()> addEvalCommand(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
-  CLI::App* cmd = app.add_subcommand("eval", "Score BOP results CSVs against ground truth (ADD/ADI, precision-recall, F1)");
+  CLI::App* cmd = app.add_subcommand("eval", "Score BOP results CSVs against ground truth (ADD/ADI or VSD, precision-recall, F1)");
   cmd->add_option("--dataset", o->dataset, "BOP dataset with ground truth")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--results", o->results, "results CSV file(s)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--k-m", o->match.k_m, "correct if error <= k_m x diameter")->capture_default_str();
   cmd->add_option("--min-visib", o->match.min_visib_fract, "ground truth less visible than this is don't-care")->capture_default_str();
+  cmd->add_option("--metric", o->match.metric, "pose error: add (ADD, ADI for symmetric objects) or vsd (Visible Surface Discrepancy; needs depth)")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, eval::PoseMetric>{{"add", eval::PoseMetric::kAddAdi}, {"vsd", eval::PoseMetric::kVsd}}))
+      ->default_str("add");
+  cmd->add_option("--vsd-delta", o->match.vsd.delta_mm, "VSD visibility tolerance, mm")->capture_default_str();
+  cmd->add_option("--vsd-tau", o->match.vsd.tau_mm, "VSD misalignment tolerance, mm")->capture_default_str();
+  cmd->add_option("--vsd-threshold", o->match.vsd.threshold, "VSD below this is correct")->capture_default_str();
   cmd->add_option("--out", o->out, "report folder: report.md/.csv/.json, pr_obj_<id>.png, f1.png");
   cmd->add_option("--names", o->names, "method names for the results files (default: their file names)");
   cmd->add_flag("--all-images", o->all_gt_images, "count every image with ground truth, not only those in the results");

@@ -1,9 +1,12 @@
 #include "eval/evaluate.h"
 
 #include <algorithm>
+#include <optional>
 #include <set>
+#include <stdexcept>
 
 #include "eval/pose_error.h"
+#include "eval/vsd.h"
 
 namespace lchf::eval {
 
@@ -37,6 +40,12 @@ EvaluationReport evaluate(const Dataset& dataset, const std::vector<ResultRow>& 
     ++report.images;
     if (!rows.empty()) times.push_back(rows.front().time_s);
     const auto info_it = scene->gt_info.find(key.second);
+    // VSD judges against the measured depth: the frame is loaded once per image.
+    std::optional<Frame> frame;
+    if (options.metric == PoseMetric::kVsd) {
+      frame = dataset.loadFrame(key.first, key.second);
+      if (!frame->hasDepth()) throw std::runtime_error("VSD needs depth: scene " + std::to_string(key.first) + " image " + std::to_string(key.second) + " has none");
+    }
     std::set<int> objects = result_objects;
     for (const GtInstance& g : gt_it->second) objects.insert(g.obj_id);
     for (int obj_id : objects) {
@@ -54,7 +63,9 @@ EvaluationReport evaluate(const Dataset& dataset, const std::vector<ResultRow>& 
         if (r.obj_id == obj_id) dets.push_back(r);
       const bool symmetric = info.isSymmetric();
       const auto& pts = points[obj_id];
+      const auto model = options.metric == PoseMetric::kVsd ? dataset.model(obj_id) : nullptr;
       ImageMatch m = matchImage(dets, gt, info.diameter, options, [&](const ResultRow& d, const GtInstance& g) {
+        if (model) return vsdError(*model, d.cam_from_model, g.cam_from_model, frame->depth_mm, frame->camera.intrinsics, options.vsd);
         return poseError(pts, symmetric, d.cam_from_model, g.cam_from_model);
       });
       ObjectReport& obj = report.objects[obj_id];

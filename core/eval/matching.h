@@ -9,12 +9,21 @@
 
 #include "dataset/bop_types.h"
 #include "dataset/results_csv.h"
+#include "eval/vsd.h"
 
 namespace lchf::eval {
+
+enum class PoseMetric { kAddAdi, kVsd };
 
 struct MatchOptions {
   double k_m = 0.15;            // correct if error <= k_m x diameter (0.1 for LINEMOD-style reports)
   double min_visib_fract = 0.1; // below this, a ground-truth instance is "don't care"
+  // kVsd: the error is the Visible Surface Discrepancy (eval/vsd.h), correct below
+  // vsd.threshold; k_m is then unused.
+  PoseMetric metric = PoseMetric::kAddAdi;
+  VsdOptions vsd;
+  // The error at which a match counts.
+  double limit(double diameter) const { return metric == PoseMetric::kVsd ? vsd.threshold : k_m * diameter; }
 };
 
 struct GtForMatching {
@@ -26,7 +35,7 @@ struct MatchedDetection {
   ResultRow detection;
   bool true_positive = false;
   bool dont_care = false;  // matched a don't-care instance: excluded from precision
-  double error_mm = -1.0;  // to the matched (or nearest) instance of the object; -1 if none
+  double error_mm = -1.0;  // to the matched (or nearest) instance of the object (VSD: unitless); -1 if none
 };
 
 struct ImageMatch {
@@ -34,7 +43,7 @@ struct ImageMatch {
   int relevant_gt = 0;  // ground-truth instances of the object that count (not don't care)
 };
 
-// `error(detection, gt)` returns the pose error in mm; `diameter` of the object.
+// `error(detection, gt)` returns the pose error (mm, or the VSD); `diameter` of the object.
 template <typename ErrorFn>
 ImageMatch matchImage(std::vector<ResultRow> detections, const std::vector<GtForMatching>& gt, double diameter,
                       const MatchOptions& options, ErrorFn&& error) {
@@ -53,7 +62,7 @@ ImageMatch matchImage(std::vector<ResultRow> detections, const std::vector<GtFor
       if (e < best_error) best_error = e, best = static_cast<int>(i);
     }
     if (best >= 0) m.error_mm = best_error;
-    if (best >= 0 && best_error <= options.k_m * diameter) {
+    if (best >= 0 && best_error <= options.limit(diameter)) {
       used[best] = true;
       if (gt[best].visib_fract >= options.min_visib_fract) m.true_positive = true;
       else m.dont_care = true;

@@ -35,16 +35,22 @@ const ObjectReport* find(const NamedReport& r, int obj_id) {
 
 std::string comparisonMarkdown(const std::vector<NamedReport>& reports, const MatchOptions& options) {
   std::ostringstream md;
-  md << "Correct when the pose error (ADD, ADI for symmetric objects) is at most " << fixed(options.k_m, 2)
-     << " x the diameter; ground truth less than " << fixed(100 * options.min_visib_fract, 0)
+  const bool vsd = options.metric == PoseMetric::kVsd;
+  if (vsd) {
+    md << "Correct when the Visible Surface Discrepancy (delta " << fixed(options.vsd.delta_mm, 0) << " mm, tau "
+       << fixed(options.vsd.tau_mm, 0) << " mm) is below " << fixed(options.vsd.threshold, 2);
+  } else {
+    md << "Correct when the pose error (ADD, ADI for symmetric objects) is at most " << fixed(options.k_m, 2) << " x the diameter";
+  }
+  md << "; ground truth less than " << fixed(100 * options.min_visib_fract, 0)
      << "% visible is don't-care. F1 at each method's best score threshold.\n\n";
-  md << "| method | object | precision | recall | F1 | threshold | top-1 % | mean error mm |\n";
+  md << "| method | object | precision | recall | F1 | threshold | top-1 % | " << (vsd ? "mean VSD" : "mean error mm") << " |\n";
   md << "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   for (const auto& r : reports) {
     for (const auto& [id, o] : r.report.objects) {
       md << "| " << r.method << " | " << id << (o.symmetric ? " (ADI)" : "") << " | " << fixed(o.pr.precision_at_best, 3) << " | "
          << fixed(o.pr.recall_at_best, 3) << " | " << fixed(o.pr.best_f1, 3) << " | " << fixed(o.pr.best_threshold, 4) << " | "
-         << fixed(100 * o.top1Rate(), 1) << " | " << fixed(o.mean_tp_error_mm, 1) << " |\n";
+         << fixed(100 * o.top1Rate(), 1) << " | " << fixed(o.mean_tp_error_mm, vsd ? 3 : 1) << " |\n";
     }
   }
   md << "\n| method | mean F1 | images | median s / image | p90 s / image | runtime / " << (reports.empty() ? "" : reports[0].method)
@@ -64,7 +70,10 @@ void writeComparisonReport(const std::filesystem::path& dir, const std::vector<N
 
   std::ostringstream csv;
   csv << "method,obj_id,symmetric,precision,recall,f1,threshold,top1_rate,mean_error_mm,images,median_time_s,p90_time_s\n";
-  nlohmann::json json = {{"dataset", dataset_name}, {"k_m", options.k_m}, {"min_visib_fract", options.min_visib_fract}};
+  nlohmann::json json = {{"dataset", dataset_name}, {"k_m", options.k_m}, {"min_visib_fract", options.min_visib_fract},
+                         {"metric", options.metric == PoseMetric::kVsd ? "vsd" : "add/adi"}};
+  if (options.metric == PoseMetric::kVsd)
+    json["vsd"] = {{"delta_mm", options.vsd.delta_mm}, {"tau_mm", options.vsd.tau_mm}, {"threshold", options.vsd.threshold}};
   nlohmann::json methods = nlohmann::json::array();
   for (const auto& r : reports) {
     nlohmann::json objects = nlohmann::json::array();

@@ -106,7 +106,9 @@ TEST(Matching, GreedyOneToOneWithDontCareAndHandComputedPrecisionRecall) {
   EXPECT_NEAR(pr.best_f1, 0.8, 1e-12);
   EXPECT_EQ(pr.best_threshold, 0.6);
   // A stricter k_m turns the 10 mm detection into a false positive.
-  const ImageMatch strict = matchImage(detections, truth, 100.0, MatchOptions{0.05, 0.1}, translationError);
+  MatchOptions strict_options;
+  strict_options.k_m = 0.05;
+  const ImageMatch strict = matchImage(detections, truth, 100.0, strict_options, translationError);
   EXPECT_FALSE(strict.detections[3].true_positive);
   // Missing everything: recall 0, F1 0; no detections at all: an empty curve.
   const ImageMatch none = matchImage({}, truth, 100.0, MatchOptions{}, translationError);
