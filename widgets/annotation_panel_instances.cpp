@@ -27,7 +27,7 @@
 namespace lchf::widgets {
 namespace {
 
-Eigen::Vector3d centreOf(const ObjectModel& model) { return (model.bboxMin() + 0.5f * model.bboxSize()).cast<double>(); }
+Eigen::Vector3d centreOf(const ObjectModel& model) { return model.bboxCentre().cast<double>(); }
 
 constexpr int kNudgeMergeBase = 1000;  // merge key of nudges: base + instance id
 

@@ -90,7 +90,7 @@ void InstanceGizmo::attach(const ObjectModel* model, const Rigid3d& cam_from_mod
   }
   const Eigen::Vector3f lo = model->bboxMin(), size = model->bboxSize();
   double bounds[6] = {lo.x(), lo.x() + size.x(), lo.y(), lo.y() + size.y(), lo.z(), lo.z() + size.z()};
-  box_centre_ = (lo + 0.5f * size).cast<double>();
+  box_centre_ = model->bboxCentre().cast<double>();
   widget_->SetCurrentRenderer(view_->renderer());
   representation_->SetRenderer(view_->renderer());
   representation_->PlaceWidget(bounds);

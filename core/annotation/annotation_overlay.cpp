@@ -95,7 +95,7 @@ cv::Mat drawAnnotationOverlay(const cv::Mat& bgr, const cv::Mat& depth_mm, const
     const cv::Scalar line(colour[0], colour[1], colour[2]);
     drawOutline(out, visible_masks[d], instance.selected ? kWhite : line, instance.selected ? 2 : 1);
     if (!instance.label.empty()) {
-      const Eigen::Vector3d centre = instance.cam_from_model * (instance.model->bboxMin() + 0.5f * instance.model->bboxSize()).cast<double>();
+      const Eigen::Vector3d centre = instance.cam_from_model * instance.model->bboxCentre().cast<double>();
       if (centre.z() > 1.0) {
         const Eigen::Vector2d c = k.project(centre);
         drawLabel(out, instance.label, {cvRound(c.x()) - 12, cvRound(c.y())}, instance.selected ? kWhite : line);

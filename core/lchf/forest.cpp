@@ -259,7 +259,7 @@ Forest trainForest(const ObjectModel& model, int obj_id, const TrainingData& dat
   Forest forest;
   forest.obj_id = obj_id;
   forest.diameter_mm = model.diameter();
-  forest.centre_in_model = model.bboxMin() + model.bboxSize() / 2.0f;
+  forest.centre_in_model = model.bboxCentre();
   forest.bbox_min = model.bboxMin();
   forest.bbox_size = model.bboxSize();
   forest.patch_fraction = patch_fraction;

@@ -17,7 +17,7 @@ IcpResult refineWithIcp(const ObjectModel& model, const Rigid3d& cam_from_model,
   const RenderResult r = render(k, {{&model, cam_from_model}});
   if (r.drawn.area() == 0) return result;
   const double diameter = model.diameter();
-  const Eigen::Vector3d centre = cam_from_model * ((model.bboxMin() + model.bboxSize() / 2.0f).cast<double>());
+  const Eigen::Vector3d centre = cam_from_model * model.bboxCentre().cast<double>();
   pcl::PointCloud<pcl::PointXYZ>::Ptr source(new pcl::PointCloud<pcl::PointXYZ>), target(new pcl::PointCloud<pcl::PointXYZ>);
   // The search region: the rendered box grown by a third, so a shifted hypothesis still sees
   // the object's points.

@@ -32,7 +32,7 @@ TrainingData buildTrainingData(const ObjectModel& model, const TrainingDataOptio
   synth::SensorOptions sensor;
   sensor.lighting_changes = false;  // per-frame lighting is the generator's, not the sensor's
   render_options.background = cv::Vec3b(0, 0, 0);
-  const Eigen::Vector3f centre_in_model = model.bboxMin() + model.bboxSize() / 2.0f;
+  const Eigen::Vector3f centre_in_model = model.bboxCentre();
   RenderResult r;
   for (size_t v = 0; v < views.size(); ++v) {
     const Rigid3d& cam_from_model = views[v];

@@ -21,6 +21,8 @@ Eigen::Vector3f ObjectModel::bboxMin() const {
   return vertices.empty() ? Eigen::Vector3f::Zero() : lo;
 }
 
+Eigen::Vector3f ObjectModel::bboxCentre() const { return bboxMin() + 0.5f * bboxSize(); }
+
 Eigen::Vector3f ObjectModel::bboxSize() const {
   if (vertices.empty()) return Eigen::Vector3f::Zero();
   Eigen::Vector3f hi = Eigen::Vector3f::Constant(std::numeric_limits<float>::lowest());

@@ -18,6 +18,7 @@ struct ObjectModel {
 
   Eigen::Vector3f bboxMin() const;
   Eigen::Vector3f bboxSize() const;
+  Eigen::Vector3f bboxCentre() const;  // the point the detector votes for and the gizmo turns about
   // Largest vertex-to-vertex distance, exact (the BOP definition of the diameter).
   double diameter() const;
   // Computes per-vertex normals (area-weighted face normals) when the file had none.

@@ -14,7 +14,7 @@ constexpr int kSegments = 48;
 
 // Moves the model so its bounding box is centred at the origin (BOP models are centred).
 void centre(ObjectModel* m) {
-  const Eigen::Vector3f c = m->bboxMin() + m->bboxSize() / 2.0f;
+  const Eigen::Vector3f c = m->bboxCentre();
   for (auto& v : m->vertices) v -= c;
 }
 

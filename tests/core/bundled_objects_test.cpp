@@ -46,7 +46,7 @@ TEST(BundledObjects, WatertightOutwardFacingColouredMillimetres) {
     EXPECT_LT(o.info.diameter, 300.0);
     EXPECT_NEAR(o.info.diameter, o.model.diameter(), 1e-9);
     // Centred: the bounding box is symmetric about the origin.
-    EXPECT_LT((o.model.bboxMin() + o.model.bboxSize() / 2.0f).norm(), 1e-3);
+    EXPECT_LT(o.model.bboxCentre().norm(), 1e-3);
   }
   EXPECT_FALSE(bundledObject(1).info.isSymmetric());  // the handle breaks the cup's symmetry
   EXPECT_TRUE(bundledObject(3).info.isSymmetric());

@@ -383,7 +383,7 @@ TEST(AnnotationPanel, PlaceByPointPairsPnpNudgesGizmoAndIcpWithExactUndoAndExpor
   const Eigen::Vector3d camera_x = cam_from_world.inverse().rotation.col(0);
   const Rigid3d after_nudge = session->project().instances.at(placed).world_from_model;
   EXPECT_NEAR(rotationDeg(before_nudge.rotation, after_nudge.rotation), 2.0, 1e-6);
-  const Eigen::Vector3d centre = (model->bboxMin() + 0.5f * model->bboxSize()).cast<double>();
+  const Eigen::Vector3d centre = model->bboxCentre().cast<double>();
   EXPECT_NEAR(((after_nudge * centre) - (before_nudge * centre)).dot(camera_x), 3.0, 1e-6);
   // The keyboard does the same: a click gives the image view the focus, D moves 1 mm along
   // the camera's x (the step), Shift+D ten.
