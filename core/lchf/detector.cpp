@@ -348,9 +348,10 @@ class Inference {
 
   // Stage 1: the top N peaks of the 2D vote map with non-maximum suppression (a disc of the
   // object's half diameter at the peak's depth), in order of mass.
-  std::vector<Peak> findPeaks(const cv::Mat& vote_map, const cv::Mat& raw_mass, const cv::Mat& z_map, int turn) const {
+  std::vector<Peak> findPeaks(const cv::Mat& vote_map, const cv::Mat& raw_mass, const cv::Mat& z_map, int turn) {
     std::vector<Peak> peaks;
-    cv::Mat remaining = vote_map.clone();
+    cv::Mat& remaining = peak_scratch_;  // reused: one map per turn and round
+    vote_map.copyTo(remaining);
     // The maximum of each row, refreshed only for the rows a suppression disc touched: the
     // same peaks as a minMaxLoc of the whole map per peak, at a fraction of the reads.
     std::vector<float> row_max(remaining.rows);
@@ -662,6 +663,7 @@ class Inference {
   std::vector<Eigen::Quaternionf> turns_;   // [turn]: about the ray, by 360 / rotations_ each
   std::vector<int> leaves_;                // [virtual patch * trees + tree]
   VoteMaps maps_;                          // of the current round
+  cv::Mat peak_scratch_;                   // findPeaks' suppressed copy of a vote map
   std::vector<std::vector<Vote>> votes_;   // [tree], in pixel order
   std::vector<std::vector<int>> vote_rows_;  // [tree][row]: where the row's votes start (rows + 1)
   std::vector<std::vector<float>> weights_;  // [tree][vote]: the current round's weights

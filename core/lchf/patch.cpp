@@ -97,9 +97,6 @@ PatchTemplate extractTemplate(const Modalities& view, const cv::Mat& mask, const
 
 namespace {
 
-// Rounds to the nearest integer (halves away from zero) without a libm call: this sits in the
-// innermost loop of training and inference.
-inline int roundToInt(float v) { return static_cast<int>(v + (v >= 0.0f ? 0.5f : -0.5f)); }
 
 // Visits the features' responses in order; `visit(response, remaining_after)` returns false to
 // stop. Returns false when the patch has no depth at its centre.

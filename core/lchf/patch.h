@@ -60,6 +60,11 @@ float patchSimilarity(const PatchTemplate& templ, const Modalities& image, const
 bool patchSimilarityExceeds(const PatchTemplate& templ, const Modalities& image, const Intrinsics& intrinsics,
                             cv::Point centre, const PatchOptions& options, float tau);
 
+// A feature's pixel offset from its millimetre offset: rounded to the nearest integer (halves
+// away from zero) without a libm call, the same in the reference sum and the packed probe (this
+// sits in the innermost loop of training and inference).
+inline int roundToInt(float v) { return static_cast<int>(v + (v >= 0.0f ? 0.5f : -0.5f)); }
+
 // The patch side in pixels at depth z (Eq. 5's normalisation).
 inline double patchSidePx(double side_mm, double focal_px, double z_mm) { return side_mm * focal_px / z_mm; }
 

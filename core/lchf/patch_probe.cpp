@@ -11,9 +11,6 @@ namespace {
 
 constexpr int kBlock = 8;
 
-// As patch.cpp rounds feature offsets (halves away from zero), so both decide alike.
-inline int roundToInt(float v) { return static_cast<int>(v + (v >= 0.0f ? 0.5f : -0.5f)); }
-
 }  // namespace
 
 PackedTemplate::PackedTemplate(const PatchTemplate& templ, int eighths) : count(static_cast<int>(templ.features.size())) {
