@@ -236,7 +236,7 @@ class Inference {
       auto forEachVote = [&](auto&& take) {
         for (size_t v = 0; v < virtualPatches(); ++v) {
           const TestPatch& p = patchOf(v);
-          const Eigen::Quaternionf frame = p.ray * turns_[v / patches_.size()];  // the ray frame, turned
+          const Eigen::Quaternionf frame = p.ray * turns_[turnOf(v)];  // the ray frame, turned
           const int l = leaves_[v * trees + t];
           for (const VoteMode& m : forest_.trees[t].leaves[l].modes) {
             const Eigen::Vector3f centre = p.point + frame * m.offset_in_ray;
@@ -287,7 +287,6 @@ class Inference {
       mass[r] = maps->raw[r].ptr<float>();
       depth[r] = maps->depth[r].ptr<float>();
     }
-    const size_t count = patches_.size();
     const float per_tree = 1.0f / static_cast<float>(voting.size());
     for (int t : voting) {
       const std::vector<float>& p_fg = p_fg_[t];
@@ -296,7 +295,7 @@ class Inference {
       for (size_t i = 0; i < votes.size(); ++i) {
         const Vote& c = votes[i];
         const float w = p_fg[c.leaf] * c.mode_weight * per_tree;  // Eq. 6-7: p(E | fg) p(fg), averaged over trees
-        const size_t turn = static_cast<size_t>(c.patch) / count;
+        const int turn = turnOf(c.patch);
         weights[i] = w;
         mass[turn][c.pixel] += w;
         depth[turn][c.pixel] += w * c.centre.z();
@@ -392,14 +391,13 @@ class Inference {
     const int rows = image_.depth_mm.rows;
     const int first_row = std::clamp(static_cast<int>(std::floor(peak.y - p->radius_px)), 0, rows - 1);
     const int last_row = std::clamp(static_cast<int>(std::ceil(peak.y + p->radius_px)), 0, rows - 1);
-    const size_t count = patches_.size();
     for (int tree : voting) {
       const std::vector<Vote>& votes = votes_[tree];
       const std::vector<float>& weights = weights_[tree];
       for (int i = vote_rows_[tree][first_row]; i < vote_rows_[tree][last_row + 1]; ++i) {
         const Vote& v = votes[i];
         const double du = v.u - peak.x, dw = v.v - peak.y;
-        if (weights[i] > 0.0f && du * du + dw * dw <= r2 && static_cast<size_t>(v.patch) / count == static_cast<size_t>(p->turn))
+        if (weights[i] > 0.0f && du * du + dw * dw <= r2 && turnOf(v.patch) == p->turn)
           near.push_back({&v, weights[i]});
       }
     }
@@ -657,6 +655,7 @@ class Inference {
   // each reaches its own leaves, casts its own votes and gets its own Eq. 8 label.
   size_t virtualPatches() const { return patches_.size() * rotations_; }
   const TestPatch& patchOf(size_t v) const { return patches_[v % patches_.size()]; }
+  int turnOf(size_t v) const { return static_cast<int>(v / patches_.size()); }
 
   std::vector<TestPatch> patches_;
   int rotations_ = 1;                       // DetectorOptions::in_plane_search
