@@ -28,6 +28,7 @@ add_library(lchf_core STATIC
   lchf/patch.cpp
   lchf/patch_probe.cpp
   lchf/verification.cpp
+  lchf/pose_search.cpp
   lchf/votes.cpp
   lchf/training_data.cpp
   lchf/forest.cpp

@@ -103,6 +103,7 @@ std::function<int()> addDetectCommand(CLI::App& app) {
                   "detector; 8 finds objects at any in-plane rotation at about 3x the time)")
       ->capture_default_str();
   cmd->add_option("--verify", o->detector.verify_rotations, "rotation modes verified against the depth by rendering (0: the paper's single mode)")->capture_default_str();
+  cmd->add_option("--pose-search", o->detector.pose_search, "with --verify: poses found by a depth search around each peak that join the candidates (0: off)")->capture_default_str();
   cmd->add_option("--min-verification", o->detector.min_verification, "with --verify: verification score a hypothesis needs to be valid")->capture_default_str();
   cmd->add_flag("--icp", o->detector.icp_refine, "refine final hypotheses with ICP on their masked scene points");
   cmd->add_flag("--all-hypotheses", o->all_hypotheses, "also write hypotheses below --min-score");

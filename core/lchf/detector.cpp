@@ -15,6 +15,7 @@
 #include "geometry/quaternions.h"
 #include "lchf/icp_refine.h"
 #include "lchf/patch_probe.h"
+#include "lchf/pose_search.h"
 #include "lchf/verification.h"
 #include "lchf/vote_kernels.h"
 #include "lchf/votes.h"
@@ -36,6 +37,7 @@ std::string DetectorOptions::validate() const {
   if (trees_per_iteration < 0) return "trees_per_iteration: must be >= 0";
   if (!(foreground_update_rate > 0.0 && foreground_update_rate <= 1.0)) return "foreground_update_rate: must be in (0, 1]";
   if (verify_rotations < 0 || verify_rotations > 20) return "verify_rotations: must be 0 to 20";
+  if (pose_search < 0 || pose_search > 20) return "pose_search: must be 0 to 20";
   if (in_plane_search != 1 && in_plane_search != 2 && in_plane_search != 4 && in_plane_search != 8)
     return "in_plane_search: must be 1, 2, 4 or 8";
   if (!(min_verification >= 0.0 && min_verification <= 1.0)) return "min_verification: must be in [0, 1]";
@@ -66,6 +68,7 @@ class Inference {
       turns_.emplace_back(Eigen::AngleAxisf(static_cast<float>(2.0 * M_PI * r / rotations_), Eigen::Vector3f::UnitZ()));
     Workspace& w = threadWorkspace();
     std::swap(votes_, w.votes), std::swap(vote_rows_, w.vote_rows), std::swap(weights_, w.weights), std::swap(maps_, w.maps);
+    if (model_ != nullptr && options_.verify_rotations > 0 && options_.pose_search > 0) search_table_ = poseSearchTableFor(*model_);
   }
   ~Inference() {
     Workspace& w = threadWorkspace();
@@ -341,7 +344,14 @@ class Inference {
     bool found = false;                   // votes converged to a translation
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     std::vector<VoteRef> support;
-    std::vector<Eigen::Quaternionf> candidates;
+    // Rotation modes of the votes (at the mean-shift centre), their half turns, and with the
+    // pose search its poses (each with its own centre).
+    struct Candidate {
+      Eigen::Quaternionf rotation;
+      Eigen::Vector3d centre;
+      bool searched = false;
+    };
+    std::vector<Candidate> candidates;
     std::vector<double> agreement;        // verification score of each candidate
   };
 
@@ -438,7 +448,7 @@ class Inference {
       for (const VoteRef& v : sample) sum += v.weight * rotation_kernel_(sample[i]->rotation, v->rotation);
       density[i] = sum;
     }
-    std::vector<Eigen::Quaternionf>& candidates = p->candidates;
+    std::vector<Peak::Candidate>& candidates = p->candidates;
     std::vector<bool> taken(sample.size(), false);
     while (static_cast<int>(candidates.size()) < wanted) {
       int best = -1;
@@ -450,7 +460,7 @@ class Inference {
       for (const VoteRef& v : support) {
         if (withinAngle(ref, v->rotation, cos_half_sigma)) mode.add(v->rotation, v.weight);
       }
-      candidates.push_back(mode.mean());
+      candidates.push_back({mode.mean(), t});
       for (size_t i = 0; i < sample.size(); ++i) taken[i] = taken[i] || withinAngle(ref, sample[i]->rotation, cos_half_sigma);
     }
     if (candidates.empty()) return;
@@ -460,7 +470,7 @@ class Inference {
       const size_t modes = candidates.size();
       for (size_t c = 0; c < modes; ++c) {
         for (int a = 0; a < 3; ++a)
-          candidates.push_back(candidates[c] * Eigen::Quaternionf(Eigen::AngleAxisf(float(M_PI), Eigen::Vector3f::Unit(a))));
+          candidates.push_back({candidates[c].rotation * Eigen::Quaternionf(Eigen::AngleAxisf(float(M_PI), Eigen::Vector3f::Unit(a))), t});
       }
     }
     p->centre = t;
@@ -492,6 +502,15 @@ class Inference {
     });
     if (verify) {
       Stopwatch verifying;
+      if (search_table_) {
+        PoseSearchOptions search;
+        search.returned = options_.pose_search;
+        tbb::parallel_for(size_t(0), peaks.size(), [&](size_t n) {
+          if (!peaks[n].found) return;
+          for (const SearchedPose& s : searchPoses(*search_table_, peaks[n].centre, image_, k_, search))
+            peaks[n].candidates.push_back({s.cam_from_model_rotation, s.centre_in_cam, true});
+        });
+      }
       std::vector<std::pair<size_t, size_t>> jobs;  // (peak, candidate)
       for (size_t n = 0; n < peaks.size(); ++n) {
         peaks[n].agreement.assign(peaks[n].candidates.size(), -1.0);
@@ -500,7 +519,8 @@ class Inference {
       tbb::enumerable_thread_specific<RenderResult> buffers;
       tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
         Peak& p = peaks[jobs[j].first];
-        p.agreement[jobs[j].second] = verificationScore(*model_, poseOf(p.candidates[jobs[j].second], p.centre), image_, k_,
+        const Peak::Candidate& c = p.candidates[jobs[j].second];
+        p.agreement[jobs[j].second] = verificationScore(*model_, poseOf(c.rotation, c.centre), image_, k_,
                                                         forest_.modalities, options_.verify_tolerance_mm, &buffers.local());
       });
       verification_seconds_ += verifying.lap();
@@ -511,25 +531,28 @@ class Inference {
     std::vector<std::vector<int>> supports;  // patches supporting each of `out`
     for (Peak& p : peaks) {
       if (!p.found) continue;
-      Eigen::Quaternionf rotation = p.candidates.front();
+      size_t chosen = 0;
       double agreement = 1.0;
       if (verify) {
         agreement = -1.0;
         for (size_t c = 0; c < p.candidates.size(); ++c)
-          if (p.agreement[c] > agreement) agreement = p.agreement[c], rotation = p.candidates[c];
+          if (p.agreement[c] > agreement) agreement = p.agreement[c], chosen = c;
       }
+      const Peak::Candidate& pose = p.candidates[chosen];
       // The score counts the votes that agree on the whole pose: near in translation and
       // within the rotation kernel of the chosen rotation. Clutter can pile translation
-      // votes on a peak; it rarely agrees on the rotation too.
+      // votes on a peak; it rarely agrees on the rotation too. A searched pose was found
+      // because the votes' rotations were wrong: there the votes only say where, and all
+      // the translation support counts (the verification has judged the rotation).
       double mass = 0.0;
       std::vector<int> agreeing;
       for (const VoteRef& v : p.support) {
-        if (withinAngle(rotation, v->rotation, cos_half_agreeing)) agreeing.push_back(v->patch), mass += v.weight;
+        if (pose.searched || withinAngle(pose.rotation, v->rotation, cos_half_agreeing)) agreeing.push_back(v->patch), mass += v.weight;
       }
       Hypothesis hyp;
       hyp.obj_id = forest_.obj_id;
-      hyp.centre_in_cam = p.centre;
-      hyp.cam_from_model = poseOf(rotation, p.centre);
+      hyp.centre_in_cam = pose.centre;
+      hyp.cam_from_model = poseOf(pose.rotation, pose.centre);
       hyp.vote_score = mass / expectedPatches(p.centre.z());
       hyp.depth_agreement = agreement;
       hyp.score = hyp.vote_score * agreement;
@@ -647,6 +670,7 @@ class Inference {
   const Intrinsics& k_;
   const DetectorOptions& options_;
   const ObjectModel* model_;
+  std::shared_ptr<const PoseSearchTable> search_table_;  // with DetectorOptions::pose_search
   bool verify_now_ = false;
   std::mt19937_64 rng_;
   RotationKernel rotation_kernel_;

@@ -57,6 +57,11 @@ struct DetectorOptions {
   // that verification score. Votes alone cannot tell a cup's handle side when most patches
   // see its body. 0: the paper's single rotation mode, no rendering.
   int verify_rotations = 5;
+  // Beyond the paper, with the verification: the poses of the best `pose_search` views and
+  // turns found by a search of the depth around each peak (lchf/pose_search.h) join the
+  // rotation modes as candidates. For piles, where the rotation votes are too few or too
+  // spread. 0: the vote modes only.
+  int pose_search = 4;
   // With verification, a final hypothesis is valid when its verification score reaches
   // min_verification and its vote score reaches min_vote_score (the votes then only need to
   // say "something is here"; measured: true poses verify at 0.66-0.85, false peaks at
@@ -99,7 +104,7 @@ struct StageSeconds {
   double descent = 0.0;       // sampling the patches and passing them down every tree, once
   double voting = 0.0;        // the votes of every leaf reached, once; per round their weights, the 2D vote map
   double localisation = 0.0;  // all rounds: peaks, 3D mean shift, rotation modes (without verification)
-  double verification = 0.0;  // final round: rendering and scoring the rotation candidates
+  double verification = 0.0;  // final round: the pose search, rendering and scoring the candidates
   double labelling = 0.0;     // all rounds: Eq. 8 labels, Eq. 9 updates, the trace's maps
   double refinement = 0.0;    // final round: segmentation and ICP
 };

@@ -1,0 +1,264 @@
+#include "lchf/pose_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+#include "lchf/training_data.h"
+#include "render/rasterizer.h"
+#include "render/viewpoints.h"
+
+namespace lchf::detector {
+namespace {
+
+// FNV-1a over the mesh's vertices and faces: the cache key (two meshes with the same content
+// share a table; a freed mesh's address reused by another never returns the wrong one).
+uint64_t meshFingerprint(const ObjectModel& model) {
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* data, size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  mix(model.vertices.data(), model.vertices.size() * sizeof(Eigen::Vector3f));
+  mix(model.faces.data(), model.faces.size() * sizeof(std::array<int, 3>));
+  return h;
+}
+
+Eigen::Vector3f chromaticity(const cv::Vec3b& c) {
+  const float sum = 1.0f + c[0] + c[1] + c[2];
+  return {c[0] / sum, c[1] / sum, c[2] / sum};
+}
+
+struct Candidate {
+  Eigen::Matrix3f rotation;  // applied to the view's points
+  Eigen::Vector3f centre;
+  int view = 0;
+  double score = 0.0;
+};
+
+Eigen::Quaternionf modelRotation(const PoseSearchTable& table, const Candidate& c) {
+  return Eigen::Quaternionf(c.rotation * table.views[c.view].cam_from_model).normalized();
+}
+
+// Greedy: the best first, then each that differs from all taken by more than `min_angle`
+// in rotation or `min_shift` in translation.
+std::vector<Candidate> distinct(const PoseSearchTable& table, std::vector<Candidate> all, size_t wanted, float min_angle,
+                                float min_shift) {
+  std::sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  std::vector<Candidate> kept;
+  std::vector<Eigen::Quaternionf> kept_rotations;
+  for (const Candidate& c : all) {
+    if (kept.size() >= wanted) break;
+    const Eigen::Quaternionf q = modelRotation(table, c);
+    bool duplicate = false;
+    for (size_t i = 0; i < kept.size() && !duplicate; ++i)
+      duplicate = q.angularDistance(kept_rotations[i]) < min_angle && (c.centre - kept[i].centre).norm() < min_shift;
+    if (duplicate) continue;
+    kept.push_back(c);
+    kept_rotations.push_back(q);
+  }
+  return kept;
+}
+
+// The view that saw the object from where the camera sees it at this pose: its camera axis
+// (model frame) nearest the ray to the centre (model frame).
+int nearestView(const PoseSearchTable& table, const Eigen::Matrix3f& cam_from_model_rotation, const Eigen::Vector3f& centre) {
+  const Eigen::Vector3f ray_in_model = cam_from_model_rotation.transpose() * centre.normalized();
+  int best = 0;
+  float best_dot = -2.0f;
+  for (size_t v = 0; v < table.views.size(); ++v) {
+    const float dot = table.views[v].cam_from_model.row(2).dot(ray_in_model);
+    if (dot > best_dot) best_dot = dot, best = static_cast<int>(v);
+  }
+  return best;
+}
+
+// Steepest ascent of the fine score over small turns about the camera axes and shifts along
+// them, at four scales (from half the grid step and 6 degrees, halving).
+void refine(const PoseSearchTable& table, const Modalities& image, const Intrinsics& k,
+            const PoseSearchOptions& options, Candidate* c) {
+  const float tol = static_cast<float>(options.fine_tolerance_mm);
+  const float step = static_cast<float>(options.grid_step * table.diameter_mm);
+  auto score = [&](const Eigen::Matrix3f& r, const Eigen::Vector3f& t) {
+    const PoseSearchTable::View& view = table.views[c->view];
+    return poseAgreement(view, view.points.size(), r, t, image, k, tol);
+  };
+  for (int scale = 0; scale < 4; ++scale) {
+    // The points of the view nearest the pose so far (the table's views are ~8 degrees apart,
+    // the coarse pass only tried every fourth).
+    const Eigen::Matrix3f model_rotation = c->rotation * table.views[c->view].cam_from_model;
+    c->view = nearestView(table, model_rotation, c->centre);
+    c->rotation = model_rotation * table.views[c->view].cam_from_model.transpose();
+    c->score = score(c->rotation, c->centre);
+    const float shift = 0.5f * step / static_cast<float>(1 << scale);
+    const float angle = static_cast<float>(6.0 * M_PI / 180.0) / static_cast<float>(1 << scale);
+    for (int round = 0; round < 8; ++round) {
+      Candidate best = *c;
+      for (int move = 0; move < 12; ++move) {
+        const int axis = move % 3;
+        const float sign = (move / 3) % 2 ? -1.0f : 1.0f;
+        Candidate next = *c;
+        if (move < 6) next.centre += sign * shift * Eigen::Vector3f::Unit(axis);
+        else next.rotation = Eigen::AngleAxisf(sign * angle, Eigen::Vector3f::Unit(axis)).toRotationMatrix() * c->rotation;
+        next.score = score(next.rotation, next.centre);
+        if (next.score > best.score) best = next;
+      }
+      if (best.score <= c->score) break;
+      *c = best;
+    }
+  }
+  // Keep the rotation orthonormal after the many small products.
+  c->rotation = Eigen::Quaternionf(c->rotation).normalized().toRotationMatrix();
+}
+
+}  // namespace
+
+PoseSearchTable buildPoseSearchTable(const ObjectModel& model, const PoseSearchOptions& options) {
+  if (model.vertices.empty() || model.faces.empty()) throw std::invalid_argument("pose search: the mesh is empty");
+  PoseSearchTable table;
+  table.centre_in_model = model.bboxCentre();
+  table.diameter_mm = model.diameter();
+  const Intrinsics k{575.0, 575.0, 319.5, 239.5, 640, 480};
+  // Far enough for the whole object to fit in the frame (its diameter at most 300 px).
+  const double distance = std::max(300.0, table.diameter_mm * k.fx / 300.0);
+  const Eigen::Vector3d centre = table.centre_in_model.cast<double>();
+  std::mt19937_64 rng(12345);
+  RenderResult render;
+  table.coarse_views = icosahedronVertices(options.coarse_view_level).size();
+  for (const Eigen::Vector3d& dir : icosahedronVertices(options.view_level)) {
+    const Rigid3d cam_from_model = lookAt(centre + distance * dir, centre);
+    RenderOptions render_options;
+    render_options.want_colour = true;
+    renderInto(k, {{&model, cam_from_model}}, render_options, &render);
+    PoseSearchTable::View view;
+    view.cam_from_model = cam_from_model.rotation.cast<float>();
+    const cv::Rect box = render.drawn;
+    // A grid about twice as dense as needed, then a random subset in random order: the first
+    // coarse_points of the list are a spread sample of the visible surface too.
+    const double area = cv::countNonZero(render.depth_mm(box) > 0.0f);
+    const int step = std::max(1, static_cast<int>(std::sqrt(area / (2.0 * options.fine_points))));
+    for (int y = box.y; y < box.y + box.height; y += step) {
+      for (int x = box.x; x < box.x + box.width; x += step) {
+        const float z = render.depth_mm.at<float>(y, x);
+        if (!(z > 0.0f)) continue;
+        view.points.emplace_back(static_cast<float>((x - k.cx) * z / k.fx), static_cast<float>((y - k.cy) * z / k.fy),
+                                 static_cast<float>(z - distance));
+        const cv::Vec3b c = render.colour.at<cv::Vec3b>(y, x);
+        view.chroma.push_back(chromaticity(c));
+      }
+    }
+    std::vector<size_t> order(view.points.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    order.resize(std::min<size_t>(order.size(), options.fine_points));
+    PoseSearchTable::View sampled{view.cam_from_model, {}, {}};
+    for (size_t i : order) {
+      sampled.points.push_back(view.points[i]);
+      sampled.chroma.push_back(view.chroma[i]);
+    }
+    view = std::move(sampled);
+    table.views.push_back(std::move(view));
+  }
+  return table;
+}
+
+std::shared_ptr<const PoseSearchTable> poseSearchTableFor(const ObjectModel& model) {
+  static std::mutex mutex;
+  static std::map<uint64_t, std::shared_ptr<const PoseSearchTable>> tables;
+  const uint64_t key = meshFingerprint(model);
+  std::lock_guard<std::mutex> lock(mutex);  // built under the lock: two detections of one object wait for one build
+  auto& slot = tables[key];
+  if (!slot) slot = std::make_shared<const PoseSearchTable>(buildPoseSearchTable(model));
+  return slot;
+}
+
+double poseAgreement(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation,
+                     const Eigen::Vector3f& centre, const Modalities& image, const Intrinsics& k, float tolerance) {
+  const cv::Mat& depth_mm = image.depth_mm;
+  const cv::Mat& colour = image.colour;
+  const std::vector<Eigen::Vector3f>& points = view.points;
+  count = std::min(count, points.size());
+  if (count == 0) return 0.0;
+  const float fx = static_cast<float>(k.fx), fy = static_cast<float>(k.fy), cx = static_cast<float>(k.cx),
+              cy = static_cast<float>(k.cy);
+  const int cols = depth_mm.cols, rows = depth_mm.rows;
+  const float inv_tol2 = 1.0f / (tolerance * tolerance);
+  float sum = 0.0f;
+  for (size_t i = 0; i < count; ++i) {
+    const Eigen::Vector3f p = rotation * points[i] + centre;
+    if (!(p.z() > 1.0f)) continue;
+    const int u = static_cast<int>(std::lround(fx * p.x() / p.z() + cx));
+    const int v = static_cast<int>(std::lround(fy * p.y() / p.z() + cy));
+    if (u < 0 || v < 0 || u >= cols || v >= rows) continue;
+    const float d = depth_mm.ptr<float>(v)[u];
+    if (!(d > 0.0f)) continue;
+    const float r = d - p.z();
+    if (r > tolerance) {
+      sum -= 1.0f;  // seeing through the object
+    } else if (r >= -tolerance) {  // on its surface
+      float agreement = 1.0f;
+      if (!colour.empty()) {
+        // Chromaticity distance (L1) 0 -> 1, 0.15 and more -> 0.
+        const float distance = (chromaticity(colour.ptr<cv::Vec3b>(v)[u]) - view.chroma[i]).lpNorm<1>();
+        agreement = std::max(0.0f, 1.0f - distance / 0.15f);
+      }
+      sum += (1.0f - r * r * inv_tol2) * (0.2f + 0.8f * agreement);
+    }
+  }
+  return sum / static_cast<float>(count);
+}
+
+std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen::Vector3d& peak_centre,
+                                      const Modalities& image, const Intrinsics& k,
+                                      const PoseSearchOptions& options) {
+  if (table.views.empty() || image.depth_mm.empty() || !(peak_centre.z() > 0.0)) return {};
+  const Eigen::Vector3f peak = peak_centre.cast<float>();
+  const float d = static_cast<float>(table.diameter_mm);
+  const float step = static_cast<float>(options.grid_step) * d;
+  const float coarse_tol = static_cast<float>(options.coarse_tolerance) * d;
+  const Eigen::Matrix3f ray = rayFrame(peak).toRotationMatrix();
+  std::vector<Eigen::Matrix3f> turned(options.rolls);
+  for (int r = 0; r < options.rolls; ++r)
+    turned[r] = ray * Eigen::AngleAxisf(static_cast<float>(2.0 * M_PI * r / options.rolls), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  // Coarse: every view and roll at every centre of the grid; the best centre of each.
+  std::vector<Candidate> coarse;
+  coarse.reserve(table.views.size() * options.rolls);
+  for (size_t v = 0; v < std::min(table.views.size(), table.coarse_views); ++v) {
+    const PoseSearchTable::View& view = table.views[v];
+    for (int r = 0; r < options.rolls; ++r) {
+      Candidate best{turned[r], peak, static_cast<int>(v), -2.0};
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Eigen::Vector3f c = peak + step * Eigen::Vector3f(dx, dy, dz);
+            const double s = poseAgreement(view, options.coarse_points, turned[r], c, image, k, coarse_tol);
+            if (s > best.score) best.centre = c, best.score = s;
+          }
+      coarse.push_back(best);
+    }
+  }
+  const float distinct_angle = static_cast<float>(20.0 * M_PI / 180.0);
+  std::vector<Candidate> refined = distinct(table, std::move(coarse), options.refined, distinct_angle, step);
+  for (Candidate& c : refined) refine(table, image, k, options, &c);
+  std::vector<SearchedPose> out;
+  for (const Candidate& c : distinct(table, std::move(refined), options.returned, 0.5f * distinct_angle, 0.5f * step))
+    out.push_back({modelRotation(table, c), c.centre.cast<double>(), c.score});
+  return out;
+}
+
+SearchedPose refinePose(const PoseSearchTable& table, const Eigen::Quaternionf& cam_from_model_rotation,
+                        const Eigen::Vector3d& centre_in_cam, const Modalities& image, const Intrinsics& k,
+                        const PoseSearchOptions& options) {
+  if (table.views.empty()) return {cam_from_model_rotation, centre_in_cam, 0.0};
+  // Any view to start with: refine picks the nearest.
+  Candidate c{cam_from_model_rotation.toRotationMatrix() * table.views[0].cam_from_model.transpose(),
+              centre_in_cam.cast<float>(), 0, 0.0};
+  refine(table, image, k, options, &c);
+  return {modelRotation(table, c), c.centre.cast<double>(), c.score};
+}
+
+}  // namespace lchf::detector
