@@ -83,11 +83,12 @@ void refine(const PoseSearchTable& table, const Modalities& image, const Intrins
             const PoseSearchOptions& options, Candidate* c) {
   const float tol = static_cast<float>(options.fine_tolerance_mm);
   const float step = static_cast<float>(options.grid_step * table.diameter_mm);
+  size_t count = 0;  // points used: a third of them at the two coarse scales
   auto score = [&](const Eigen::Matrix3f& r, const Eigen::Vector3f& t) {
-    const PoseSearchTable::View& view = table.views[c->view];
-    return poseAgreement(view, view.points.size(), r, t, image, k, tol);
+    return poseAgreement(table.views[c->view], count, r, t, image, k, tol);
   };
   for (int scale = 0; scale < 4; ++scale) {
+    count = scale < 2 ? static_cast<size_t>(options.fine_points) / 3 : static_cast<size_t>(options.fine_points);
     // The points of the view nearest the pose so far (the table's views are ~8 degrees apart,
     // the coarse pass only tried every fourth).
     const Eigen::Matrix3f model_rotation = c->rotation * table.views[c->view].cam_from_model;
@@ -176,24 +177,32 @@ std::shared_ptr<const PoseSearchTable> poseSearchTableFor(const ObjectModel& mod
   return slot;
 }
 
-double poseAgreement(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation,
-                     const Eigen::Vector3f& centre, const Modalities& image, const Intrinsics& k, float tolerance) {
+namespace {
+
+// The score of poseAgreement for points already turned into the camera frame (minus the
+// centre): the coarse pass turns a view's points once and tries them at 27 centres.
+// With `beat` > -1 it gives up (returns -2) once even +1 for every point left could not reach
+// `beat`: the coarse pass only wants the best centre of each view and turn.
+double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chroma, size_t count,
+                       const Eigen::Vector3f& centre, const Modalities& image, const Intrinsics& k, float tolerance,
+                       double beat = -2.0) {
+  if (count == 0) return 0.0;
+  const float needed = static_cast<float>(beat * static_cast<double>(count));
   const cv::Mat& depth_mm = image.depth_mm;
   const cv::Mat& colour = image.colour;
-  const std::vector<Eigen::Vector3f>& points = view.points;
-  count = std::min(count, points.size());
-  if (count == 0) return 0.0;
-  const float fx = static_cast<float>(k.fx), fy = static_cast<float>(k.fy), cx = static_cast<float>(k.cx),
-              cy = static_cast<float>(k.cy);
-  const int cols = depth_mm.cols, rows = depth_mm.rows;
+  const float fx = static_cast<float>(k.fx), fy = static_cast<float>(k.fy);
+  // + 0.5: the truncation below then rounds (negative coordinates are rejected before it).
+  const float cx = static_cast<float>(k.cx) + 0.5f, cy = static_cast<float>(k.cy) + 0.5f;
+  const float cols = static_cast<float>(depth_mm.cols), rows = static_cast<float>(depth_mm.rows);
   const float inv_tol2 = 1.0f / (tolerance * tolerance);
   float sum = 0.0f;
   for (size_t i = 0; i < count; ++i) {
-    const Eigen::Vector3f p = rotation * points[i] + centre;
+    if (sum + static_cast<float>(count - i) < needed) return -2.0;
+    const Eigen::Vector3f p = turned[i] + centre;
     if (!(p.z() > 1.0f)) continue;
-    const int u = static_cast<int>(std::lround(fx * p.x() / p.z() + cx));
-    const int v = static_cast<int>(std::lround(fy * p.y() / p.z() + cy));
-    if (u < 0 || v < 0 || u >= cols || v >= rows) continue;
+    const float fu = fx * p.x() / p.z() + cx, fv = fy * p.y() / p.z() + cy;
+    if (!(fu >= 0.0f && fv >= 0.0f && fu < cols && fv < rows)) continue;
+    const int u = static_cast<int>(fu), v = static_cast<int>(fv);
     const float d = depth_mm.ptr<float>(v)[u];
     if (!(d > 0.0f)) continue;
     const float r = d - p.z();
@@ -203,13 +212,29 @@ double poseAgreement(const PoseSearchTable::View& view, size_t count, const Eige
       float agreement = 1.0f;
       if (!colour.empty()) {
         // Chromaticity distance (L1) 0 -> 1, 0.15 and more -> 0.
-        const float distance = (chromaticity(colour.ptr<cv::Vec3b>(v)[u]) - view.chroma[i]).lpNorm<1>();
+        const float distance = (chromaticity(colour.ptr<cv::Vec3b>(v)[u]) - chroma[i]).lpNorm<1>();
         agreement = std::max(0.0f, 1.0f - distance / 0.15f);
       }
       sum += (1.0f - r * r * inv_tol2) * (0.2f + 0.8f * agreement);
     }
   }
   return sum / static_cast<float>(count);
+}
+
+void turnPoints(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation,
+                std::vector<Eigen::Vector3f>* turned) {
+  turned->resize(count);
+  for (size_t i = 0; i < count; ++i) (*turned)[i] = rotation * view.points[i];
+}
+
+}  // namespace
+
+double poseAgreement(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation,
+                     const Eigen::Vector3f& centre, const Modalities& image, const Intrinsics& k, float tolerance) {
+  thread_local std::vector<Eigen::Vector3f> turned;
+  count = std::min(count, view.points.size());
+  turnPoints(view, count, rotation, &turned);
+  return placedAgreement(turned.data(), view.chroma.data(), count, centre, image, k, tolerance);
 }
 
 std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen::Vector3d& peak_centre,
@@ -224,21 +249,37 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
   std::vector<Eigen::Matrix3f> turned(options.rolls);
   for (int r = 0; r < options.rolls; ++r)
     turned[r] = ray * Eigen::AngleAxisf(static_cast<float>(2.0 * M_PI * r / options.rolls), Eigen::Vector3f::UnitZ()).toRotationMatrix();
-  // Coarse: every view and roll at every centre of the grid; the best centre of each.
+  // Coarse: every view and roll at every centre of the grid; the best centre of each. Only the
+  // best few hundred can be refined, so a pose is dropped as soon as it cannot beat the worst
+  // of the best `keep` so far (a min-heap of their scores).
+  const size_t keep = 6 * static_cast<size_t>(options.refined);
+  std::vector<double> worst_kept;  // min-heap
   std::vector<Candidate> coarse;
   coarse.reserve(table.views.size() * options.rolls);
+  std::vector<Eigen::Vector3f> points;
   for (size_t v = 0; v < std::min(table.views.size(), table.coarse_views); ++v) {
     const PoseSearchTable::View& view = table.views[v];
+    const size_t count = std::min<size_t>(options.coarse_points, view.points.size());
     for (int r = 0; r < options.rolls; ++r) {
       Candidate best{turned[r], peak, static_cast<int>(v), -2.0};
+      const double floor = worst_kept.size() >= keep ? worst_kept.front() : -2.0;
+      turnPoints(view, count, turned[r], &points);
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const Eigen::Vector3f c = peak + step * Eigen::Vector3f(dx, dy, dz);
-            const double s = poseAgreement(view, options.coarse_points, turned[r], c, image, k, coarse_tol);
+            const double s =
+                placedAgreement(points.data(), view.chroma.data(), count, c, image, k, coarse_tol, std::max(best.score, floor));
             if (s > best.score) best.centre = c, best.score = s;
           }
+      if (!(best.score > floor)) continue;
       coarse.push_back(best);
+      worst_kept.push_back(best.score);
+      std::push_heap(worst_kept.begin(), worst_kept.end(), std::greater<>());
+      if (worst_kept.size() > keep) {
+        std::pop_heap(worst_kept.begin(), worst_kept.end(), std::greater<>());
+        worst_kept.pop_back();
+      }
     }
   }
   const float distinct_angle = static_cast<float>(20.0 * M_PI / 180.0);

@@ -43,7 +43,7 @@ struct PoseSearchOptions {
   int view_level = 3;          // icosahedron subdivisions: 642 directions (~8 degrees apart)
   int coarse_view_level = 2;   // of which the coarse pass tries 162 (~17 degrees apart)
   int rolls = 24;              // turns about the ray (15 degrees)
-  int coarse_points = 48;      // per view, for the coarse pass
+  int coarse_points = 32;      // per view, for the coarse pass
   int fine_points = 300;       // per view, for the refinement
   double grid_step = 0.1;      // x diameter: the 3 x 3 x 3 grid of centres around the peak
   double coarse_tolerance = 0.12;  // x diameter
