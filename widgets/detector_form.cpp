@@ -44,6 +44,10 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   verify_ = intField(0, 20, "Rotation modes per hypothesis verified by rendering against the depth (0 = the "
                             "paper's single rotation mode)");
   min_verification_ = realField(0.0, 1.0, 0.05, 2, "With verification: score a final hypothesis needs to be valid");
+  pose_search_ = intField(0, 20, "With verification: poses found by searching the depth and colour around each peak "
+                                 "that join the verified candidates (0 = the vote modes only); for piles");
+  verify_iterations_ = new QCheckBox;
+  verify_iterations_->setToolTip("Verify in every iteration, so only verified hypotheses label foreground (about 5x slower)");
   in_plane_search_ = new QComboBox;
   for (int n : {1, 2, 4, 8}) in_plane_search_->addItem(n == 1 ? QString("off (the paper)") : QString("%1 turns of %2 deg").arg(n).arg(360 / n), n);
   in_plane_search_->setToolTip("Also match the templates turned about the viewing ray: finds objects at in-plane "
@@ -60,15 +64,17 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   form->addRow("Min score", min_score_);
   form->addRow("Verified rotations", verify_);
   form->addRow("Min verification", min_verification_);
+  form->addRow("Pose search", pose_search_);
+  form->addRow("Verify every iteration", verify_iterations_);
   form->addRow("In-plane search", in_plane_search_);
   form->addRow("ICP refinement", icp_);
   form->addRow("Seed", seed_);
   setOptions({});
-  for (QSpinBox* box : {iterations_, trees_, trees_per_iteration_, hypotheses_, stride_, verify_, seed_}) {
+  for (QSpinBox* box : {iterations_, trees_, trees_per_iteration_, hypotheses_, stride_, verify_, pose_search_, seed_}) {
     connect(box, &QSpinBox::valueChanged, this, &DetectorForm::changed);
   }
   for (QDoubleSpinBox* box : {min_score_, min_verification_, update_rate_}) connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
-  connect(icp_, &QCheckBox::toggled, this, &DetectorForm::changed);
+  for (QCheckBox* box : {icp_, verify_iterations_}) connect(box, &QCheckBox::toggled, this, &DetectorForm::changed);
   connect(in_plane_search_, &QComboBox::currentIndexChanged, this, &DetectorForm::changed);
 }
 
@@ -82,6 +88,8 @@ detector::DetectorOptions DetectorForm::options() const {
   o.min_score = min_score_->value();
   o.verify_rotations = verify_->value();
   o.min_verification = min_verification_->value();
+  o.pose_search = pose_search_->value();
+  o.verify_iterations = verify_iterations_->isChecked();
   o.in_plane_search = in_plane_search_->currentData().toInt();
   o.icp_refine = icp_->isChecked();
   o.seed = static_cast<uint64_t>(seed_->value());
@@ -98,6 +106,8 @@ void DetectorForm::setOptions(const detector::DetectorOptions& o) {
   min_score_->setValue(o.min_score);
   verify_->setValue(o.verify_rotations);
   min_verification_->setValue(o.min_verification);
+  pose_search_->setValue(o.pose_search);
+  verify_iterations_->setChecked(o.verify_iterations);
   in_plane_search_->setCurrentIndex(std::max(0, in_plane_search_->findData(o.in_plane_search)));
   icp_->setChecked(o.icp_refine);
   seed_->setValue(static_cast<int>(o.seed));

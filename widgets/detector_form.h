@@ -34,6 +34,8 @@ class DetectorForm : public QWidget {
   QSpinBox* stride_ = nullptr;
   QDoubleSpinBox* min_score_ = nullptr;
   QSpinBox* verify_ = nullptr;
+  QSpinBox* pose_search_ = nullptr;
+  QCheckBox* verify_iterations_ = nullptr;
   QComboBox* in_plane_search_ = nullptr;
   QDoubleSpinBox* min_verification_ = nullptr;
   QCheckBox* icp_ = nullptr;

@@ -105,6 +105,8 @@ std::function<int()> addDetectCommand(CLI::App& app) {
   cmd->add_option("--verify", o->detector.verify_rotations, "rotation modes verified against the depth by rendering (0: the paper's single mode)")->capture_default_str();
   cmd->add_option("--pose-search", o->detector.pose_search, "with --verify: poses found by a depth search around each peak that join the candidates (0: off)")->capture_default_str();
   cmd->add_option("--min-verification", o->detector.min_verification, "with --verify: verification score a hypothesis needs to be valid")->capture_default_str();
+  cmd->add_flag("--verify-iterations", o->detector.verify_iterations,
+                "with --verify: verify in every iteration, so only verified hypotheses label foreground (about 5x slower)");
   cmd->add_flag("--icp", o->detector.icp_refine, "refine final hypotheses with ICP on their masked scene points");
   cmd->add_flag("--all-hypotheses", o->all_hypotheses, "also write hypotheses below --min-score");
   cmd->add_option("--trace", o->trace_dir, "write the per-iteration trace (images + JSON) here");

@@ -102,9 +102,9 @@ class Inference {
       cv::Mat vote_map;  // the trace's: the workspace's maps are overwritten next round
       if (options_.keep_trace) vote_map = maps.total().clone();
       times.voting += clock.lap();
-      // Rendering-based verification only for the final answer: the iterations only need
-      // to know which patches are consensus, and the paper's single mode serves that.
-      verify_now_ = final_round;
+      // Rendering-based verification for the final answer, and with verify_iterations for
+      // every round's validity too (see DetectorOptions).
+      verify_now_ = final_round || options_.verify_iterations;
       verification_seconds_ = 0.0;
       std::vector<Hypothesis> hypotheses = localise(voting, it, maps);
       times.verification += verification_seconds_;

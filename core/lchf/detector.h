@@ -68,6 +68,12 @@ struct DetectorOptions {
   // 0.13-0.42).
   double min_verification = 0.5;
   double min_vote_score = 0.005;
+  // Beyond the paper: verify (and search poses) in every iteration, not only the final one, so
+  // the iterations' foreground labels (Eq. 8) come from verified hypotheses only. Without it a
+  // peak on the bin's walls is "valid" by its votes and the iterations teach the forest that
+  // walls are cartons. Measured on the bin-picking set (8 turns, 20 peaks): mean F1 0.314 ->
+  // 0.385, at 5x the time (24 s per frame). Needs the mesh.
+  bool verify_iterations = false;
   // Optional refinement: ICP (PCL) of the final hypotheses on the scene points of their
   // occlusion-aware masks only. Needs the mesh too.
   bool icp_refine = false;

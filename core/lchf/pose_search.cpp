@@ -8,6 +8,8 @@
 #include <random>
 #include <stdexcept>
 
+#include <opencv2/imgproc.hpp>
+
 #include "lchf/training_data.h"
 #include "render/rasterizer.h"
 #include "render/viewpoints.h"
@@ -27,6 +29,8 @@ uint64_t meshFingerprint(const ObjectModel& model) {
   mix(model.faces.data(), model.faces.size() * sizeof(std::array<int, 3>));
   return h;
 }
+
+constexpr float kRingWeight = 0.5f;  // per ring point, against +1 per surface point
 
 Eigen::Vector3f chromaticity(const cv::Vec3b& c) {
   const float sum = 1.0f + c[0] + c[1] + c[2];
@@ -140,12 +144,17 @@ PoseSearchTable buildPoseSearchTable(const ObjectModel& model, const PoseSearchO
     const cv::Rect box = render.drawn;
     // A grid about twice as dense as needed, then a random subset in random order: the first
     // coarse_points of the list are a spread sample of the visible surface too.
-    const double area = cv::countNonZero(render.depth_mm(box) > 0.0f);
+    // Not within 2 px of the silhouette: there a point of the true pose lands off the object
+    // as often as on it (pixel rounding, the nearest view a few degrees off), which made poses
+    // that pull their outline inwards score above the truth.
+    cv::Mat interior;
+    cv::erode(render.depth_mm > 0.0f, interior, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+    const double area = cv::countNonZero(interior(box));
     const int step = std::max(1, static_cast<int>(std::sqrt(area / (2.0 * options.fine_points))));
     for (int y = box.y; y < box.y + box.height; y += step) {
       for (int x = box.x; x < box.x + box.width; x += step) {
         const float z = render.depth_mm.at<float>(y, x);
-        if (!(z > 0.0f)) continue;
+        if (!(z > 0.0f) || !interior.at<uint8_t>(y, x)) continue;
         view.points.emplace_back(static_cast<float>((x - k.cx) * z / k.fx), static_cast<float>((y - k.cy) * z / k.fy),
                                  static_cast<float>(z - distance));
         const cv::Vec3b c = render.colour.at<cv::Vec3b>(y, x);
@@ -156,11 +165,35 @@ PoseSearchTable buildPoseSearchTable(const ObjectModel& model, const PoseSearchO
     std::iota(order.begin(), order.end(), 0);
     std::shuffle(order.begin(), order.end(), rng);
     order.resize(std::min<size_t>(order.size(), options.fine_points));
-    PoseSearchTable::View sampled{view.cam_from_model, {}, {}};
+    PoseSearchTable::View sampled{view.cam_from_model, {}, {}, {}};
     for (size_t i : order) {
       sampled.points.push_back(view.points[i]);
       sampled.chroma.push_back(view.chroma[i]);
     }
+    // The ring: pixels 2-3 px outside the silhouette, at the depth of the nearest surface
+    // inside it (a minimum filter over the object's depths).
+    const cv::Rect grown = (box + cv::Size(8, 8) - cv::Point(4, 4)) & cv::Rect(0, 0, k.width, k.height);
+    const cv::Mat depth = render.depth_mm(grown);
+    const cv::Mat inside = depth > 0.0f;
+    cv::Mat near_inside, far_inside, front;
+    cv::dilate(inside, near_inside, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}), {-1, -1}, 1);
+    cv::dilate(inside, far_inside, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
+    cv::Mat depth_or_far = depth.clone();
+    depth_or_far.setTo(1e9f, ~inside);
+    cv::erode(depth_or_far, front, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
+    std::vector<Eigen::Vector3f> ring;
+    for (int y = 0; y < grown.height; y += step) {
+      for (int x = 0; x < grown.width; x += step) {
+        if (!far_inside.at<uint8_t>(y, x) || near_inside.at<uint8_t>(y, x)) continue;
+        const float z = front.at<float>(y, x);
+        if (!(z < 1e8f)) continue;
+        const int u = x + grown.x, v = y + grown.y;
+        ring.emplace_back(static_cast<float>((u - k.cx) * z / k.fx), static_cast<float>((v - k.cy) * z / k.fy),
+                          static_cast<float>(z - distance));
+      }
+    }
+    std::shuffle(ring.begin(), ring.end(), rng);
+    sampled.ring = std::move(ring);
     view = std::move(sampled);
     table.views.push_back(std::move(view));
   }
@@ -184,8 +217,8 @@ namespace {
 // With `beat` > -1 it gives up (returns -2) once even +1 for every point left could not reach
 // `beat`: the coarse pass only wants the best centre of each view and turn.
 double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chroma, size_t count,
-                       const Eigen::Vector3f& centre, const Modalities& image, const Intrinsics& k, float tolerance,
-                       double beat = -2.0) {
+                       const Eigen::Vector3f* ring, size_t ring_count, const Eigen::Vector3f& centre,
+                       const Modalities& image, const Intrinsics& k, float tolerance, double beat = -2.0) {
   if (count == 0) return 0.0;
   const float needed = static_cast<float>(beat * static_cast<double>(count));
   const cv::Mat& depth_mm = image.depth_mm;
@@ -218,13 +251,31 @@ double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chr
       sum += (1.0f - r * r * inv_tol2) * (0.2f + 0.8f * agreement);
     }
   }
+  // The ring: a surface measured right beside the silhouette, at the object's depth, is
+  // something the pose leaves unexplained (the cup's handle where the pose has none).
+  for (size_t i = 0; i < ring_count; ++i) {
+    const Eigen::Vector3f p = ring[i] + centre;
+    if (!(p.z() > 1.0f)) continue;
+    const float fu = fx * p.x() / p.z() + cx, fv = fy * p.y() / p.z() + cy;
+    if (!(fu >= 0.0f && fv >= 0.0f && fu < cols && fv < rows)) continue;
+    const float d = depth_mm.ptr<float>(static_cast<int>(fv))[static_cast<int>(fu)];
+    if (d > 0.0f && std::abs(d - p.z()) <= tolerance) sum -= kRingWeight;
+  }
   return sum / static_cast<float>(count);
 }
 
+// The ring points that go with the first `count` surface points (the same share of them).
+size_t ringCount(const PoseSearchTable::View& view, size_t count) {
+  return view.points.empty() ? 0 : std::min(view.ring.size(), view.ring.size() * count / view.points.size());
+}
+
+// The first `count` surface points and their ring points, turned (ring after the surface).
 void turnPoints(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation,
                 std::vector<Eigen::Vector3f>* turned) {
-  turned->resize(count);
+  const size_t ring = ringCount(view, count);
+  turned->resize(count + ring);
   for (size_t i = 0; i < count; ++i) (*turned)[i] = rotation * view.points[i];
+  for (size_t i = 0; i < ring; ++i) (*turned)[count + i] = rotation * view.ring[i];
 }
 
 }  // namespace
@@ -234,7 +285,8 @@ double poseAgreement(const PoseSearchTable::View& view, size_t count, const Eige
   thread_local std::vector<Eigen::Vector3f> turned;
   count = std::min(count, view.points.size());
   turnPoints(view, count, rotation, &turned);
-  return placedAgreement(turned.data(), view.chroma.data(), count, centre, image, k, tolerance);
+  return placedAgreement(turned.data(), view.chroma.data(), count, turned.data() + count, ringCount(view, count), centre,
+                         image, k, tolerance);
 }
 
 std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen::Vector3d& peak_centre,
@@ -269,7 +321,8 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
           for (int dx = -1; dx <= 1; ++dx) {
             const Eigen::Vector3f c = peak + step * Eigen::Vector3f(dx, dy, dz);
             const double s =
-                placedAgreement(points.data(), view.chroma.data(), count, c, image, k, coarse_tol, std::max(best.score, floor));
+                placedAgreement(points.data(), view.chroma.data(), count, points.data() + count, ringCount(view, count), c,
+                                image, k, coarse_tol, std::max(best.score, floor));
             if (s > best.score) best.centre = c, best.score = s;
           }
       if (!(best.score > floor)) continue;

@@ -32,6 +32,8 @@ struct PoseSearchTable {
     Eigen::Matrix3f cam_from_model;         // of the render (object centre on the optical axis)
     std::vector<Eigen::Vector3f> points;    // visible surface minus the centre, view camera frame
     std::vector<Eigen::Vector3f> chroma;    // their rendered chromaticity (b, g, r) / (b + g + r)
+    // Just outside the silhouette (2-3 px), at the depth of the nearest surface inside it.
+    std::vector<Eigen::Vector3f> ring;
   };
   std::vector<View> views;
   size_t coarse_views = 0;  // the first views, a coarser icosahedron's (its vertices come first)

@@ -204,3 +204,37 @@ TEST(DetectorEndToEnd, ReusedBuffersGiveTheSameDetections) {
 }
 
 }  // namespace lchf::detector
+
+namespace lchf::detector {
+
+// verify_iterations: every round's hypotheses are verified (their depth agreement is a
+// verification score, and a valid one reached min_verification); without it only the final
+// round's are (the others keep the paper's vote score alone, agreement 1).
+TEST(DetectorEndToEnd, VerifiedIterationsJudgeEveryRoundByRendering) {
+  Fixture& fx = fixture();
+  const Frame frame = fx.dataset->loadFrame(0, 0);
+  const Modalities m = computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, fx.forest.modalities);
+  DetectorOptions options;
+  options.iterations = 2;
+  for (bool every_round : {false, true}) {
+    options.verify_iterations = every_round;
+    const DetectionResult result = detect(fx.forest, m, frame.camera.intrinsics, options, &fx.model);
+    ASSERT_EQ(result.trace.size(), 3u);
+    for (const IterationTrace& t : result.trace) {
+      const bool verified = every_round || t.iteration == options.iterations;
+      ASSERT_FALSE(t.hypotheses.empty());
+      for (const Hypothesis& h : t.hypotheses) {
+        if (verified) {
+          EXPECT_LT(h.depth_agreement, 1.0) << "iteration " << t.iteration;
+          if (h.valid) {
+            EXPECT_GE(h.depth_agreement, options.min_verification);
+          }
+        } else {
+          EXPECT_EQ(h.depth_agreement, 1.0) << "iteration " << t.iteration;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace lchf::detector
