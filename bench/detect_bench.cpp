@@ -13,6 +13,7 @@
 
 #include "dataset/dataset.h"
 #include "lchf/detector.h"
+#include "lchf/pose_search.h"
 #include "lchf/forest_io.h"
 #include "lchf/train_object.h"
 #include "synth/bundled_objects.h"
@@ -76,11 +77,12 @@ int main() {
     double total = 0.0;
     StageSeconds stages;  // medians of each stage
   };
-  auto run = [&](const Forest& forest, int iterations, int verify, int in_plane_search = 1) {
+  auto run = [&](const Forest& forest, int iterations, int verify, int in_plane_search = 1, int pose_search = 0) {
     DetectorOptions options;
     options.iterations = iterations;
     options.verify_rotations = verify;
     options.in_plane_search = in_plane_search;
+    options.pose_search = pose_search;
     options.keep_trace = false;
     std::vector<double> times, descent, voting, localisation, verification, labelling, refinement;
     for (int rep = 0; rep < 2; ++rep) {
@@ -104,8 +106,14 @@ int main() {
                 1e3 * t.stages.labelling, 1e3 * t.stages.refinement);
   };
   const double features = median(feature_times);
+  // The pose search's table is built once per object and process (the first detection that
+  // needs it): timed apart, so it does not sit in the medians.
+  const auto table_start = std::chrono::steady_clock::now();
+  const auto table = poseSearchTableFor(cup);
+  const double table_seconds = seconds(table_start);
   const Timing full_run = run(full, 10, 0), verified_run = run(full, 10, 5), fast_run = run(fast, 0, 0);
-  const Timing searched_run = run(full, 10, 5, 8);
+  const Timing pose_searched_run = run(full, 10, 5, 1, 4);
+  const Timing searched_run = run(full, 10, 5, 8, 4);
   const double t_full = full_run.total, t_full_verified = verified_run.total, t_fast = fast_run.total;
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -116,7 +124,10 @@ int main() {
   stages(full_run);
   std::printf("  full + rotation verification (5 modes):          %7.1f ms + features\n", 1e3 * t_full_verified);
   stages(verified_run);
-  std::printf("  full + verification + in-plane search (8 turns): %7.1f ms + features  %.1fx the verified run\n", 1e3 * searched_run.total,
+  std::printf("  full + verification + pose search (4 poses):     %7.1f ms + features  %.1fx the verified run\n",
+              1e3 * pose_searched_run.total, pose_searched_run.total / verified_run.total);
+  stages(pose_searched_run);
+  std::printf("  ... + in-plane search (8 turns):                 %7.1f ms + features  %.1fx the verified run\n", 1e3 * searched_run.total,
               searched_run.total / verified_run.total);
   stages(searched_run);
   std::printf("  fast (2 trees, 1/2 patch, no iterations):        %7.1f ms + features  target 30 ms:  %.2fx of target, paper 1 s: %.1fx faster\n",
@@ -125,6 +136,7 @@ int main() {
   std::printf("  training 10 trees, level-2 views (%ld patches):  %7.1f s   target 120 s: %.2fx of target\n",
               full.training_patches, full_train, full_train / 120.0);
   std::printf("  training 2 trees, 1/2 patch:                     %7.1f s\n", fast_train);
+  std::printf("  pose search table (%zu views, built once per object): %.2f s\n", table->views.size(), table_seconds);
   std::printf("  forest file: %.1f MB; peak memory: %.0f MB\n", file_mb, usage.ru_maxrss / 1024.0);
   std::filesystem::remove_all(dir);
   return 0;

@@ -31,16 +31,25 @@ run_set() {  # name, synth args..., then -- objects
   done
   local r="$work/$name-results"
   mkdir -p "$r"
+  # The paper's detector alone: one rotation mode per peak, no rendering.
+  "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --verify 0 --out "$r/lchf-paper.csv" >/dev/null
+  # The default detector: with the rendering verification and the pose search.
   "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 0 --out "$r/lchf-no-iterations.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --out "$r/lchf.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${forests_rgb[@]}" --iterations 10 --out "$r/lchf-rgb.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${forests_depth[@]}" --iterations 10 --out "$r/lchf-depth.csv" >/dev/null
-  # Beyond the paper: the in-plane search (templates turned in 8 steps of 45 degrees).
-  "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --in-plane-search 8 --out "$r/lchf-in-plane.csv" >/dev/null
+  # Beyond the paper: the in-plane search (templates turned in 8 steps of 45 degrees; 20 peaks,
+  # as a peak's copies in neighbouring turns share them), without and with iterations, and
+  # with every iteration verified.
+  local in_plane=("${forests_rgbd[@]}" --in-plane-search 8 --hypotheses 20)
+  "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 0 --out "$r/lchf-in-plane-no-iterations.csv" >/dev/null
+  "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 10 --out "$r/lchf-in-plane.csv" >/dev/null
+  "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 10 --verify-iterations --out "$r/lchf-in-plane-verified.csv" >/dev/null
   "$lchf" baseline --method linemod --dataset "$set" --obj-id "${objects[@]}" --out "$r/linemod.csv" >/dev/null
   "$lchf" baseline --method ppf --dataset "$set" --obj-id "${objects[@]}" --out "$r/ppf.csv" >/dev/null
   echo "== $name"
-  local all=("$r/lchf.csv" "$r/lchf-no-iterations.csv" "$r/lchf-rgb.csv" "$r/lchf-depth.csv" "$r/lchf-in-plane.csv"
+  local all=("$r/lchf.csv" "$r/lchf-no-iterations.csv" "$r/lchf-paper.csv" "$r/lchf-rgb.csv" "$r/lchf-depth.csv"
+             "$r/lchf-in-plane.csv" "$r/lchf-in-plane-no-iterations.csv" "$r/lchf-in-plane-verified.csv"
              "$r/linemod.csv" "$r/ppf.csv")
   "$lchf" eval --dataset "$set" --all-images --out "$out/$name" --results "${all[@]}"
   # The same results under BOP's Visible Surface Discrepancy (correct below 0.3).
