@@ -46,6 +46,14 @@ Fixture& fixture() {
   return f;
 }
 
+// One detection on frame `im_id` of the fixture's scene, with the mesh (verification on).
+DetectionResult detectOnFrame(int im_id, const DetectorOptions& options) {
+  Fixture& fx = fixture();
+  const Frame frame = fx.dataset->loadFrame(0, im_id);
+  const Modalities m = computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, fx.forest.modalities);
+  return detect(fx.forest, m, frame.camera.intrinsics, options, &fx.model);
+}
+
 struct FrameOutcome {
   int found = 0;       // ground-truth instances matched by a valid hypothesis within 0.15 d
   int valid = 0;       // valid hypotheses
@@ -178,14 +186,11 @@ namespace lchf::detector {
 // Detections reuse their thread's vote buffers (detector.cpp, Workspace): a detection after
 // others with different settings and frames gives exactly what it gives on its own.
 TEST(DetectorEndToEnd, ReusedBuffersGiveTheSameDetections) {
-  Fixture& fx = fixture();
   auto run = [&](int im_id, int search) {
-    const Frame frame = fx.dataset->loadFrame(0, im_id);
-    const Modalities m = computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, fx.forest.modalities);
     DetectorOptions options;
     options.iterations = 2;
     options.in_plane_search = search;
-    return detect(fx.forest, m, frame.camera.intrinsics, options, &fx.model);
+    return detectOnFrame(im_id, options);
   };
   const DetectionResult first = run(0, 1);
   run(1, 8);
@@ -211,14 +216,11 @@ namespace lchf::detector {
 // verification score, and a valid one reached min_verification); without it only the final
 // round's are (the others keep the paper's vote score alone, agreement 1).
 TEST(DetectorEndToEnd, VerifiedIterationsJudgeEveryRoundByRendering) {
-  Fixture& fx = fixture();
-  const Frame frame = fx.dataset->loadFrame(0, 0);
-  const Modalities m = computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, fx.forest.modalities);
   DetectorOptions options;
   options.iterations = 2;
   for (bool every_round : {false, true}) {
     options.verify_iterations = every_round;
-    const DetectionResult result = detect(fx.forest, m, frame.camera.intrinsics, options, &fx.model);
+    const DetectionResult result = detectOnFrame(0, options);
     ASSERT_EQ(result.trace.size(), 3u);
     for (const IterationTrace& t : result.trace) {
       const bool verified = every_round || t.iteration == options.iterations;

@@ -57,6 +57,12 @@ TEST(ReportWriter, WritesTablesDataAndCharts) {
   }
 }
 
+TEST(Plots, TenMethodsGetTenColours) {
+  // make results compares ten methods on one chart.
+  for (int a = 0; a < 10; ++a)
+    for (int b = a + 1; b < 10; ++b) EXPECT_GT(cv::norm(seriesColour(a) - seriesColour(b)), 30.0) << a << " " << b;
+}
+
 TEST(Plots, BarHeightsFollowTheValues) {
   const cv::Mat bars = drawGroupedBars("t", {"a"}, {"m0", "m1"}, {{1.0}, {0.25}});
   auto height = [&](int k) {
