@@ -92,12 +92,13 @@ void refine(const PoseSearchTable& table, const Modalities& image, const Intrins
     return poseAgreement(table.views[c->view], count, r, t, image, k, tol);
   };
   for (int scale = 0; scale < 4; ++scale) {
-    count = scale < 2 ? static_cast<size_t>(options.fine_points) / 3 : static_cast<size_t>(options.fine_points);
     // The points of the view nearest the pose so far (the table's views are ~8 degrees apart,
     // the coarse pass only tried every fourth).
     const Eigen::Matrix3f model_rotation = c->rotation * table.views[c->view].cam_from_model;
     c->view = nearestView(table, model_rotation, c->centre);
     c->rotation = model_rotation * table.views[c->view].cam_from_model.transpose();
+    const size_t points = table.views[c->view].points.size();
+    count = scale < 2 ? points / 3 : points;
     c->score = score(c->rotation, c->centre);
     const float shift = 0.5f * step / static_cast<float>(1 << scale);
     const float angle = static_cast<float>(6.0 * M_PI / 180.0) / static_cast<float>(1 << scale);

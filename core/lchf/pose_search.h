@@ -42,11 +42,13 @@ struct PoseSearchTable {
 };
 
 struct PoseSearchOptions {
+  // The table's (buildPoseSearchTable; poseSearchTableFor always builds with these defaults):
   int view_level = 3;          // icosahedron subdivisions: 642 directions (~8 degrees apart)
   int coarse_view_level = 2;   // of which the coarse pass tries 162 (~17 degrees apart)
+  int fine_points = 300;       // surface points per view (the refinement's; its coarse scales a third)
+  // The search's (searchPoses, refinePose):
   int rolls = 24;              // turns about the ray (15 degrees)
   int coarse_points = 32;      // per view, for the coarse pass
-  int fine_points = 300;       // per view, for the refinement
   double grid_step = 0.1;      // x diameter: the 3 x 3 x 3 grid of centres around the peak
   double coarse_tolerance = 0.12;  // x diameter
   double fine_tolerance_mm = 10.0;

@@ -6,12 +6,13 @@
 namespace lchf::detector {
 
 double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Modalities& image, const Intrinsics& k,
-                         const ModalityOptions& modalities, double tolerance_mm, RenderResult* buffer) {
+                         const ModalityOptions& modalities, double tolerance_mm, RenderResult* buffer, long* explained) {
   RenderResult& render = *buffer;
   RenderOptions render_options;
   render_options.want_colour = true;
   renderInto(k, {{&model, pose}}, render_options, &render);
   const cv::Rect box = render.drawn;
+  if (explained != nullptr) *explained = 0;
   if (box.area() == 0) return 0.0;
   long inliers = 0, against = 0;
   const float tol = static_cast<float>(tolerance_mm);
@@ -25,6 +26,7 @@ double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Mo
       else if (d > tol) ++against;
     }
   }
+  if (explained != nullptr) *explained = inliers;
   const double depth = inliers + against > 0 ? static_cast<double>(inliers) / static_cast<double>(inliers + against) : 0.0;
   // Appearance on the render's own crop (cheap: the object's box only).
   const cv::Rect crop = (box + cv::Size(4, 4) - cv::Point(2, 2)) & cv::Rect(0, 0, k.width, k.height);

@@ -19,8 +19,10 @@ namespace lchf::detector {
 
 // `image` holds the frame's modalities (with the given options), depth and colour; `buffer`
 // is reused between calls (one per thread).
+// `explained` (optional): the number of rendered pixels whose measured depth agrees, i.e. how
+// much of the image the pose explains (for choosing among the candidates of one place).
 double verificationScore(const ObjectModel& model, const Rigid3d& cam_from_model, const Modalities& image,
                          const Intrinsics& intrinsics, const ModalityOptions& modalities, double tolerance_mm,
-                         RenderResult* buffer);
+                         RenderResult* buffer, long* explained = nullptr);
 
 }  // namespace lchf::detector

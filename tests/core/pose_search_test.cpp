@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "eval/pose_error.h"
+#include "lchf/verification.h"
 #include "render/rasterizer.h"
 #include "synth/bundled_objects.h"
 #include "test_support.h"
@@ -165,6 +166,33 @@ TEST(PoseSearch, RefinementConvergesFromASmallError) {
   const double after = eval::addError(points, poseAt(carton, r, refined.centre_in_cam), truth);
   EXPECT_GT(before, 15.0);
   EXPECT_LT(after, 5.0);
+}
+
+// The detector chooses among a place's candidates by verification score x sqrt(explained
+// pixels): the score is a fraction of the candidate's own pixels, the count says how much of the
+// image it accounts for.
+TEST(PoseSearch, VerificationCountsThePixelsAPoseExplains) {
+  const ObjectModel cup = synth::bundledObject(1).model;
+  const Eigen::Vector3d centre(40, 30, 750);
+  const Rigid3d truth = poseAt(cup, awkwardRotation(), centre);
+  const Modalities bare = sceneWith(cup, truth);
+  const Modalities scene = computeModalities(bare.colour, bare.depth_mm, kCamera);
+  RenderResult buffer;
+  long explained_truth = -1, explained_turned = -1;
+  const double v_truth = verificationScore(cup, truth, scene, kCamera, ModalityOptions{}, 15.0, &buffer, &explained_truth);
+  // Every pixel of the cup alone is explained by its own pose.
+  const long cup_pixels = cv::countNonZero(render(kCamera, {{&cup, truth}}).depth_mm > 0.0f);
+  EXPECT_EQ(explained_truth, cup_pixels);
+  EXPECT_GT(v_truth, 0.9);
+  // Half a turn about the cup's axis: the handle on the other side, seen through to the wall.
+  const Rigid3d turned = poseAt(cup, awkwardRotation() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix(), centre);
+  const double v_turned = verificationScore(cup, turned, scene, kCamera, ModalityOptions{}, 15.0, &buffer, &explained_turned);
+  EXPECT_LT(explained_turned, explained_truth);
+  EXPECT_GT(v_truth * std::sqrt(double(explained_truth)), v_turned * std::sqrt(double(explained_turned)));
+  // Nothing drawn: nothing explained.
+  const Rigid3d behind(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -500));
+  EXPECT_EQ(verificationScore(cup, behind, scene, kCamera, ModalityOptions{}, 15.0, &buffer, &explained_turned), 0.0);
+  EXPECT_EQ(explained_turned, 0);
 }
 
 }  // namespace lchf::detector
