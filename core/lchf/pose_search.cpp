@@ -121,6 +121,67 @@ void refine(const PoseSearchTable& table, const Modalities& image, const Intrins
   c->rotation = Eigen::Quaternionf(c->rotation).normalized().toRotationMatrix();
 }
 
+// A render's pixel (u, v) at depth z, back-projected, minus the object's centre (on the
+// optical axis at `distance`).
+Eigen::Vector3f relativePoint(const Intrinsics& k, double distance, int u, int v, float z) {
+  return {static_cast<float>((u - k.cx) * z / k.fx), static_cast<float>((v - k.cy) * z / k.fy), static_cast<float>(z - distance)};
+}
+
+// The visible surface of one view: a grid about twice as dense as needed, then `wanted` of its
+// points in random order (so the first few of the list are a spread sample too), with their
+// chromaticities. Not within 2 px of the silhouette: there a point of the true pose lands off
+// the object as often as on it (pixel rounding, the nearest view a few degrees off), which made
+// poses that pull their outline inwards score above the truth. Returns the grid step.
+int sampleSurface(const RenderResult& render, const Intrinsics& k, double distance, int wanted, std::mt19937_64& rng,
+                  PoseSearchTable::View* view) {
+  const cv::Rect box = render.drawn;
+  cv::Mat interior;
+  cv::erode(render.depth_mm > 0.0f, interior, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
+  const double area = cv::countNonZero(interior(box));
+  const int step = std::max(1, static_cast<int>(std::sqrt(area / (2.0 * wanted))));
+  std::vector<Eigen::Vector3f> points, chroma;
+  for (int y = box.y; y < box.y + box.height; y += step) {
+    for (int x = box.x; x < box.x + box.width; x += step) {
+      const float z = render.depth_mm.at<float>(y, x);
+      if (!(z > 0.0f) || !interior.at<uint8_t>(y, x)) continue;
+      points.push_back(relativePoint(k, distance, x, y, z));
+      chroma.push_back(chromaticity(render.colour.at<cv::Vec3b>(y, x)));
+    }
+  }
+  std::vector<size_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  order.resize(std::min<size_t>(order.size(), wanted));
+  for (size_t i : order) view->points.push_back(points[i]), view->chroma.push_back(chroma[i]);
+  return step;
+}
+
+// The ring of one view: pixels 2-3 px outside the silhouette, on the grid of `step`, at the
+// depth of the nearest surface inside it (a minimum filter over the object's depths), in
+// random order.
+std::vector<Eigen::Vector3f> outlineRing(const RenderResult& render, const Intrinsics& k, double distance, int step,
+                                         std::mt19937_64& rng) {
+  const cv::Rect grown = (render.drawn + cv::Size(8, 8) - cv::Point(4, 4)) & cv::Rect(0, 0, k.width, k.height);
+  const cv::Mat depth = render.depth_mm(grown);
+  const cv::Mat inside = depth > 0.0f;
+  cv::Mat near_inside, far_inside, front;
+  cv::dilate(inside, near_inside, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  cv::dilate(inside, far_inside, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
+  cv::Mat depth_or_far = depth.clone();
+  depth_or_far.setTo(1e9f, ~inside);
+  cv::erode(depth_or_far, front, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
+  std::vector<Eigen::Vector3f> ring;
+  for (int y = 0; y < grown.height; y += step) {
+    for (int x = 0; x < grown.width; x += step) {
+      if (!far_inside.at<uint8_t>(y, x) || near_inside.at<uint8_t>(y, x)) continue;
+      const float z = front.at<float>(y, x);
+      if (z < 1e8f) ring.push_back(relativePoint(k, distance, x + grown.x, y + grown.y, z));
+    }
+  }
+  std::shuffle(ring.begin(), ring.end(), rng);
+  return ring;
+}
+
 }  // namespace
 
 PoseSearchTable buildPoseSearchTable(const ObjectModel& model, const PoseSearchOptions& options) {
@@ -142,60 +203,8 @@ PoseSearchTable buildPoseSearchTable(const ObjectModel& model, const PoseSearchO
     renderInto(k, {{&model, cam_from_model}}, render_options, &render);
     PoseSearchTable::View view;
     view.cam_from_model = cam_from_model.rotation.cast<float>();
-    const cv::Rect box = render.drawn;
-    // A grid about twice as dense as needed, then a random subset in random order: the first
-    // coarse_points of the list are a spread sample of the visible surface too.
-    // Not within 2 px of the silhouette: there a point of the true pose lands off the object
-    // as often as on it (pixel rounding, the nearest view a few degrees off), which made poses
-    // that pull their outline inwards score above the truth.
-    cv::Mat interior;
-    cv::erode(render.depth_mm > 0.0f, interior, cv::getStructuringElement(cv::MORPH_RECT, {5, 5}));
-    const double area = cv::countNonZero(interior(box));
-    const int step = std::max(1, static_cast<int>(std::sqrt(area / (2.0 * options.fine_points))));
-    for (int y = box.y; y < box.y + box.height; y += step) {
-      for (int x = box.x; x < box.x + box.width; x += step) {
-        const float z = render.depth_mm.at<float>(y, x);
-        if (!(z > 0.0f) || !interior.at<uint8_t>(y, x)) continue;
-        view.points.emplace_back(static_cast<float>((x - k.cx) * z / k.fx), static_cast<float>((y - k.cy) * z / k.fy),
-                                 static_cast<float>(z - distance));
-        const cv::Vec3b c = render.colour.at<cv::Vec3b>(y, x);
-        view.chroma.push_back(chromaticity(c));
-      }
-    }
-    std::vector<size_t> order(view.points.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::shuffle(order.begin(), order.end(), rng);
-    order.resize(std::min<size_t>(order.size(), options.fine_points));
-    PoseSearchTable::View sampled{view.cam_from_model, {}, {}, {}};
-    for (size_t i : order) {
-      sampled.points.push_back(view.points[i]);
-      sampled.chroma.push_back(view.chroma[i]);
-    }
-    // The ring: pixels 2-3 px outside the silhouette, at the depth of the nearest surface
-    // inside it (a minimum filter over the object's depths).
-    const cv::Rect grown = (box + cv::Size(8, 8) - cv::Point(4, 4)) & cv::Rect(0, 0, k.width, k.height);
-    const cv::Mat depth = render.depth_mm(grown);
-    const cv::Mat inside = depth > 0.0f;
-    cv::Mat near_inside, far_inside, front;
-    cv::dilate(inside, near_inside, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}), {-1, -1}, 1);
-    cv::dilate(inside, far_inside, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
-    cv::Mat depth_or_far = depth.clone();
-    depth_or_far.setTo(1e9f, ~inside);
-    cv::erode(depth_or_far, front, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
-    std::vector<Eigen::Vector3f> ring;
-    for (int y = 0; y < grown.height; y += step) {
-      for (int x = 0; x < grown.width; x += step) {
-        if (!far_inside.at<uint8_t>(y, x) || near_inside.at<uint8_t>(y, x)) continue;
-        const float z = front.at<float>(y, x);
-        if (!(z < 1e8f)) continue;
-        const int u = x + grown.x, v = y + grown.y;
-        ring.emplace_back(static_cast<float>((u - k.cx) * z / k.fx), static_cast<float>((v - k.cy) * z / k.fy),
-                          static_cast<float>(z - distance));
-      }
-    }
-    std::shuffle(ring.begin(), ring.end(), rng);
-    sampled.ring = std::move(ring);
-    view = std::move(sampled);
+    const int step = sampleSurface(render, k, distance, options.fine_points, rng, &view);
+    view.ring = outlineRing(render, k, distance, step, rng);
     table.views.push_back(std::move(view));
   }
   return table;
@@ -229,15 +238,20 @@ double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chr
   const float cx = static_cast<float>(k.cx) + 0.5f, cy = static_cast<float>(k.cy) + 0.5f;
   const float cols = static_cast<float>(depth_mm.cols), rows = static_cast<float>(depth_mm.rows);
   const float inv_tol2 = 1.0f / (tolerance * tolerance);
+  // The measured depth where camera-frame point p projects (0: none, or outside the image).
+  int u = 0, v = 0;
+  auto measuredAt = [&](const Eigen::Vector3f& p) {
+    if (!(p.z() > 1.0f)) return 0.0f;
+    const float fu = fx * p.x() / p.z() + cx, fv = fy * p.y() / p.z() + cy;
+    if (!(fu >= 0.0f && fv >= 0.0f && fu < cols && fv < rows)) return 0.0f;
+    u = static_cast<int>(fu), v = static_cast<int>(fv);
+    return depth_mm.ptr<float>(v)[u];
+  };
   float sum = 0.0f;
   for (size_t i = 0; i < count; ++i) {
     if (sum + static_cast<float>(count - i) < needed) return -2.0;
     const Eigen::Vector3f p = turned[i] + centre;
-    if (!(p.z() > 1.0f)) continue;
-    const float fu = fx * p.x() / p.z() + cx, fv = fy * p.y() / p.z() + cy;
-    if (!(fu >= 0.0f && fv >= 0.0f && fu < cols && fv < rows)) continue;
-    const int u = static_cast<int>(fu), v = static_cast<int>(fv);
-    const float d = depth_mm.ptr<float>(v)[u];
+    const float d = measuredAt(p);
     if (!(d > 0.0f)) continue;
     const float r = d - p.z();
     if (r > tolerance) {
@@ -256,10 +270,7 @@ double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chr
   // something the pose leaves unexplained (the cup's handle where the pose has none).
   for (size_t i = 0; i < ring_count; ++i) {
     const Eigen::Vector3f p = ring[i] + centre;
-    if (!(p.z() > 1.0f)) continue;
-    const float fu = fx * p.x() / p.z() + cx, fv = fy * p.y() / p.z() + cy;
-    if (!(fu >= 0.0f && fv >= 0.0f && fu < cols && fv < rows)) continue;
-    const float d = depth_mm.ptr<float>(static_cast<int>(fv))[static_cast<int>(fu)];
+    const float d = measuredAt(p);
     if (d > 0.0f && std::abs(d - p.z()) <= tolerance) sum -= kRingWeight;
   }
   return sum / static_cast<float>(count);

@@ -77,8 +77,11 @@ std::shared_ptr<const PoseSearchTable> poseSearchTableFor(const ObjectModel& mod
 // was right for 28 of 75 instances with depth alone, 33 with colour at this weight, 29 with
 // the normals' response as a further factor, which was dropped); each point
 // where the measurement lies behind it by more subtracts 1 (the camera sees through where
-// the object should be); occluded points and points without a measurement add nothing.
-// Divided by the point count.
+// the object should be); occluded points and points without a measurement add nothing; each
+// of the view's ring points (the same share of them as of its points) where a surface is
+// measured within `tolerance` subtracts 0.5 (a surface beside the outline the pose leaves
+// unexplained; measured with points not within 2 px of the outline: the search's best pose
+// right for 31 of 75 without the ring, 34 with 0.5, 34 with 1). Divided by the point count.
 double poseAgreement(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation,
                      const Eigen::Vector3f& centre, const Modalities& image, const Intrinsics& k, float tolerance);
 
