@@ -68,19 +68,6 @@ std::vector<Candidate> distinct(const PoseSearchTable& table, std::vector<Candid
   return kept;
 }
 
-// The view that saw the object from where the camera sees it at this pose: its camera axis
-// (model frame) nearest the ray to the centre (model frame).
-int nearestView(const PoseSearchTable& table, const Eigen::Matrix3f& cam_from_model_rotation, const Eigen::Vector3f& centre) {
-  const Eigen::Vector3f ray_in_model = cam_from_model_rotation.transpose() * centre.normalized();
-  int best = 0;
-  float best_dot = -2.0f;
-  for (size_t v = 0; v < table.views.size(); ++v) {
-    const float dot = table.views[v].cam_from_model.row(2).dot(ray_in_model);
-    if (dot > best_dot) best_dot = dot, best = static_cast<int>(v);
-  }
-  return best;
-}
-
 // Steepest ascent of the fine score over small turns about the camera axes and shifts along
 // them, at four scales (from half the grid step and 6 degrees, halving).
 void refine(const PoseSearchTable& table, const Modalities& image, const Intrinsics& k,
@@ -210,6 +197,17 @@ PoseSearchTable buildPoseSearchTable(const ObjectModel& model, const PoseSearchO
   return table;
 }
 
+int nearestView(const PoseSearchTable& table, const Eigen::Matrix3f& cam_from_model_rotation, const Eigen::Vector3f& centre) {
+  const Eigen::Vector3f ray_in_model = cam_from_model_rotation.transpose() * centre.normalized();
+  int best = 0;
+  float best_dot = -2.0f;
+  for (size_t v = 0; v < table.views.size(); ++v) {
+    const float dot = table.views[v].cam_from_model.row(2).dot(ray_in_model);
+    if (dot > best_dot) best_dot = dot, best = static_cast<int>(v);
+  }
+  return best;
+}
+
 std::shared_ptr<const PoseSearchTable> poseSearchTableFor(const ObjectModel& model) {
   static std::mutex mutex;
   static std::map<uint64_t, std::shared_ptr<const PoseSearchTable>> tables;
@@ -318,8 +316,7 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
   // of the best `keep` so far (a min-heap of their scores).
   const size_t keep = 6 * static_cast<size_t>(options.refined);
   std::vector<double> worst_kept;  // min-heap
-  std::vector<Candidate> coarse;
-  coarse.reserve(table.views.size() * options.rolls);
+  std::vector<Candidate> coarse;  // most poses are dropped: no reserve for all of them (fresh pages are dear)
   std::vector<Eigen::Vector3f> points;
   for (size_t v = 0; v < std::min(table.views.size(), table.coarse_views); ++v) {
     const PoseSearchTable::View& view = table.views[v];

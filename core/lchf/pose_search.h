@@ -69,6 +69,10 @@ PoseSearchTable buildPoseSearchTable(const ObjectModel& model, const PoseSearchO
 // content, not its address). Thread-safe.
 std::shared_ptr<const PoseSearchTable> poseSearchTableFor(const ObjectModel& model);
 
+// The view that saw the object from where the camera sees it at this pose (camera frame): the
+// one whose camera axis (model frame) is nearest the ray to the centre (model frame).
+int nearestView(const PoseSearchTable& table, const Eigen::Matrix3f& cam_from_model_rotation, const Eigen::Vector3f& centre);
+
 // How well the first `count` points of a view (minus the centre), placed by `rotation` about
 // `centre` (camera frame), agree with the image (its depth and colour; colour may be empty):
 // each point within `tolerance` of the measured depth adds (1 - (r / tolerance)^2) x

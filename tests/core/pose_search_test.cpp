@@ -138,11 +138,7 @@ TEST(PoseSearch, FindsAnAwkwardPoseFromAPeakOffItsCentre) {
   const Eigen::Matrix3d turned = awkwardRotation() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const auto view_points = [&](const Eigen::Matrix3d& rotation) {
     // The score of a pose as it is, without refinement: through the view nearest to it.
-    const Eigen::Vector3f ray = rotation.cast<float>().transpose() * centre.cast<float>().normalized();
-    size_t best = 0;
-    for (size_t v = 1; v < table->views.size(); ++v)
-      if (table->views[v].cam_from_model.row(2).dot(ray) > table->views[best].cam_from_model.row(2).dot(ray)) best = v;
-    const PoseSearchTable::View& view = table->views[best];
+    const PoseSearchTable::View& view = table->views[nearestView(*table, rotation.cast<float>(), centre.cast<float>())];
     return poseAgreement(view, view.points.size(), rotation.cast<float>() * view.cam_from_model.transpose(),
                          centre.cast<float>(), scene, kCamera, 10.0f);
   };
