@@ -33,6 +33,8 @@ add_library(lchf_core STATIC
   lchf/training_data.cpp
   lchf/forest.cpp
   lchf/forest_io.cpp
+  lchf/background_prior.cpp
+  lchf/leaf_colour.cpp
   lchf/detector.cpp
   lchf/trace_io.cpp
   lchf/icp_refine.cpp

@@ -63,6 +63,9 @@ std::function<int()> addTrainCommand(CLI::App& app) {
   cmd->add_flag("--upper-hemisphere", o->request.training.viewpoints.upper_hemisphere_only, "train on views from above only");
   cmd->add_flag("--sensor-noise", o->request.training.simulate_sensor,
                 "pass the training renders through the depth-sensor model (noise, quantisation, dropout)");
+  cmd->add_option("--background-frames", o->request.background_frames,
+                  "generic background frames (bins, tables, clutter; no object) the leaves' background priors are learnt from (0: none, the paper's p_fg = 1)")
+      ->capture_default_str();
   cmd->add_option("--depth", o->request.forest.max_depth, "maximum tree depth")->capture_default_str();
   cmd->add_option("--min-samples", o->request.forest.min_samples, "minimum patches to split a node")->capture_default_str();
   cmd->add_option("--candidates", o->request.forest.candidate_templates, "candidate templates per node")->capture_default_str();

@@ -43,6 +43,7 @@ std::string DetectorOptions::validate() const {
   if (!(min_verification >= 0.0 && min_verification <= 1.0)) return "min_verification: must be in [0, 1]";
   if (!(min_vote_score >= 0.0)) return "min_vote_score: must be >= 0";
   if (!(verify_tolerance_mm > 0.0)) return "verify_tolerance_mm: must be positive";
+  if (!(colour_mismatch_weight >= 0.0 && colour_mismatch_weight <= 1.0)) return "colour_mismatch_weight: must be in [0, 1]";
   return "";
 }
 
@@ -54,6 +55,7 @@ struct TestPatch {
   cv::Point pixel;
   Eigen::Vector3f point;     // camera frame
   Eigen::Quaternionf ray;    // ray frame
+  int chroma_cell = -1;      // of the centre pixel (lchf/leaf_colour.h), -1 when too dark
 };
 
 class Inference {
@@ -184,6 +186,7 @@ class Inference {
         p.pixel = {x, y};
         p.point = k_.backProject(x, y, z).cast<float>();
         p.ray = rayFrame(p.point);
+        if (!image_.colour.empty()) p.chroma_cell = chromaCell(image_.colour.at<cv::Vec3b>(y, x));
         patches_.push_back(p);
       }
     }
@@ -214,9 +217,20 @@ class Inference {
     }
   }
 
+  // 1 when the patch's centre has a chromaticity the leaf's training patches had (or either is
+  // unknown), else the mismatch weight (DetectorOptions::colour_mismatch_weight).
+  float colourAgreement(const TestPatch& p, const Leaf& leaf) const {
+    if (p.chroma_cell < 0 || chromaCellsEmpty(leaf.chroma_cells) || hasChromaCell(leaf.chroma_cells, p.chroma_cell)) return 1.0f;
+    return static_cast<float>(options_.colour_mismatch_weight);
+  }
+
   void initialiseLeafProbabilities() {
     p_fg_.resize(forest_.trees.size());
-    for (size_t t = 0; t < forest_.trees.size(); ++t) p_fg_[t].assign(forest_.trees[t].leaves.size(), 1.0f);
+    for (size_t t = 0; t < forest_.trees.size(); ++t) {
+      const std::vector<Leaf>& leaves = forest_.trees[t].leaves;
+      p_fg_[t].resize(leaves.size());
+      for (size_t l = 0; l < leaves.size(); ++l) p_fg_[t][l] = options_.background_prior ? leaves[l].background_prior : 1.0f;
+    }
   }
 
   // Every (patch, tree, leaf mode) vote's centre, rotation and pixel, computed once. Votes
@@ -268,7 +282,7 @@ class Inference {
         c.u = u, c.v = w;
         c.pixel = pixel;
         c.leaf = l;
-        c.mode_weight = m.weight;
+        c.mode_weight = m.weight * colourAgreement(patchOf(v), forest_.trees[t].leaves[l]);
       });
       weights_[t].assign(grouped.size(), 0.0f);
     });

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "lchf/leaf_colour.h"
 #include "lchf/patch.h"
 #include "lchf/training_data.h"
 #include "util/progress.h"
@@ -23,6 +24,13 @@ struct VoteMode {
 struct Leaf {
   std::vector<uint32_t> patch_indices;  // training patches that reached the leaf
   std::vector<VoteMode> modes;
+  // Beyond the paper: the leaf's foreground probability before any test image, from how often
+  // patches of generic background frames reach it (lchf/background_prior.h). 1 when no
+  // background was seen, the paper's initial p_fg.
+  float background_prior = 1.0f;
+  // Beyond the paper: the chromaticities of the leaf's patches' centres (lchf/leaf_colour.h);
+  // all zero when not learnt (no colour check).
+  ChromaCells chroma_cells = {};
 };
 
 struct Node {
@@ -71,6 +79,7 @@ struct Forest {
   TrainingDataOptions training;
   std::vector<Tree> trees;
   long training_patches = 0;
+  int background_frames = 0;  // frames the leaves' background priors were learnt from (0: none)
 };
 
 // Information gain of a split, from the regression term only (no negatives exist at training

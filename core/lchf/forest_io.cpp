@@ -113,6 +113,7 @@ std::string payloadOf(const Forest& f) {
   for (double r : f.training.viewpoints.radii_mm) w.put<double>(r);
   w.put<int32_t>(f.training.viewpoints.in_plane_rotations), w.put<int32_t>(f.training.patch_stride_px);
   w.put<uint8_t>(f.training.simulate_sensor), w.put<uint64_t>(f.training.sensor_seed);  // since version 2
+  w.put<int32_t>(f.background_frames);                                                // since version 3
   // Trees.
   w.put<uint32_t>(static_cast<uint32_t>(f.trees.size()));
   for (const Tree& t : f.trees) {
@@ -131,6 +132,8 @@ std::string payloadOf(const Forest& f) {
         for (int i = 0; i < 4; ++i) w.put<float>(m.rotation_in_ray.coeffs()[i]);
         w.put<float>(m.weight);
       }
+      w.put<float>(l.background_prior);  // since version 3
+      for (uint64_t bits : l.chroma_cells) w.put<uint64_t>(bits);
     }
   }
   return w.bytes;
@@ -218,6 +221,10 @@ Forest loadForest(const std::filesystem::path& path) {
     f.training.simulate_sensor = r.get<uint8_t>("sensor") != 0;
     f.training.sensor_seed = r.get<uint64_t>("sensor");
   }
+  if (version >= 3) {
+    f.background_frames = r.get<int32_t>("background frames");
+    if (f.background_frames < 0) r.fail("negative background frame count");
+  }
   if (std::string e = f.patch.validate() + o.validate() + f.modalities.validate(); !e.empty()) r.fail("invalid parameters: " + e);
   f.trees.resize(r.count("trees", 8));
   for (Tree& t : f.trees) {
@@ -236,6 +243,11 @@ Forest loadForest(const std::filesystem::path& path) {
         m.offset_in_ray = getVector3(r, "mode");
         for (int i = 0; i < 4; ++i) m.rotation_in_ray.coeffs()[i] = r.get<float>("mode");
         m.weight = r.get<float>("mode");
+      }
+      if (version >= 3) {
+        l.background_prior = r.get<float>("leaf prior");
+        if (!(l.background_prior >= 0.0f && l.background_prior <= 1.0f)) r.fail("leaf background prior outside [0, 1]");
+        for (uint64_t& bits : l.chroma_cells) bits = r.get<uint64_t>("leaf colours");
       }
     }
     // Structure check: children and leaves in range, so descending can never run away.

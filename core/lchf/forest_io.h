@@ -15,7 +15,7 @@
 
 namespace lchf::detector {
 
-constexpr uint32_t kForestFormatVersion = 2;  // 2: training.simulate_sensor, sensor_seed
+constexpr uint32_t kForestFormatVersion = 3;  // 2: training.simulate_sensor, sensor_seed; 3: background priors
 
 void saveForest(const std::filesystem::path& path, const Forest& forest);
 Forest loadForest(const std::filesystem::path& path);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "lchf/background_prior.h"
+#include "lchf/leaf_colour.h"
 #include "lchf/training_data.h"
 
 namespace lchf::detector {
@@ -12,6 +14,7 @@ std::string TrainRequest::validate() const {
   if (!std::isfinite(patch_fraction) || patch_fraction <= 0.0 || patch_fraction > 1.0) {
     return "patch_fraction must be in (0, 1] (the paper uses 1/3, 1/2, 2/3, 4/5 or 1)";
   }
+  if (background_frames < 0 || background_frames > 1000) return "background_frames must be 0 to 1000";
   PatchOptions p = patch;
   p.side_mm = 1.0;  // set from the model later; only the other fields are the user's
   for (const auto& [prefix, e] : {std::pair<const char*, std::string>{"training.", training.validate()},
@@ -29,6 +32,13 @@ Forest trainObjectForest(const ObjectModel& model, const TrainRequest& request, 
   Forest forest = trainForest(model, request.obj_id, data, request.forest, patch, request.patch_fraction, progress);
   forest.modalities = request.training.modalities;
   forest.training = request.training;
+  learnLeafColours(&forest, data);
+  if (request.background_frames > 0) {
+    synth::BackgroundFrameOptions background;
+    background.frames = request.background_frames;
+    background.intrinsics = request.training.camera;
+    learnBackgroundPriors(&forest, synth::generateBackgroundFrames(background, progress), {}, progress);
+  }
   return forest;
 }
 

@@ -18,6 +18,10 @@ struct TrainRequest {
   TrainingDataOptions training;
   ForestOptions forest;
   PatchOptions patch;  // side_mm is set from patch_fraction and the model
+  // Beyond the paper: generic background frames (bins and tables with clutter, rendered
+  // without the object) the leaves' background priors are learnt from (lchf/
+  // background_prior.h). 0: none, every leaf starts at the paper's p_fg = 1.
+  int background_frames = 16;
 
   // Empty when valid; else the first rule broken, naming the field (the core's own message,
   // shown by the CLI and by the studio's form before anything runs).

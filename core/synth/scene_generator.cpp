@@ -90,6 +90,121 @@ std::string SceneGeneratorOptions::validate() const {
   return "";
 }
 
+namespace {
+
+// A scene: the support (table or bin), the placed objects and distractors, the foreground
+// occluders, and where the camera's sweep starts. The random draws keep their order, so a seed
+// gives the same datasets as before scenes could be built without objects.
+struct SceneSetup {
+  std::vector<Placed> placed;
+  double start_azimuth = 0.0;
+};
+
+struct ToPlace {
+  std::shared_ptr<const ObjectModel> model;
+  double radius = 0.0;
+  int obj_id = 0;
+};
+
+SceneSetup buildScene(const SceneGeneratorOptions& options, const std::vector<ToPlace>& objects,
+                      const std::vector<std::shared_ptr<const ObjectModel>>& distractors, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const auto support = options.container == Container::kBin ? makeBin() : makeTable();
+  const double floor_z = options.container == Container::kBin ? 10.0 : 0.0;
+  // Where objects may stand: a disc on the table, the bin's inside.
+  const double half_x = options.container == Container::kBin ? 210.0 : 260.0;
+  const double half_y = options.container == Container::kBin ? 160.0 : 260.0;
+  SceneSetup scene;
+  scene.placed.push_back({support, Rigid3d(), 0});
+  struct Footprint {
+    Eigen::Vector2d centre;
+    double radius, top;
+  };
+  std::vector<Footprint> footprints;
+  // Places a model: on the table, spots are chosen so footprints overlap by at most 30%
+  // (objects touch); in the bin, spots may overlap and the model is dropped onto the highest
+  // footprint below it, so objects pile up.
+  const bool pile = options.container == Container::kBin;
+  auto place = [&](const ToPlace& o) {
+    Eigen::Vector2d p(0, 0);
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      // In the bin the whole footprint stays inside the walls; on the table objects may
+      // overhang the placement disc a little.
+      const double margin = pile ? o.radius : 0.5 * o.radius;
+      p = Eigen::Vector2d((2 * uniform(rng) - 1) * std::max(20.0, half_x - margin),
+                          (2 * uniform(rng) - 1) * std::max(20.0, half_y - margin));
+      if (options.container == Container::kTable && p.norm() > half_x) continue;
+      bool free = true;
+      for (const auto& f : footprints) free &= (p - f.centre).norm() > (pile ? 0.35 : 0.7) * (o.radius + f.radius);
+      if (free) break;
+    }
+    Rigid3d pose = restingPose(*o.model, rng, p.x(), p.y());
+    double base = floor_z;
+    if (pile) {
+      for (const auto& f : footprints) {
+        if ((p - f.centre).norm() < 0.8 * (o.radius + f.radius)) base = std::max(base, f.top);
+      }
+    }
+    pose.translation.z() += base;
+    footprints.push_back({p, o.radius, topOf(*o.model, pose)});
+    scene.placed.push_back({o.model, pose, o.obj_id});
+  };
+  for (const ToPlace& o : objects) place(o);
+  for (int i = 0; i < options.distractors; ++i) place({distractors[static_cast<size_t>(i) % distractors.size()], 40.0, 0});
+
+  scene.start_azimuth = 2 * M_PI * uniform(rng);
+  // Foreground occluders stand between the sweep and the scene, so some frames see objects
+  // partly hidden behind them.
+  for (int i = 0; i < options.foreground_occluders; ++i) {
+    const double a = scene.start_azimuth + 0.5 * M_PI * (i + 0.5) / options.foreground_occluders;
+    const double r = std::max(half_x, half_y) + (options.container == Container::kBin ? 130.0 : 60.0);
+    scene.placed.push_back({makeOccluder(260.0 + 60.0 * uniform(rng)), Rigid3d(Eigen::Matrix3d::Identity(),
+                            Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.0)), 0});
+  }
+  return scene;
+}
+
+// Frame f of the scene's handheld sweep, through the sensor model.
+RenderResult renderSweepFrame(const SceneGeneratorOptions& options, const SceneSetup& scene, int scene_id, int f,
+                              std::mt19937_64& rng, Rigid3d* cam_from_world) {
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  // A handheld sweep: a quarter circle around the scene with wobble in height and aim.
+  const double t = options.frames_per_scene > 1 ? double(f) / (options.frames_per_scene - 1) : 0.0;
+  const double azimuth = scene.start_azimuth + 0.5 * M_PI * t;
+  const double elevation = (40.0 + 12.0 * std::sin(3.0 * t + scene_id) + 4.0 * (uniform(rng) - 0.5)) * M_PI / 180.0;
+  const double distance = options.camera_distance_mm * (1.0 + 0.1 * std::sin(2.0 * t) + 0.04 * (uniform(rng) - 0.5));
+  const Eigen::Vector3d eye(distance * std::cos(elevation) * std::cos(azimuth),
+                            distance * std::cos(elevation) * std::sin(azimuth), distance * std::sin(elevation));
+  const Eigen::Vector3d target(30.0 * (uniform(rng) - 0.5), 30.0 * (uniform(rng) - 0.5), 40.0);
+  *cam_from_world = lookAt(eye, target);
+
+  std::vector<RenderInstance> instances;
+  for (const Placed& p : scene.placed) instances.push_back({p.model.get(), *cam_from_world * p.world_from_model});
+  RenderOptions render_options;
+  render_options.want_colour = true;
+  render_options.want_normals = options.sensor.grazing_dropout;
+  if (options.sensor.lighting_changes) {
+    // A light direction within the cone about the default, and gains of +-20%.
+    const double cone = options.sensor.lighting_cone_deg * M_PI / 180.0;
+    const Eigen::Vector3d axis = Eigen::Vector3d(uniform(rng) - 0.5, uniform(rng) - 0.5, 0.0).normalized();
+    render_options.light_towards = Eigen::AngleAxisd(cone * uniform(rng), axis) * render_options.light_towards.normalized();
+    render_options.ambient *= 0.8 + 0.4 * uniform(rng);
+    render_options.diffuse *= 0.8 + 0.4 * uniform(rng);
+  }
+  RenderResult r = render(options.intrinsics, instances, render_options);
+  applyDepthSensorModel(options.sensor, options.intrinsics, r.normals, rng, &r.depth_mm);
+  applyColourNoise(options.sensor, rng, &r.colour);
+  return r;
+}
+
+std::vector<std::shared_ptr<const ObjectModel>> distractorModels() {
+  std::vector<std::shared_ptr<const ObjectModel>> distractors;
+  for (ObjectModel& m : distractorShapes()) distractors.push_back(std::make_shared<ObjectModel>(std::move(m)));
+  return distractors;
+}
+
+}  // namespace
+
 GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptions& options, ProgressSink* progress) {
   if (const std::string error = options.validate(); !error.empty()) throw std::invalid_argument(error);
   std::vector<BundledObject> chosen;
@@ -97,111 +212,34 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
   writeModelsFolder((out / "models").string(), chosen);
   bop::writeDatasetCamera(out / "camera.json", {options.intrinsics, options.depth_scale});
 
-  std::vector<std::shared_ptr<const ObjectModel>> models;
-  for (const BundledObject& o : chosen) models.push_back(std::make_shared<ObjectModel>(o.model));
-  std::vector<std::shared_ptr<const ObjectModel>> distractors;
-  for (ObjectModel& m : distractorShapes()) distractors.push_back(std::make_shared<ObjectModel>(std::move(m)));
-  const auto support = options.container == Container::kBin ? makeBin() : makeTable();
-  const double floor_z = options.container == Container::kBin ? 10.0 : 0.0;
-  // Where objects may stand: a disc on the table, the bin's inside.
-  const double half_x = options.container == Container::kBin ? 210.0 : 260.0;
-  const double half_y = options.container == Container::kBin ? 160.0 : 260.0;
+  std::vector<ToPlace> objects;
+  for (const BundledObject& o : chosen) {
+    const auto model = std::make_shared<ObjectModel>(o.model);
+    for (int i = 0; i < options.instances_per_object; ++i) objects.push_back({model, o.info.diameter * 0.4, o.obj_id});
+  }
+  const auto distractors = distractorModels();
 
   GenerationSummary summary;
   const long total_frames = static_cast<long>(options.scenes) * options.frames_per_scene;
   for (int scene_id = 0; scene_id < options.scenes; ++scene_id) {
     // One generator per scene, seeded from (seed, scene): scenes do not depend on each other.
     std::mt19937_64 rng(options.seed * 1000003ULL + static_cast<uint64_t>(scene_id));
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    std::vector<Placed> placed{{support, Rigid3d(), 0}};
-    struct Footprint {
-      Eigen::Vector2d centre;
-      double radius, top;
-    };
-    std::vector<Footprint> footprints;
-    // Places a model: on the table, spots are chosen so footprints overlap by at most 30%
-    // (objects touch); in the bin, spots may overlap and the model is dropped onto the highest
-    // footprint below it, so objects pile up.
-    const bool pile = options.container == Container::kBin;
-    auto place = [&](const std::shared_ptr<const ObjectModel>& model, double radius, int obj_id) {
-      Eigen::Vector2d p(0, 0);
-      for (int attempt = 0; attempt < 200; ++attempt) {
-        // In the bin the whole footprint stays inside the walls; on the table objects may
-        // overhang the placement disc a little.
-        const double margin = pile ? radius : 0.5 * radius;
-        p = Eigen::Vector2d((2 * uniform(rng) - 1) * std::max(20.0, half_x - margin),
-                            (2 * uniform(rng) - 1) * std::max(20.0, half_y - margin));
-        if (options.container == Container::kTable && p.norm() > half_x) continue;
-        bool free = true;
-        for (const auto& f : footprints) free &= (p - f.centre).norm() > (pile ? 0.35 : 0.7) * (radius + f.radius);
-        if (free) break;
-      }
-      Rigid3d pose = restingPose(*model, rng, p.x(), p.y());
-      double base = floor_z;
-      if (pile) {
-        for (const auto& f : footprints) {
-          if ((p - f.centre).norm() < 0.8 * (radius + f.radius)) base = std::max(base, f.top);
-        }
-      }
-      pose.translation.z() += base;
-      footprints.push_back({p, radius, topOf(*model, pose)});
-      placed.push_back({model, pose, obj_id});
-    };
-    for (size_t k = 0; k < models.size(); ++k) {
-      for (int i = 0; i < options.instances_per_object; ++i) place(models[k], chosen[k].info.diameter * 0.4, chosen[k].obj_id);
-    }
-    for (int i = 0; i < options.distractors; ++i) place(distractors[static_cast<size_t>(i) % distractors.size()], 40.0, 0);
-
+    const SceneSetup scene = buildScene(options, objects, distractors, rng);
     const bop::SceneLayout layout{out / "test" / bop::id6(scene_id)};
     SceneCameras cameras;
     SceneGt gt;
     SceneGtInfo gt_info;
-    const double start_azimuth = 2 * M_PI * uniform(rng);
-    // Foreground occluders stand between the sweep and the scene, so some frames see objects
-    // partly hidden behind them.
-    for (int i = 0; i < options.foreground_occluders; ++i) {
-      const double a = start_azimuth + 0.5 * M_PI * (i + 0.5) / options.foreground_occluders;
-      const double r = std::max(half_x, half_y) + (options.container == Container::kBin ? 130.0 : 60.0);
-      placed.push_back({makeOccluder(260.0 + 60.0 * uniform(rng)), Rigid3d(Eigen::Matrix3d::Identity(),
-                        Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.0)), 0});
-    }
     for (int f = 0; f < options.frames_per_scene; ++f) {
-      // A handheld sweep: a quarter circle around the scene with wobble in height and aim.
-      const double t = options.frames_per_scene > 1 ? double(f) / (options.frames_per_scene - 1) : 0.0;
-      const double azimuth = start_azimuth + 0.5 * M_PI * t;
-      const double elevation = (40.0 + 12.0 * std::sin(3.0 * t + scene_id) + 4.0 * (uniform(rng) - 0.5)) * M_PI / 180.0;
-      const double distance = options.camera_distance_mm * (1.0 + 0.1 * std::sin(2.0 * t) + 0.04 * (uniform(rng) - 0.5));
-      const Eigen::Vector3d eye(distance * std::cos(elevation) * std::cos(azimuth),
-                                distance * std::cos(elevation) * std::sin(azimuth), distance * std::sin(elevation));
-      const Eigen::Vector3d target(30.0 * (uniform(rng) - 0.5), 30.0 * (uniform(rng) - 0.5), 40.0);
-      const Rigid3d cam_from_world = lookAt(eye, target);
-
-      std::vector<RenderInstance> instances;
-      for (const Placed& p : placed) instances.push_back({p.model.get(), cam_from_world * p.world_from_model});
-      RenderOptions render_options;
-      render_options.want_colour = true;
-      render_options.want_normals = options.sensor.grazing_dropout;
-      if (options.sensor.lighting_changes) {
-        // A light direction within the cone about the default, and gains of +-20%.
-        const double cone = options.sensor.lighting_cone_deg * M_PI / 180.0;
-        const Eigen::Vector3d axis = Eigen::Vector3d(uniform(rng) - 0.5, uniform(rng) - 0.5, 0.0).normalized();
-        render_options.light_towards =
-            Eigen::AngleAxisd(cone * uniform(rng), axis) * render_options.light_towards.normalized();
-        render_options.ambient *= 0.8 + 0.4 * uniform(rng);
-        render_options.diffuse *= 0.8 + 0.4 * uniform(rng);
-      }
-      RenderResult r = render(options.intrinsics, instances, render_options);
-      applyDepthSensorModel(options.sensor, options.intrinsics, r.normals, rng, &r.depth_mm);
-      applyColourNoise(options.sensor, rng, &r.colour);
-
-      std::vector<PosedModel> objects;
+      Rigid3d cam_from_world;
+      const RenderResult r = renderSweepFrame(options, scene, scene_id, f, rng, &cam_from_world);
+      std::vector<PosedModel> posed;
       std::vector<GtInstance> frame_gt;
-      for (const Placed& p : placed) {
+      for (const Placed& p : scene.placed) {
         if (p.obj_id == 0) continue;
-        objects.push_back({p.model, cam_from_world * p.world_from_model});
+        posed.push_back({p.model, cam_from_world * p.world_from_model});
         frame_gt.push_back({p.obj_id, cam_from_world * p.world_from_model});
       }
-      const std::vector<InstanceVisibility> visibility = computeVisibility(options.intrinsics, r.depth_mm, objects);
+      const std::vector<InstanceVisibility> visibility = computeVisibility(options.intrinsics, r.depth_mm, posed);
       std::vector<GtInfo> infos;
       for (size_t i = 0; i < visibility.size(); ++i) {
         writeMaskImage(layout.mask(f, static_cast<int>(i)), visibility[i].mask);
@@ -223,6 +261,31 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
     ++summary.scenes;
   }
   return summary;
+}
+
+std::vector<BackgroundFrame> generateBackgroundFrames(const BackgroundFrameOptions& options, ProgressSink* progress) {
+  if (options.frames < 0 || options.frames > 1000) throw std::invalid_argument("frames: must be 0 to 1000");
+  const auto distractors = distractorModels();
+  std::vector<BackgroundFrame> frames;
+  // Scenes alternate between a bin and a table, a few frames of each sweep; the first n frames
+  // are the same whatever the count asked for.
+  constexpr int kFramesPerScene = 4;
+  for (int scene_id = 0; static_cast<int>(frames.size()) < options.frames; ++scene_id) {
+    SceneGeneratorOptions scene_options;
+    scene_options.container = scene_id % 2 == 0 ? Container::kBin : Container::kTable;
+    scene_options.distractors = options.distractors;
+    scene_options.frames_per_scene = kFramesPerScene;
+    scene_options.intrinsics = options.intrinsics;
+    std::mt19937_64 rng(options.seed * 1000003ULL + static_cast<uint64_t>(scene_id));
+    const SceneSetup scene = buildScene(scene_options, {}, distractors, rng);
+    for (int f = 0; f < kFramesPerScene && static_cast<int>(frames.size()) < options.frames; ++f) {
+      Rigid3d cam_from_world;
+      RenderResult r = renderSweepFrame(scene_options, scene, scene_id, f, rng, &cam_from_world);
+      frames.push_back({options.intrinsics, r.colour, r.depth_mm});
+      reportProgress(progress, "rendering background frames", static_cast<long>(frames.size()), options.frames);
+    }
+  }
+  return frames;
 }
 
 }  // namespace lchf::synth

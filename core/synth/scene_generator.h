@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "geometry/camera.h"
 #include "synth/sensor_model.h"
 #include "util/progress.h"
@@ -47,5 +49,26 @@ struct GenerationSummary {
 // failure, std::invalid_argument for bad options, Cancelled when `progress` asks to stop.
 GenerationSummary generateDataset(const std::filesystem::path& out, const SceneGeneratorOptions& options,
                                   ProgressSink* progress = nullptr);
+
+// Frames of scenes without any object of interest: the bin and the table with distractor
+// clutter and foreground occluders, through the same sensor model and camera sweeps as the
+// generated datasets. What the forest's background priors are learnt from (lchf/
+// background_prior.h): generic surroundings, never the frames a forest is evaluated on.
+struct BackgroundFrameOptions {
+  int frames = 16;
+  int distractors = 6;
+  uint64_t seed = 7;
+  Intrinsics intrinsics{575.0, 575.0, 319.5, 239.5, 640, 480};
+};
+
+struct BackgroundFrame {
+  Intrinsics intrinsics;
+  cv::Mat colour;    // CV_8UC3
+  cv::Mat depth_mm;  // CV_32F, 0 = no depth
+};
+
+// Throws std::invalid_argument for frames outside 0..1000, Cancelled when `progress` asks to stop.
+std::vector<BackgroundFrame> generateBackgroundFrames(const BackgroundFrameOptions& options,
+                                                      ProgressSink* progress = nullptr);
 
 }  // namespace lchf::synth
