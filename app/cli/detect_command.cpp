@@ -108,10 +108,7 @@ std::function<int()> addDetectCommand(CLI::App& app) {
   cmd->add_flag("--verify-iterations", o->detector.verify_iterations,
                 "with --verify: verify in every iteration, so only verified hypotheses label foreground (about 5x slower)");
   cmd->add_flag("--no-background-prior", [o](int64_t) { o->detector.background_prior = false; },
-                "start every leaf at p_fg = 1 (the paper) instead of the forest's background priors");
-  cmd->add_option("--colour-mismatch", o->detector.colour_mismatch_weight,
-                  "vote weight of a patch whose centre colour its leaf's training patches never had (1: no colour check)")
-      ->capture_default_str();
+                "start every leaf at p_fg = 1 and ignore colour (the paper) instead of the forest's background and colour priors");
   cmd->add_flag("--icp", o->detector.icp_refine, "refine final hypotheses with ICP on their masked scene points");
   cmd->add_flag("--all-hypotheses", o->all_hypotheses, "also write hypotheses below --min-score");
   cmd->add_option("--trace", o->trace_dir, "write the per-iteration trace (images + JSON) here");

@@ -43,7 +43,6 @@ std::string DetectorOptions::validate() const {
   if (!(min_verification >= 0.0 && min_verification <= 1.0)) return "min_verification: must be in [0, 1]";
   if (!(min_vote_score >= 0.0)) return "min_vote_score: must be >= 0";
   if (!(verify_tolerance_mm > 0.0)) return "verify_tolerance_mm: must be positive";
-  if (!(colour_mismatch_weight >= 0.0 && colour_mismatch_weight <= 1.0)) return "colour_mismatch_weight: must be in [0, 1]";
   return "";
 }
 
@@ -217,11 +216,13 @@ class Inference {
     }
   }
 
-  // 1 when the patch's centre has a chromaticity the leaf's training patches had (or either is
-  // unknown), else the mismatch weight (DetectorOptions::colour_mismatch_weight).
+  // The vote weight of a patch whose centre's colour is not among its leaf's: the leaf's
+  // colour-mismatch prior relative to the prior p_fg starts from (lchf/background_prior.h).
   float colourAgreement(const TestPatch& p, const Leaf& leaf) const {
-    if (p.chroma_cell < 0 || chromaCellsEmpty(leaf.chroma_cells) || hasChromaCell(leaf.chroma_cells, p.chroma_cell)) return 1.0f;
-    return static_cast<float>(options_.colour_mismatch_weight);
+    if (!options_.background_prior || p.chroma_cell < 0 || chromaCellsEmpty(leaf.chroma_cells) ||
+        hasChromaCell(leaf.chroma_cells, p.chroma_cell))
+      return 1.0f;
+    return leaf.background_prior > 0.0f ? std::min(1.0f, leaf.colour_mismatch_prior / leaf.background_prior) : 0.0f;
   }
 
   void initialiseLeafProbabilities() {

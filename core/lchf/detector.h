@@ -51,14 +51,11 @@ struct DetectorOptions {
   // n times the descent and the votes. 1: the paper's detector.
   int in_plane_search = 1;
   bool keep_trace = true;
-  // Beyond the paper: the leaves start from the forest's background priors (learnt at
-  // training from generic background frames, lchf/background_prior.h) instead of p_fg = 1.
-  // No effect on a forest trained without them.
+  // Beyond the paper: the leaves start from the forest's background priors instead of p_fg = 1,
+  // and a patch whose centre's colour none of its leaf's training patches had votes with the
+  // leaf's colour-mismatch prior instead (both learnt at training from generic background
+  // frames, lchf/background_prior.h). No effect on a forest trained without them.
   bool background_prior = true;
-  // Beyond the paper: a patch whose centre's chromaticity none of its leaf's training patches
-  // had votes with this weight (lchf/leaf_colour.h); 1 turns the colour check off. No effect on
-  // a forest trained without leaf colours.
-  double colour_mismatch_weight = 0.1;
   // Beyond the paper: when the object's mesh is given to detect(), the best `verify_rotations`
   // rotation modes of each hypothesis are rendered and the one that explains the image best
   // (depth agreement x LINEMOD appearance response) is kept; the score is then multiplied by

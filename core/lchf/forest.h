@@ -24,13 +24,14 @@ struct VoteMode {
 struct Leaf {
   std::vector<uint32_t> patch_indices;  // training patches that reached the leaf
   std::vector<VoteMode> modes;
-  // Beyond the paper: the leaf's foreground probability before any test image, from how often
-  // patches of generic background frames reach it (lchf/background_prior.h). 1 when no
-  // background was seen, the paper's initial p_fg.
-  float background_prior = 1.0f;
-  // Beyond the paper: the chromaticities of the leaf's patches' centres (lchf/leaf_colour.h);
-  // all zero when not learnt (no colour check).
+  // Beyond the paper: the chromaticities of the leaf's patches' centres (lchf/leaf_colour.h;
+  // all zero when not learnt), and the leaf's foreground probability before any test image,
+  // learnt from generic background frames (lchf/background_prior.h): for a test patch whose
+  // centre's chromaticity is among the leaf's, and for one whose is not. Both 1 when no
+  // background was seen: the paper's initial p_fg, no colour check.
   ChromaCells chroma_cells = {};
+  float background_prior = 1.0f;
+  float colour_mismatch_prior = 1.0f;
 };
 
 struct Node {

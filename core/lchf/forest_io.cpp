@@ -132,8 +132,8 @@ std::string payloadOf(const Forest& f) {
         for (int i = 0; i < 4; ++i) w.put<float>(m.rotation_in_ray.coeffs()[i]);
         w.put<float>(m.weight);
       }
-      w.put<float>(l.background_prior);  // since version 3
-      for (uint64_t bits : l.chroma_cells) w.put<uint64_t>(bits);
+      for (uint64_t bits : l.chroma_cells) w.put<uint64_t>(bits);  // since version 3
+      w.put<float>(l.background_prior), w.put<float>(l.colour_mismatch_prior);
     }
   }
   return w.bytes;
@@ -245,9 +245,10 @@ Forest loadForest(const std::filesystem::path& path) {
         m.weight = r.get<float>("mode");
       }
       if (version >= 3) {
-        l.background_prior = r.get<float>("leaf prior");
-        if (!(l.background_prior >= 0.0f && l.background_prior <= 1.0f)) r.fail("leaf background prior outside [0, 1]");
         for (uint64_t& bits : l.chroma_cells) bits = r.get<uint64_t>("leaf colours");
+        l.background_prior = r.get<float>("leaf prior"), l.colour_mismatch_prior = r.get<float>("leaf prior");
+        for (float prior : {l.background_prior, l.colour_mismatch_prior})
+          if (!(prior >= 0.0f && prior <= 1.0f)) r.fail("leaf background prior outside [0, 1]");
       }
     }
     // Structure check: children and leaves in range, so descending can never run away.

@@ -2,14 +2,12 @@
 // Beyond the paper: the colours each leaf's training patches were centred on.
 //
 // LINEMOD's features are colour gradients and surface normals: both blind to the colour of a
-// flat face. A patch of a bin's grey wall matches a patch of an orange carton's face as well
-// as the carton itself does (the carton's forest lit up a bin's walls more than the cartons;
-// priors learnt from background frames did not separate them, because the same leaves hold the
-// carton's faces). So every leaf also keeps the set of chromaticities, (r, g) = (R, G) /
-// (R + G + B) on a 16 x 16 grid, of its patches' centre pixels, widened by one cell for noise
-// and lighting; a test patch whose centre's chromaticity is not in its leaf's set votes with a
-// small weight. Chromaticity does not change with the light's strength or the surface's
-// angle to it, which is what a rendered or lit object's shading changes; dark pixels (no
+// flat face, so a patch of a bin's grey wall matches a patch of an orange carton's face as
+// well as the carton's own does. Every leaf also keeps the set of chromaticities, (r, g) =
+// (R, G) / (R + G + B) on a 16 x 16 grid, of its patches' centre pixels, widened by one cell
+// for noise; how much a test patch outside that set counts against it is learnt with the
+// background priors (lchf/background_prior.h). Chromaticity does not change with the light's
+// strength or the surface's angle to it, which is what shading changes; dark pixels (no
 // reliable chromaticity) never count against a patch.
 #include <array>
 #include <cstdint>

@@ -4,7 +4,6 @@
 #include <stdexcept>
 
 #include "lchf/background_prior.h"
-#include "lchf/leaf_colour.h"
 #include "lchf/training_data.h"
 
 namespace lchf::detector {
@@ -32,13 +31,10 @@ Forest trainObjectForest(const ObjectModel& model, const TrainRequest& request, 
   Forest forest = trainForest(model, request.obj_id, data, request.forest, patch, request.patch_fraction, progress);
   forest.modalities = request.training.modalities;
   forest.training = request.training;
-  learnLeafColours(&forest, data);
-  if (request.background_frames > 0) {
-    synth::BackgroundFrameOptions background;
-    background.frames = request.background_frames;
-    background.intrinsics = request.training.camera;
-    learnBackgroundPriors(&forest, synth::generateBackgroundFrames(background, progress), {}, progress);
-  }
+  synth::BackgroundFrameOptions background;
+  background.frames = request.background_frames;
+  background.intrinsics = request.training.camera;
+  learnLeafPriors(&forest, data, synth::generateBackgroundFrames(background, progress), {}, progress);
   return forest;
 }
 
