@@ -20,19 +20,21 @@ run_set() {  # name, synth args..., then -- objects
   local set="$work/$name"
   [ -f "$set/models/models_info.json" ] || "$lchf" synth --out "$set" "${synth[@]}" >/dev/null
   local forests_rgbd=() forests_rgb=() forests_depth=()
+  # Forests are cached by the format they were trained for (v3: background and colour priors).
   for obj in "${objects[@]}"; do
     for features in rgbd rgb depth; do
-      local f="$work/${name}_obj${obj}_${features}.lchf"
+      local f="$work/${name}_obj${obj}_${features}.v3.lchf"
       [ -f "$f" ] || "$lchf" train --dataset "$set" --obj-id "$obj" --features "$features" --out "$f" >/dev/null
     done
-    forests_rgbd+=(--forest "$work/${name}_obj${obj}_rgbd.lchf")
-    forests_rgb+=(--forest "$work/${name}_obj${obj}_rgb.lchf")
-    forests_depth+=(--forest "$work/${name}_obj${obj}_depth.lchf")
+    forests_rgbd+=(--forest "$work/${name}_obj${obj}_rgbd.v3.lchf")
+    forests_rgb+=(--forest "$work/${name}_obj${obj}_rgb.v3.lchf")
+    forests_depth+=(--forest "$work/${name}_obj${obj}_depth.v3.lchf")
   done
   local r="$work/$name-results"
   mkdir -p "$r"
-  # The paper's detector alone: one rotation mode per peak, no rendering.
-  "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --verify 0 --out "$r/lchf-paper.csv" >/dev/null
+  # The paper's detector alone: one rotation mode per peak, no rendering, every leaf starting
+  # at p_fg = 1 (no background or colour priors).
+  "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --verify 0 --no-background-prior --out "$r/lchf-paper.csv" >/dev/null
   # The default detector: with the rendering verification and the pose search.
   "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 0 --out "$r/lchf-no-iterations.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --out "$r/lchf.csv" >/dev/null
@@ -45,11 +47,15 @@ run_set() {  # name, synth args..., then -- objects
   "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 0 --out "$r/lchf-in-plane-no-iterations.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 10 --out "$r/lchf-in-plane.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 10 --verify-iterations --out "$r/lchf-in-plane-verified.csv" >/dev/null
+  # What the leaves' background and colour priors do: the in-plane rows without them.
+  "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 0 --no-background-prior --out "$r/lchf-in-plane-no-priors-no-iterations.csv" >/dev/null
+  "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 10 --no-background-prior --out "$r/lchf-in-plane-no-priors.csv" >/dev/null
   "$lchf" baseline --method linemod --dataset "$set" --obj-id "${objects[@]}" --out "$r/linemod.csv" >/dev/null
   "$lchf" baseline --method ppf --dataset "$set" --obj-id "${objects[@]}" --out "$r/ppf.csv" >/dev/null
   echo "== $name"
   local all=("$r/lchf.csv" "$r/lchf-no-iterations.csv" "$r/lchf-paper.csv" "$r/lchf-rgb.csv" "$r/lchf-depth.csv"
              "$r/lchf-in-plane.csv" "$r/lchf-in-plane-no-iterations.csv" "$r/lchf-in-plane-verified.csv"
+             "$r/lchf-in-plane-no-priors.csv" "$r/lchf-in-plane-no-priors-no-iterations.csv"
              "$r/linemod.csv" "$r/ppf.csv")
   "$lchf" eval --dataset "$set" --all-images --out "$out/$name" --results "${all[@]}"
   # The same results under BOP's Visible Surface Discrepancy (correct below 0.3).

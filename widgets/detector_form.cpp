@@ -52,6 +52,9 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   for (int n : {1, 2, 4, 8}) in_plane_search_->addItem(n == 1 ? QString("off (the paper)") : QString("%1 turns of %2 deg").arg(n).arg(360 / n), n);
   in_plane_search_->setToolTip("Also match the templates turned about the viewing ray: finds objects at in-plane "
                                "rotations the training views do not show (lying in a bin), at a multiple of the time");
+  background_prior_ = new QCheckBox;
+  background_prior_->setToolTip("Start the leaves from the forest's background and colour priors (learnt at training from "
+                                "generic background frames) instead of the paper's p_fg = 1");
   icp_ = new QCheckBox;
   icp_->setToolTip("Refine final hypotheses with ICP (PCL) on the scene points of their occlusion-aware masks");
   seed_ = intField(0, 1 << 30, "Random seed of the tree bagging");
@@ -67,6 +70,7 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   form->addRow("Pose search", pose_search_);
   form->addRow("Verify every iteration", verify_iterations_);
   form->addRow("In-plane search", in_plane_search_);
+  form->addRow("Background priors", background_prior_);
   form->addRow("ICP refinement", icp_);
   form->addRow("Seed", seed_);
   setOptions({});
@@ -74,7 +78,7 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
     connect(box, &QSpinBox::valueChanged, this, &DetectorForm::changed);
   }
   for (QDoubleSpinBox* box : {min_score_, min_verification_, update_rate_}) connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
-  for (QCheckBox* box : {icp_, verify_iterations_}) connect(box, &QCheckBox::toggled, this, &DetectorForm::changed);
+  for (QCheckBox* box : {icp_, verify_iterations_, background_prior_}) connect(box, &QCheckBox::toggled, this, &DetectorForm::changed);
   connect(in_plane_search_, &QComboBox::currentIndexChanged, this, &DetectorForm::changed);
 }
 
@@ -91,6 +95,7 @@ detector::DetectorOptions DetectorForm::options() const {
   o.pose_search = pose_search_->value();
   o.verify_iterations = verify_iterations_->isChecked();
   o.in_plane_search = in_plane_search_->currentData().toInt();
+  o.background_prior = background_prior_->isChecked();
   o.icp_refine = icp_->isChecked();
   o.seed = static_cast<uint64_t>(seed_->value());
   o.keep_trace = true;  // the inspector shows it
@@ -109,6 +114,7 @@ void DetectorForm::setOptions(const detector::DetectorOptions& o) {
   pose_search_->setValue(o.pose_search);
   verify_iterations_->setChecked(o.verify_iterations);
   in_plane_search_->setCurrentIndex(std::max(0, in_plane_search_->findData(o.in_plane_search)));
+  background_prior_->setChecked(o.background_prior);
   icp_->setChecked(o.icp_refine);
   seed_->setValue(static_cast<int>(o.seed));
 }

@@ -50,6 +50,9 @@ TrainDialog::TrainDialog(const std::vector<int>& object_ids, const QString& defa
   sensor_->setChecked(defaults.training.simulate_sensor);
   sensor_->setToolTip("Pass the training renders through the depth-sensor model (noise, quantisation, dropout at "
                       "edges), so the depth features learn from depth as a sensor gives it");
+  background_frames_ = intField(0, 1000, defaults.background_frames,
+                                "Generic background frames (bins and tables with clutter, no object) the leaves' "
+                                "background and colour priors are learnt from (0 = the paper: every leaf starts at p_fg = 1)");
   depth_ = intField(1, 30, defaults.forest.max_depth, "Maximum tree depth");
   min_samples_ = intField(1, 10000, defaults.forest.min_samples, "A node with fewer patches becomes a leaf");
   candidates_ = intField(1, 1000, defaults.forest.candidate_templates, "Random templates tried per node");
@@ -79,6 +82,7 @@ TrainDialog::TrainDialog(const std::vector<int>& object_ids, const QString& defa
   form->addRow("In-plane rotations", in_plane_);
   form->addRow("Upper hemisphere only", upper_);
   form->addRow("Simulate the depth sensor", sensor_);
+  form->addRow("Background frames", background_frames_);
   form->addRow("Max depth", depth_);
   form->addRow("Min samples", min_samples_);
   form->addRow("Candidate templates", candidates_);
@@ -122,6 +126,7 @@ detector::TrainRequest TrainDialog::request() const {
   r.training.viewpoints.upper_hemisphere_only = upper_->isChecked();
   r.training.simulate_sensor = sensor_->isChecked();
   r.training.patch_stride_px = stride_->value();
+  r.background_frames = background_frames_->value();
   r.patch.feature_set = detector::parseFeatureSet(features_->currentData().toString().toStdString());
   return r;
 }

@@ -46,6 +46,7 @@ class TrainDialog : public QDialog {
   QSpinBox* in_plane_ = nullptr;
   QCheckBox* upper_ = nullptr;
   QCheckBox* sensor_ = nullptr;
+  QSpinBox* background_frames_ = nullptr;
   QSpinBox* depth_ = nullptr;
   QSpinBox* min_samples_ = nullptr;
   QSpinBox* candidates_ = nullptr;

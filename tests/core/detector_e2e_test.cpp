@@ -11,6 +11,7 @@
 #include "test_support.h"
 
 #include <opencv2/imgcodecs.hpp>
+#include <tuple>
 
 namespace lchf::detector {
 namespace {
@@ -54,6 +55,15 @@ DetectionResult detectOnFrame(int im_id, const DetectorOptions& options) {
   return detect(fx.forest, m, frame.camera.intrinsics, options, &fx.model);
 }
 
+// The mean of a foreground map on the instances' visible pixels and off them (measured pixels).
+std::pair<double, double> foregroundOnAndOff(const cv::Mat& fg, const Frame& frame, int im_id) {
+  cv::Mat on = cv::Mat::zeros(fg.size(), CV_8U);
+  const auto scene = fixture().dataset->scene(0);
+  for (size_t g = 0; g < frame.gt.size(); ++g) on |= cv::imread(scene->layout.maskVisib(im_id, static_cast<int>(g)).string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat measured = frame.depth_mm > 0;
+  return {cv::mean(fg, on & measured)[0], cv::mean(fg, ~on & measured)[0]};
+}
+
 struct FrameOutcome {
   int found = 0;       // ground-truth instances matched by a valid hypothesis within 0.15 d
   int valid = 0;       // valid hypotheses
@@ -87,13 +97,7 @@ FrameOutcome runFrame(int im_id, int iterations, int in_plane_search = 1) {
   }
   for (bool u : used) out.found += u;
   // Foreground map of the last iteration against the instances' visible masks.
-  const cv::Mat& fg = result.trace.back().foreground_probability;
-  cv::Mat on = cv::Mat::zeros(fg.size(), CV_8U);
-  const auto scene = fx.dataset->scene(0);
-  for (size_t g = 0; g < frame.gt.size(); ++g) on |= cv::imread(scene->layout.maskVisib(im_id, static_cast<int>(g)).string(), cv::IMREAD_GRAYSCALE);
-  const cv::Mat measured = frame.depth_mm > 0;
-  out.fg_inside = cv::mean(fg, on & measured)[0];
-  out.fg_outside = cv::mean(fg, ~on & measured)[0];
+  std::tie(out.fg_inside, out.fg_outside) = foregroundOnAndOff(result.trace.back().foreground_probability, frame, im_id);
   return out;
 }
 
@@ -115,6 +119,31 @@ TEST(DetectorEndToEnd, FindsInstancesInAClutteredScene) {
     EXPECT_GE(searched.found, 2) << "frame " << im_id;
   }
   EXPECT_GE(found_paper, 3);
+}
+
+// Beyond the paper: the leaves' background priors, learnt at training from generic background
+// frames (never this scene), already tell the joysticks from the table and its clutter before
+// any iteration; the paper's iteration 0 has p_fg = 1 everywhere.
+TEST(DetectorEndToEnd, BackgroundPriorsStartTheObjectAboveItsClutter) {
+  Fixture& fx = fixture();
+  EXPECT_EQ(fx.forest.background_frames, TrainRequest().background_frames);
+  for (int im_id = 0; im_id < 3; ++im_id) {
+    DetectorOptions options;
+    options.iterations = 0;
+    options.verify_rotations = 0;
+    const Frame frame = fx.dataset->loadFrame(0, im_id);
+    const auto [on, off] = foregroundOnAndOff(detectOnFrame(im_id, options).trace.front().foreground_probability, frame, im_id);
+    options.background_prior = false;
+    const cv::Mat paper = detectOnFrame(im_id, options).trace.front().foreground_probability;
+    const auto [on_paper, off_paper] = foregroundOnAndOff(paper, frame, im_id);
+    std::printf("frame %d: iteration 0 mean p_fg on the joysticks %.3f, off them %.3f (the paper's: %.3f, %.3f)\n", im_id, on,
+                off, on_paper, off_paper);
+    EXPECT_GT(on, off + 0.1) << "frame " << im_id;
+    double lo, hi;  // the paper's: 1 in every cell with a patch
+    cv::minMaxLoc(paper, &lo, &hi, nullptr, nullptr, paper > 0);
+    EXPECT_EQ(lo, 1.0);
+    EXPECT_EQ(hi, 1.0);
+  }
 }
 
 TEST(DetectorEndToEnd, TraceHasEveryIterationAndForegroundMapsAreProbabilities) {
@@ -139,8 +168,13 @@ TEST(DetectorEndToEnd, TraceHasEveryIterationAndForegroundMapsAreProbabilities) 
     }
   }
   EXPECT_EQ(result.trace.back().trees.size(), 3u);
-  // Iteration 0 votes with p_fg = 1 everywhere.
-  const cv::Mat& fg0 = result.trace.front().foreground_probability;
+  // The paper's iteration 0 votes with p_fg = 1 everywhere (the forest's background priors
+  // off; with them, see BackgroundPriorsStartTheObjectAboveItsClutter).
+  DetectorOptions paper = options;
+  paper.background_prior = false;
+  paper.verify_rotations = 0;
+  const DetectionResult plain = detect(fx.forest, m, frame.camera.intrinsics, paper, &fx.model);
+  const cv::Mat& fg0 = plain.trace.front().foreground_probability;
   double lo0, hi0;
   cv::minMaxLoc(fg0, &lo0, &hi0, nullptr, nullptr, fg0 > 0);  // the cells of sampled patches
   EXPECT_EQ(lo0, 1.0);

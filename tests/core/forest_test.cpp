@@ -182,6 +182,20 @@ TEST(ForestFile, RoundTrip) {
   const Forest back = loadForest(dir / "h.lchf");
   EXPECT_TRUE(back.training.simulate_sensor);
   EXPECT_EQ(back.training.sensor_seed, 77u);
+  // Version 3's leaf colours and background priors.
+  Forest primed = forest;
+  primed.background_frames = 5;
+  Leaf& leaf = primed.trees[1].leaves.back();
+  addChromaCell(chromaCell(cv::Vec3b(30, 170, 250)), &leaf.chroma_cells);
+  leaf.background_prior = 0.25f, leaf.colour_mismatch_prior = 0.125f;
+  saveForest(dir / "p.lchf", primed);
+  const Forest primed_back = loadForest(dir / "p.lchf");
+  EXPECT_EQ(primed_back.background_frames, 5);
+  const Leaf& leaf_back = primed_back.trees[1].leaves.back();
+  EXPECT_EQ(leaf_back.chroma_cells, leaf.chroma_cells);
+  EXPECT_EQ(leaf_back.background_prior, 0.25f);
+  EXPECT_EQ(leaf_back.colour_mismatch_prior, 0.125f);
+  EXPECT_EQ(primed_back.trees[0].leaves[0].background_prior, 1.0f);  // untouched leaves keep the paper's p_fg
 }
 
 TEST(ForestFile, BadFilesAreClearErrors) {
