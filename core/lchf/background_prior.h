@@ -12,17 +12,21 @@
 // generic surroundings rendered without any object of interest (synth::generateBackgroundFrames:
 // bins, tables, distractor shapes; never a test frame), and colour joins the leaf's evidence:
 // a test patch either has a centre chromaticity among its leaf's training patches' (lchf/
-// leaf_colour.h) or not. Naive Bayes, with equal class priors: the posterior odds of a leaf
-// and colour case are the leaf's odds times the colour case's likelihood ratio,
+// leaf_colour.h) or not. With equal class priors the leaf's prior is odds / (1 + odds),
 //   odds = (n_object / N_object) / ((n_background + 1) / N_background),
-//   ratio = P(case | object) / P(case | background),
-// where P(mismatch | object) is the tree's rate of colour mismatches among the training
-// patches it did not train on (their own leaf's colours are theirs by construction) and
-// P(mismatch | background) its rate over the background patches; the one background patch
-// added keeps a leaf the frames never reached from being certain object. Colour is then as
-// damning as the data says: for the orange carton, whose colour no bin or table has,
-// mismatches are 3% of its own patches and 68% of the background's (a mismatch cuts the odds
-// 20-fold); for the white and red cup, which grey bins resemble, 13% against 19%.
+// the one background patch added keeping a leaf the frames never reached from being certain
+// object; and a patch whose colour mismatches votes with that prior times the colour's
+// likelihood ratio against a match (naive Bayes, for the tree as a whole; per leaf the counts
+// are too few),
+//   factor = [P(mismatch | object) / P(mismatch | background)] / [P(match | object) / P(match | background)],
+// where P(mismatch | object) is the tree's rate of colour mismatches among the training patches
+// it did not train on (their own leaf's colours are theirs by construction) and
+// P(mismatch | background) its rate over the background patches. The factor is applied to the
+// vote, not folded into a posterior: a leaf the background frames happened to miss would
+// otherwise be deaf to colour. Colour then counts as much as the data says: measured on the
+// bin-picking forests, for the orange carton, whose colour no bin, table or distractor has, the
+// factor is 0.007-0.012 (a mismatch cuts a vote about 100 times); for the white and red cup,
+// which grey bins resemble, 0.12-0.31.
 #include <vector>
 
 #include "lchf/forest.h"
@@ -34,9 +38,9 @@ namespace lchf::detector {
 
 struct BackgroundPriorOptions {
   int stride_px = 6;  // background patch centres every n pixels (the detector's default stride)
-  // Each frame also goes down the trees with the templates turned by eighths of a turn, as the
-  // in-plane search uses them (a turned background is a background too): `turns` of the 8,
-  // a different one for each frame in turn.
+  // Each frame goes down the trees with the templates turned by eighths of a turn, as the
+  // in-plane search uses them (a turned background is a background too): this many of the 8
+  // turns per frame, the next ones for the next frame.
   int turns_per_frame = 2;  // 1 to 8
 };
 
