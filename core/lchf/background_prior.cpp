@@ -8,27 +8,11 @@
 
 #include "lchf/leaf_colour.h"
 #include "lchf/modalities.h"
+#include "lchf/packed_tree.h"
 #include "lchf/patch_probe.h"
 
 namespace lchf::detector {
 namespace {
-
-std::vector<PackedTemplate> packTree(const Tree& tree, int eighths) {
-  std::vector<PackedTemplate> packed(tree.nodes.size());
-  for (size_t n = 0; n < tree.nodes.size(); ++n)
-    if (!tree.nodes[n].isLeaf()) packed[n] = PackedTemplate(tree.nodes[n].templ, eighths);
-  return packed;
-}
-
-int leafOf(const Tree& tree, const std::vector<PackedTemplate>& packed, const PatchProbe& probe, cv::Point c) {
-  int n = 0;
-  while (!tree.nodes[n].isLeaf()) n = probe.exceeds(packed[n], c, tree.nodes[n].tau) ? tree.nodes[n].right : tree.nodes[n].left;
-  return tree.nodes[n].leaf;
-}
-
-bool colourMismatch(const Leaf& leaf, int cell) {
-  return cell >= 0 && !chromaCellsEmpty(leaf.chroma_cells) && !hasChromaCell(leaf.chroma_cells, cell);
-}
 
 // Per tree: the rate of colour mismatches among the training patches the tree did not train on.
 std::vector<double> objectMismatchRates(const Forest& forest, const TrainingData& data) {
@@ -38,7 +22,7 @@ std::vector<double> objectMismatchRates(const Forest& forest, const TrainingData
     std::vector<uint8_t> trained(data.patches.size(), 0);
     for (const Leaf& l : tree.leaves)
       for (uint32_t i : l.patch_indices) trained[i] = 1;
-    const std::vector<PackedTemplate> packed = packTree(tree, 0);
+    const PackedTree packed(tree, 0);
     long held_out = 0, mismatched = 0;
     std::vector<std::vector<size_t>> by_view(data.views.size());
     for (size_t i = 0; i < data.patches.size(); ++i)
@@ -49,9 +33,9 @@ std::vector<double> objectMismatchRates(const Forest& forest, const TrainingData
       const PatchProbe probe(view.modalities, view.intrinsics, forest.patch);
       for (size_t i : by_view[v]) {
         const TrainingPatch& p = data.patches[i];
-        const Leaf& leaf = tree.leaves[static_cast<size_t>(leafOf(tree, packed, probe, p.centre))];
+        const Leaf& leaf = tree.leaves[static_cast<size_t>(packed.leafOf(probe, p.centre))];
         ++held_out;
-        mismatched += colourMismatch(leaf, chromaCell(view.modalities.colour.at<cv::Vec3b>(p.centre)));
+        mismatched += chromaMismatch(leaf.chroma_cells, chromaCell(view.modalities.colour.at<cv::Vec3b>(p.centre)));
       }
     }
     rates[t] = held_out > 0 ? static_cast<double>(mismatched) / static_cast<double>(held_out) : 0.0;
@@ -88,11 +72,11 @@ void learnLeafPriors(Forest* forest, const TrainingData& data, const std::vector
       const Tree& tree = forest->trees[t];
       for (int k = 0; k < options.turns_per_frame; ++k) {
         const int eighths = static_cast<int>((f * options.turns_per_frame + k) % 8);
-        const std::vector<PackedTemplate> packed = packTree(tree, eighths);
+        const PackedTree packed(tree, eighths);
         for (size_t i = 0; i < centres.size(); ++i) {
-          const int l = leafOf(tree, packed, probe, centres[i]);
+          const int l = packed.leafOf(probe, centres[i]);
           ++hits[t][static_cast<size_t>(l)];
-          background_mismatches[t] += colourMismatch(tree.leaves[static_cast<size_t>(l)], cells[i]);
+          background_mismatches[t] += chromaMismatch(tree.leaves[static_cast<size_t>(l)].chroma_cells, cells[i]);
         }
         background_patches[t] += static_cast<long>(centres.size());
       }

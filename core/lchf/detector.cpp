@@ -14,6 +14,7 @@
 
 #include "geometry/quaternions.h"
 #include "lchf/icp_refine.h"
+#include "lchf/packed_tree.h"
 #include "lchf/patch_probe.h"
 #include "lchf/pose_search.h"
 #include "lchf/verification.h"
@@ -200,17 +201,9 @@ class Inference {
     // stay in cache while the patches go down it.
     for (int r = 0; r < rotations_; ++r) {
       for (size_t t = 0; t < trees; ++t) {
-        const Tree& tree = forest_.trees[t];
-        std::vector<PackedTemplate> packed(tree.nodes.size());
-        for (size_t n = 0; n < tree.nodes.size(); ++n)
-          if (!tree.nodes[n].isLeaf()) packed[n] = PackedTemplate(tree.nodes[n].templ, r * (8 / rotations_));
+        const PackedTree tree(forest_.trees[t], r * (8 / rotations_));
         tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 256), [&](const tbb::blocked_range<size_t>& range) {
-          for (size_t i = range.begin(); i != range.end(); ++i) {
-            const cv::Point c = patches_[i].pixel;
-            int n = 0;
-            while (!tree.nodes[n].isLeaf()) n = probe.exceeds(packed[n], c, tree.nodes[n].tau) ? tree.nodes[n].right : tree.nodes[n].left;
-            leaves_[(r * count + i) * trees + t] = tree.nodes[n].leaf;
-          }
+          for (size_t i = range.begin(); i != range.end(); ++i) leaves_[(r * count + i) * trees + t] = tree.leafOf(probe, patches_[i].pixel);
         });
       }
     }
@@ -219,9 +212,7 @@ class Inference {
   // The vote weight of a patch whose centre's colour is not among its leaf's: the leaf's
   // colour-mismatch prior relative to the prior p_fg starts from (lchf/background_prior.h).
   float colourAgreement(const TestPatch& p, const Leaf& leaf) const {
-    if (!options_.background_prior || p.chroma_cell < 0 || chromaCellsEmpty(leaf.chroma_cells) ||
-        hasChromaCell(leaf.chroma_cells, p.chroma_cell))
-      return 1.0f;
+    if (!options_.background_prior || !chromaMismatch(leaf.chroma_cells, p.chroma_cell)) return 1.0f;
     return leaf.background_prior > 0.0f ? std::min(1.0f, leaf.colour_mismatch_prior / leaf.background_prior) : 0.0f;
   }
 

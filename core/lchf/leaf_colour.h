@@ -28,6 +28,11 @@ int chromaCell(const cv::Vec3b& bgr);
 void addChromaCell(int cell, ChromaCells* cells);
 bool hasChromaCell(const ChromaCells& cells, int cell);
 inline bool chromaCellsEmpty(const ChromaCells& c) { return (c[0] | c[1] | c[2] | c[3]) == 0; }
+// Whether a patch centred on chromaticity `cell` counts as a colour mismatch for a leaf with
+// these cells: never for a dark pixel (-1) or a leaf without colours.
+inline bool chromaMismatch(const ChromaCells& leaf_cells, int cell) {
+  return cell >= 0 && !chromaCellsEmpty(leaf_cells) && !hasChromaCell(leaf_cells, cell);
+}
 
 // Sets every leaf's chroma cells from the training patches' centre pixels.
 void learnLeafColours(Forest* forest, const TrainingData& data);
