@@ -45,13 +45,7 @@ struct Node {
 struct Tree {
   std::vector<Node> nodes;  // nodes[0] is the root
   std::vector<Leaf> leaves;
-  // The leaf a patch reaches: `exceeds(templ, tau)` decides S(X, T) > tau for the patch.
-  template <typename Exceeds>
-  int descend(Exceeds&& exceeds) const {
-    int n = 0;
-    while (!nodes[n].isLeaf()) n = exceeds(nodes[n].templ, nodes[n].tau) ? nodes[n].right : nodes[n].left;
-    return nodes[n].leaf;
-  }
+  // A patch's descent: PackedTree::leafOf (lchf/packed_tree.h).
 };
 
 struct ForestOptions {
