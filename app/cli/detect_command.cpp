@@ -104,6 +104,10 @@ std::function<int()> addDetectCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--verify", o->detector.verify_rotations, "rotation modes verified against the depth by rendering (0: the paper's single mode)")->capture_default_str();
   cmd->add_option("--pose-search", o->detector.pose_search, "with --verify: poses found by a depth search around each peak that join the candidates (0: off)")->capture_default_str();
+  cmd->add_option("--axis-turns", o->detector.axis_turns,
+                  "with --verify: for an object that is nearly a surface of revolution (a cup), the chosen pose turned "
+                  "about its axis in n steps joins the candidates (0: off)")
+      ->capture_default_str();
   cmd->add_option("--min-verification", o->detector.min_verification, "with --verify: verification score a hypothesis needs to be valid")->capture_default_str();
   cmd->add_flag("--verify-iterations", o->detector.verify_iterations,
                 "with --verify: verify in every iteration, so only verified hypotheses label foreground (about 5x slower)");

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -17,6 +18,7 @@
 #include "lchf/packed_tree.h"
 #include "lchf/patch_probe.h"
 #include "lchf/pose_search.h"
+#include "lchf/revolution_axis.h"
 #include "lchf/verification.h"
 #include "lchf/vote_kernels.h"
 #include "lchf/votes.h"
@@ -39,6 +41,7 @@ std::string DetectorOptions::validate() const {
   if (!(foreground_update_rate > 0.0 && foreground_update_rate <= 1.0)) return "foreground_update_rate: must be in (0, 1]";
   if (verify_rotations < 0 || verify_rotations > 20) return "verify_rotations: must be 0 to 20";
   if (pose_search < 0 || pose_search > 20) return "pose_search: must be 0 to 20";
+  if (axis_turns < 0 || axis_turns > 360) return "axis_turns: must be 0 to 360";
   if (in_plane_search != 1 && in_plane_search != 2 && in_plane_search != 4 && in_plane_search != 8)
     return "in_plane_search: must be 1, 2, 4 or 8";
   if (!(min_verification >= 0.0 && min_verification <= 1.0)) return "min_verification: must be in [0, 1]";
@@ -71,6 +74,7 @@ class Inference {
     Workspace& w = threadWorkspace();
     std::swap(votes_, w.votes), std::swap(vote_rows_, w.vote_rows), std::swap(weights_, w.weights), std::swap(maps_, w.maps);
     if (model_ != nullptr && options_.verify_rotations > 0 && options_.pose_search > 0) search_table_ = poseSearchTableFor(*model_);
+    if (model_ != nullptr && options_.verify_rotations > 0 && options_.axis_turns > 1) axis_ = revolutionAxisFor(*model_);
   }
   ~Inference() {
     Workspace& w = threadWorkspace();
@@ -489,6 +493,40 @@ class Inference {
     return Rigid3d(r, centre - r * forest_.centre_in_model.cast<double>());
   }
 
+  // Renders and scores every candidate not scored yet (in parallel).
+  void verifyCandidates(std::vector<Peak>* peaks) const {
+    std::vector<std::pair<size_t, size_t>> jobs;  // (peak, candidate)
+    for (size_t n = 0; n < peaks->size(); ++n) {
+      Peak& p = (*peaks)[n];
+      const size_t scored = p.agreement.size();
+      p.agreement.resize(p.candidates.size(), -1.0);
+      p.explained.resize(p.candidates.size(), 0);
+      for (size_t c = scored; c < p.candidates.size(); ++c) jobs.emplace_back(n, c);
+    }
+    tbb::enumerable_thread_specific<RenderResult> buffers;
+    tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
+      Peak& p = (*peaks)[jobs[j].first];
+      const Peak::Candidate& c = p.candidates[jobs[j].second];
+      p.agreement[jobs[j].second] = verificationScore(*model_, poseOf(c.rotation, c.centre), image_, k_, forest_.modalities,
+                                                      options_.verify_tolerance_mm, &buffers.local(), &p.explained[jobs[j].second]);
+    });
+  }
+
+  // The candidate that explains the image best and most of it: verification score x
+  // sqrt(pixels it explains); the first of equals. The score alone is a fraction of the
+  // candidate's own pixels, so a cup turned to hide its handle scores as well as the truth,
+  // which also explains the handle's pixels (measured: the true pose chosen for 35 of 75
+  // bin-picking instances by the score alone, 40 with the square root, 39 with the count itself).
+  static size_t chosenCandidate(const Peak& p) {
+    size_t chosen = 0;
+    double best = -1.0;
+    for (size_t c = 0; c < p.candidates.size(); ++c) {
+      const double choice = p.agreement[c] * std::sqrt(static_cast<double>(p.explained[c]));
+      if (choice > best) best = choice, chosen = c;
+    }
+    return chosen;
+  }
+
   // The peaks are independent once found: their mean shifts, and then every verification
   // render, run in parallel (each peak its own random stream, so results do not depend on
   // the scheduling).
@@ -518,19 +556,22 @@ class Inference {
             peaks[n].candidates.push_back({s.cam_from_model_rotation, s.centre_in_cam, true});
         });
       }
-      std::vector<std::pair<size_t, size_t>> jobs;  // (peak, candidate)
-      for (size_t n = 0; n < peaks.size(); ++n) {
-        peaks[n].agreement.assign(peaks[n].candidates.size(), -1.0);
-        peaks[n].explained.assign(peaks[n].candidates.size(), 0);
-        for (size_t c = 0; c < peaks[n].candidates.size(); ++c) jobs.emplace_back(n, c);
+      verifyCandidates(&peaks);
+      if (axis_) {
+        // The chosen candidate's turns about the axis; ties keep the earlier candidate.
+        for (Peak& p : peaks) {
+          if (!p.found) continue;
+          const Peak::Candidate base = p.candidates[chosenCandidate(p)];
+          const Rigid3d cam_from_model = poseOf(base.rotation, base.centre);
+          for (int t = 1; t < options_.axis_turns; ++t) {
+            const Rigid3d turned = cam_from_model * turnAbout(*axis_, 2.0 * M_PI * t / options_.axis_turns);
+            const Eigen::Vector3d centre = turned * forest_.centre_in_model.cast<double>();
+            // Marked as searched: the verification, not the votes, judged this rotation.
+            p.candidates.push_back({Eigen::Quaternionf(turned.rotation.cast<float>()).normalized(), centre, true});
+          }
+        }
+        verifyCandidates(&peaks);
       }
-      tbb::enumerable_thread_specific<RenderResult> buffers;
-      tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
-        Peak& p = peaks[jobs[j].first];
-        const Peak::Candidate& c = p.candidates[jobs[j].second];
-        p.agreement[jobs[j].second] = verificationScore(*model_, poseOf(c.rotation, c.centre), image_, k_, forest_.modalities,
-                                                        options_.verify_tolerance_mm, &buffers.local(), &p.explained[jobs[j].second]);
-      });
       verification_seconds_ += verifying.lap();
     }
     const double rot_sigma = options_.rotation_bandwidth_deg * M_PI / 180.0;
@@ -542,16 +583,7 @@ class Inference {
       size_t chosen = 0;
       double agreement = 1.0;
       if (verify) {
-        // The candidate that explains the image best and most of it: verification score x
-        // sqrt(pixels it explains). The score alone is a fraction of the candidate's own
-        // pixels, so a cup turned to hide its handle scores as well as the truth, which also
-        // explains the handle's pixels (measured: the true pose chosen for 35 of 75 bin-picking
-        // instances by the score alone, 40 with the square root, 39 with the count itself).
-        double best = -1.0;
-        for (size_t c = 0; c < p.candidates.size(); ++c) {
-          const double choice = p.agreement[c] * std::sqrt(static_cast<double>(p.explained[c]));
-          if (choice > best) best = choice, chosen = c;
-        }
+        chosen = chosenCandidate(p);
         agreement = p.agreement[chosen];
       }
       const Peak::Candidate& pose = p.candidates[chosen];
@@ -687,6 +719,7 @@ class Inference {
   const DetectorOptions& options_;
   const ObjectModel* model_;
   std::shared_ptr<const PoseSearchTable> search_table_;  // with DetectorOptions::pose_search
+  std::optional<RevolutionAxis> axis_;                    // with DetectorOptions::axis_turns
   bool verify_now_ = false;
   std::mt19937_64 rng_;
   RotationKernel rotation_kernel_;

@@ -67,6 +67,13 @@ struct DetectorOptions {
   // rotation modes as candidates. For piles, where the rotation votes are too few or too
   // spread. 0: the vote modes only.
   int pose_search = 4;
+  // Beyond the paper, with the verification: for an object that is nearly a surface of
+  // revolution (a cup: lathe body and handle; lchf/revolution_axis.h), the chosen candidate of
+  // each peak turned about that axis in `axis_turns` even steps joins the candidates, and the
+  // choice is made again. The votes and the pose search get a cup's place and tilt right far
+  // more often than its turn, which only the handle shows. 0 or 1: off; no effect on other
+  // objects.
+  int axis_turns = 36;
   // With verification, a final hypothesis is valid when its verification score reaches
   // min_verification and its vote score reaches min_vote_score (the votes then only need to
   // say "something is here"; measured: true poses verify at 0.66-0.85, false peaks at

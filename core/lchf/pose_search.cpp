@@ -17,19 +17,6 @@
 namespace lchf::detector {
 namespace {
 
-// FNV-1a over the mesh's vertices and faces: the cache key (two meshes with the same content
-// share a table; a freed mesh's address reused by another never returns the wrong one).
-uint64_t meshFingerprint(const ObjectModel& model) {
-  uint64_t h = 1469598103934665603ull;
-  auto mix = [&](const void* data, size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
-  };
-  mix(model.vertices.data(), model.vertices.size() * sizeof(Eigen::Vector3f));
-  mix(model.faces.data(), model.faces.size() * sizeof(std::array<int, 3>));
-  return h;
-}
-
 constexpr float kRingWeight = 0.5f;  // per ring point, against +1 per surface point
 
 Eigen::Vector3f chromaticity(const cv::Vec3b& c) {

@@ -3,6 +3,8 @@
 #include <bit>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 namespace lchf::detector {
 
 double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Modalities& image, const Intrinsics& k,
@@ -30,6 +32,19 @@ double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Mo
   const double depth = inliers + against > 0 ? static_cast<double>(inliers) / static_cast<double>(inliers + against) : 0.0;
   // Appearance on the render's own crop (cheap: the object's box only).
   const cv::Rect crop = (box + cv::Size(4, 4) - cv::Point(2, 2)) & cv::Rect(0, 0, k.width, k.height);
+  // Rendered features the image cannot show: where a measured surface lies in front of the
+  // render (an occluder), widened by the spreading so the outline of the hidden part goes too.
+  // Counting them would let a pose score by where it puts the parts an occluder hides (a cup's
+  // handle turned behind a neighbour gained or lost appearance there, and the rotations that
+  // hide the handle no longer tied).
+  cv::Mat hidden(crop.size(), CV_8U);
+  for (int y = 0; y < crop.height; ++y) {
+    const float* rendered = render.depth_mm.ptr<float>(y + crop.y) + crop.x;
+    const float* measured = image.depth_mm.ptr<float>(y + crop.y) + crop.x;
+    uint8_t* h = hidden.ptr<uint8_t>(y);
+    for (int x = 0; x < crop.width; ++x) h[x] = rendered[x] > 0.0f && measured[x] > 0.0f && rendered[x] - measured[x] > tol;
+  }
+  cv::dilate(hidden, hidden, cv::Mat(), cv::Point(-1, -1), 2);
   Intrinsics kc = k;
   kc.cx -= crop.x, kc.cy -= crop.y, kc.width = crop.width, kc.height = crop.height;
   const Modalities rendered = computeModalities(render.colour(crop).clone(), render.depth_mm(crop).clone(), kc, modalities);
@@ -38,6 +53,7 @@ double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Mo
   long n = 0;
   for (int y = 0; y < crop.height; y += 2) {
     for (int x = 0; x < crop.width; x += 2) {
+      if (hidden.at<uint8_t>(y, x)) continue;
       const uint8_t g = rendered.gradient.at<uint8_t>(y, x), nn = rendered.normal.at<uint8_t>(y, x);
       if (g) sum += lut.gradient[std::countr_zero(g)][image.gradient_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;
       if (nn) sum += lut.normal[std::countr_zero(nn)][image.normal_spread.at<uint8_t>(y + crop.y, x + crop.x)], ++n;

@@ -173,4 +173,15 @@ void saveObjectModelPly(const fs::path& path, const ObjectModel& model) {
   writeFileAtomically(path, out);
 }
 
+uint64_t meshFingerprint(const ObjectModel& model) {
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* data, size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  mix(model.vertices.data(), model.vertices.size() * sizeof(Eigen::Vector3f));
+  mix(model.faces.data(), model.faces.size() * sizeof(std::array<int, 3>));
+  return h;
+}
+
 }  // namespace lchf

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <vector>
 
@@ -37,5 +38,10 @@ void saveObjectModelPly(const std::filesystem::path& path, const ObjectModel& mo
 // pairwise distance. Candidates are pruned with a bounding-sphere bound before brute force,
 // which takes a 6,000-vertex model from 18 M pair tests to a few thousand.
 double pointSetDiameter(const std::vector<Eigen::Vector3f>& points);
+
+// FNV-1a over the mesh's vertices and faces: the key of the per-mesh caches (two meshes with
+// the same content share their entries; a freed mesh whose address another reuses never
+// returns the wrong one).
+uint64_t meshFingerprint(const ObjectModel& model);
 
 }  // namespace lchf
