@@ -46,6 +46,8 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   min_verification_ = realField(0.0, 1.0, 0.05, 2, "With verification: score a final hypothesis needs to be valid");
   pose_search_ = intField(0, 20, "With verification: poses found by searching the depth and colour around each peak "
                                  "that join the verified candidates (0 = the vote modes only); for piles");
+  axis_turns_ = intField(0, 360, "With verification: for an object that is nearly a surface of revolution (a cup), the "
+                                 "chosen pose turned about its axis in n steps joins the candidates (0 = off)");
   verify_iterations_ = new QCheckBox;
   verify_iterations_->setToolTip("Verify in every iteration, so only verified hypotheses label foreground (about 5x slower)");
   in_plane_search_ = new QComboBox;
@@ -68,13 +70,14 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   form->addRow("Verified rotations", verify_);
   form->addRow("Min verification", min_verification_);
   form->addRow("Pose search", pose_search_);
+  form->addRow("Turns about the axis", axis_turns_);
   form->addRow("Verify every iteration", verify_iterations_);
   form->addRow("In-plane search", in_plane_search_);
   form->addRow("Background priors", background_prior_);
   form->addRow("ICP refinement", icp_);
   form->addRow("Seed", seed_);
   setOptions({});
-  for (QSpinBox* box : {iterations_, trees_, trees_per_iteration_, hypotheses_, stride_, verify_, pose_search_, seed_}) {
+  for (QSpinBox* box : {iterations_, trees_, trees_per_iteration_, hypotheses_, stride_, verify_, pose_search_, axis_turns_, seed_}) {
     connect(box, &QSpinBox::valueChanged, this, &DetectorForm::changed);
   }
   for (QDoubleSpinBox* box : {min_score_, min_verification_, update_rate_}) connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
@@ -93,6 +96,7 @@ detector::DetectorOptions DetectorForm::options() const {
   o.verify_rotations = verify_->value();
   o.min_verification = min_verification_->value();
   o.pose_search = pose_search_->value();
+  o.axis_turns = axis_turns_->value();
   o.verify_iterations = verify_iterations_->isChecked();
   o.in_plane_search = in_plane_search_->currentData().toInt();
   o.background_prior = background_prior_->isChecked();
@@ -112,6 +116,7 @@ void DetectorForm::setOptions(const detector::DetectorOptions& o) {
   verify_->setValue(o.verify_rotations);
   min_verification_->setValue(o.min_verification);
   pose_search_->setValue(o.pose_search);
+  axis_turns_->setValue(o.axis_turns);
   verify_iterations_->setChecked(o.verify_iterations);
   in_plane_search_->setCurrentIndex(std::max(0, in_plane_search_->findData(o.in_plane_search)));
   background_prior_->setChecked(o.background_prior);

@@ -35,6 +35,7 @@ class DetectorForm : public QWidget {
   QDoubleSpinBox* min_score_ = nullptr;
   QSpinBox* verify_ = nullptr;
   QSpinBox* pose_search_ = nullptr;
+  QSpinBox* axis_turns_ = nullptr;
   QCheckBox* verify_iterations_ = nullptr;
   QComboBox* in_plane_search_ = nullptr;
   QDoubleSpinBox* min_verification_ = nullptr;

@@ -108,6 +108,8 @@ std::function<int()> addDetectCommand(CLI::App& app) {
                   "with --verify: for an object that is nearly a surface of revolution (a cup), the chosen pose turned "
                   "about its axis in n steps joins the candidates (0: off)")
       ->capture_default_str();
+  cmd->add_flag("--no-quarter-turns", [o](int64_t) { o->detector.quarter_turns = false; },
+                "with --verify: do not try the chosen pose's quarter turns about the model's principal axes");
   cmd->add_option("--min-verification", o->detector.min_verification, "with --verify: verification score a hypothesis needs to be valid")->capture_default_str();
   cmd->add_flag("--verify-iterations", o->detector.verify_iterations,
                 "with --verify: verify in every iteration, so only verified hypotheses label foreground (about 5x slower)");

@@ -74,7 +74,16 @@ class Inference {
     Workspace& w = threadWorkspace();
     std::swap(votes_, w.votes), std::swap(vote_rows_, w.vote_rows), std::swap(weights_, w.weights), std::swap(maps_, w.maps);
     if (model_ != nullptr && options_.verify_rotations > 0 && options_.pose_search > 0) search_table_ = poseSearchTableFor(*model_);
-    if (model_ != nullptr && options_.verify_rotations > 0 && options_.axis_turns > 1) axis_ = revolutionAxisFor(*model_);
+    if (model_ != nullptr && options_.verify_rotations > 0) {
+      if (options_.axis_turns > 1) {
+        if (const std::optional<RevolutionAxis> axis = revolutionAxisFor(*model_)) {
+          for (int t = 1; t < options_.axis_turns; ++t) candidate_turns_.push_back(turnAbout(*axis, 2.0 * M_PI * t / options_.axis_turns));
+        }
+      }
+      if (options_.quarter_turns) {
+        for (const Rigid3d& turn : principalQuarterTurns(*model_)) candidate_turns_.push_back(turn);
+      }
+    }
   }
   ~Inference() {
     Workspace& w = threadWorkspace();
@@ -557,14 +566,15 @@ class Inference {
         });
       }
       verifyCandidates(&peaks);
-      if (axis_) {
-        // The chosen candidate's turns about the axis; ties keep the earlier candidate.
+      if (!candidate_turns_.empty()) {
+        // The chosen candidate's turns about the model's near-symmetries; ties keep the
+        // earlier candidate.
         for (Peak& p : peaks) {
           if (!p.found) continue;
           const Peak::Candidate base = p.candidates[chosenCandidate(p)];
           const Rigid3d cam_from_model = poseOf(base.rotation, base.centre);
-          for (int t = 1; t < options_.axis_turns; ++t) {
-            const Rigid3d turned = cam_from_model * turnAbout(*axis_, 2.0 * M_PI * t / options_.axis_turns);
+          for (const Rigid3d& turn : candidate_turns_) {
+            const Rigid3d turned = cam_from_model * turn;
             const Eigen::Vector3d centre = turned * forest_.centre_in_model.cast<double>();
             // Marked as searched: the verification, not the votes, judged this rotation.
             p.candidates.push_back({Eigen::Quaternionf(turned.rotation.cast<float>()).normalized(), centre, true});
@@ -719,7 +729,7 @@ class Inference {
   const DetectorOptions& options_;
   const ObjectModel* model_;
   std::shared_ptr<const PoseSearchTable> search_table_;  // with DetectorOptions::pose_search
-  std::optional<RevolutionAxis> axis_;                    // with DetectorOptions::axis_turns
+  std::vector<Rigid3d> candidate_turns_;  // model_from_model: DetectorOptions::axis_turns, quarter_turns
   bool verify_now_ = false;
   std::mt19937_64 rng_;
   RotationKernel rotation_kernel_;

@@ -74,6 +74,10 @@ struct DetectorOptions {
   // more often than its turn, which only the handle shows. 0 or 1: off; no effect on other
   // objects.
   int axis_turns = 36;
+  // Beyond the paper, with the verification: likewise the chosen candidate's quarter, half and
+  // three-quarter turns about the model's principal axes (a carton's square section repeats
+  // under a quarter turn about its long axis: its misses were such turns, centre within 7 mm).
+  bool quarter_turns = true;
   // With verification, a final hypothesis is valid when its verification score reaches
   // min_verification and its vote score reaches min_vote_score (the votes then only need to
   // say "something is here"; measured: true poses verify at 0.66-0.85, false peaks at

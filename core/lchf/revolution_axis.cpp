@@ -170,6 +170,26 @@ std::optional<RevolutionAxis> revolutionAxisFor(const ObjectModel& model) {
   return axis;
 }
 
+std::vector<Rigid3d> principalQuarterTurns(const ObjectModel& model) {
+  const std::vector<Face> faces = surfaceSamples(model, 0.02 * model.bboxSize().cast<double>().norm());
+  if (faces.empty()) throw std::invalid_argument("principal turns: the mesh has no face of positive area");
+  double total_area = 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Face& f : faces) total_area += f.area, mean += f.area * f.centroid;
+  mean /= total_area;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Face& f : faces) scatter += f.area * (f.centroid - mean) * (f.centroid - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(scatter);
+  RevolutionAxis axis;
+  axis.point = model.bboxCentre().cast<double>();
+  std::vector<Rigid3d> turns;
+  for (int a = 0; a < 3; ++a) {
+    axis.direction = principal.eigenvectors().col(a).normalized();
+    for (int quarter = 1; quarter <= 3; ++quarter) turns.push_back(turnAbout(axis, 0.5 * M_PI * quarter));
+  }
+  return turns;
+}
+
 Rigid3d turnAbout(const RevolutionAxis& axis, double angle_rad) {
   const Eigen::Matrix3d r = Eigen::AngleAxisd(angle_rad, axis.direction).toRotationMatrix();
   return Rigid3d(r, axis.point - r * axis.point);

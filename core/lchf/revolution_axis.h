@@ -17,6 +17,7 @@
 // refined locally).
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -41,6 +42,12 @@ RevolutionAxis bestRevolutionAxis(const ObjectModel& model);
 // Built on first use per mesh content and kept for the process. Thread-safe.
 inline constexpr double kRevolutionMinSurfaceFraction = 0.7;
 std::optional<RevolutionAxis> revolutionAxisFor(const ObjectModel& model);
+
+// Quarter, half and three-quarter turns about each principal axis of the surface (area-weighted
+// scatter of the faces) through the bounding-box centre: 9 model_from_model transforms. A
+// box-like carton's shape repeats under some of them (its square section under a quarter turn
+// about its long axis, its gable under a half turn); only colour and small parts tell them apart.
+std::vector<Rigid3d> principalQuarterTurns(const ObjectModel& model);
 
 // The model-frame transform turning the model by `angle_rad` about the axis
 // (model_from_model: compose as cam_from_model * turn).
