@@ -33,8 +33,8 @@ run_set() {  # name, synth args..., then -- objects
   local r="$work/$name-results"
   mkdir -p "$r"
   # The paper's detector alone: one rotation mode per peak, no rendering, every leaf starting
-  # at p_fg = 1 (no background or colour priors).
-  "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --verify 0 --no-background-prior --out "$r/lchf-paper.csv" >/dev/null
+  # at p_fg = 1 (no background or colour priors), Eq. 9 undamped.
+  "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --verify 0 --no-background-prior --update-rate 1 --out "$r/lchf-paper.csv" >/dev/null
   # The default detector: with the rendering verification and the pose search.
   "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 0 --out "$r/lchf-no-iterations.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${forests_rgbd[@]}" --iterations 10 --out "$r/lchf.csv" >/dev/null
@@ -47,6 +47,9 @@ run_set() {  # name, synth args..., then -- objects
   "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 0 --out "$r/lchf-in-plane-no-iterations.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 10 --out "$r/lchf-in-plane.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 10 --verify-iterations --out "$r/lchf-in-plane-verified.csv" >/dev/null
+  # What the turns about the axis (cups) and the quarter turns (cartons) do: the in-plane row
+  # without them.
+  "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 0 --axis-turns 0 --no-quarter-turns --out "$r/lchf-in-plane-no-turns-no-iterations.csv" >/dev/null
   # What the leaves' background and colour priors do: the in-plane rows without them.
   "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 0 --no-background-prior --out "$r/lchf-in-plane-no-priors-no-iterations.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 10 --no-background-prior --out "$r/lchf-in-plane-no-priors.csv" >/dev/null
@@ -55,6 +58,7 @@ run_set() {  # name, synth args..., then -- objects
   echo "== $name"
   local all=("$r/lchf.csv" "$r/lchf-no-iterations.csv" "$r/lchf-paper.csv" "$r/lchf-rgb.csv" "$r/lchf-depth.csv"
              "$r/lchf-in-plane.csv" "$r/lchf-in-plane-no-iterations.csv" "$r/lchf-in-plane-verified.csv"
+             "$r/lchf-in-plane-no-turns-no-iterations.csv"
              "$r/lchf-in-plane-no-priors.csv" "$r/lchf-in-plane-no-priors-no-iterations.csv"
              "$r/linemod.csv" "$r/ppf.csv")
   "$lchf" eval --dataset "$set" --all-images --out "$out/$name" --results "${all[@]}"

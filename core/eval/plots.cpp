@@ -55,11 +55,12 @@ void legend(cv::Mat& img, const std::vector<std::string>& names) {
 }  // namespace
 
 cv::Scalar seriesColour(int k) {
-  // Tableau 10 (BGR) and two darker ones: twelve methods on one chart before a colour repeats.
+  // Tableau 10 (BGR), two darker ones and a light green: thirteen methods on one chart before a
+  // colour repeats.
   static const cv::Scalar colours[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44},  {40, 39, 214},  {189, 103, 148},
                                        {75, 86, 140},  {194, 119, 227}, {127, 127, 127}, {34, 189, 188}, {207, 190, 23},
-                                       {30, 30, 30},   {0, 90, 150}};
-  return colours[k % 12];
+                                       {30, 30, 30},   {0, 90, 150},   {140, 220, 140}};
+  return colours[k % 13];
 }
 
 cv::Mat drawPrCurves(const std::string& title, const std::vector<CurveSeries>& series, cv::Size size) {

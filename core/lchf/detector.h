@@ -41,8 +41,11 @@ struct DetectorOptions {
   // its votes, is not valid next round and drops further (the inspector shows it: the true
   // joystick found at iteration 0 was gone by iteration 10). Measured on a generated joystick
   // set (18 instances): F1 0.24 without iterations, 0.33 with 10 at rate 1, 0.50 at rate 0.5,
-  // 0.44 at 0.25; on a second set 0.33 / 0.35 / 0.35.
-  double foreground_update_rate = 0.5;
+  // 0.44 at 0.25; on a second set 0.33 / 0.35 / 0.35. With the verification, the axis and
+  // quarter turns (8 in-plane turns, 20 peaks, 10 iterations), mean F1 at 0.5 / 0.25 / without
+  // iterations: bin-picking benchmark 0.604 / 0.653 / 0.640, bin-picking tuning set 0.539 /
+  // 0.616 / 0.611, household 0.658 / 0.666 / 0.671: 0.25.
+  double foreground_update_rate = 0.25;
   // Beyond the paper: in-plane rotation search. The forest is trained from views with one
   // camera roll, so an object turned about the viewing ray (lying in a bin, or on its side on
   // a table at any yaw) matches no template. With n > 1 every patch also goes down the forest

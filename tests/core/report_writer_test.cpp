@@ -57,10 +57,10 @@ TEST(ReportWriter, WritesTablesDataAndCharts) {
   }
 }
 
-TEST(Plots, TwelveMethodsGetTwelveColours) {
-  // make results compares twelve methods on one chart.
-  for (int a = 0; a < 12; ++a)
-    for (int b = a + 1; b < 12; ++b) EXPECT_GT(cv::norm(seriesColour(a) - seriesColour(b)), 30.0) << a << " " << b;
+TEST(Plots, ThirteenMethodsGetThirteenColours) {
+  // make results compares thirteen methods on one chart.
+  for (int a = 0; a < 13; ++a)
+    for (int b = a + 1; b < 13; ++b) EXPECT_GT(cv::norm(seriesColour(a) - seriesColour(b)), 30.0) << a << " " << b;
 }
 
 TEST(Plots, BarHeightsFollowTheValues) {
