@@ -29,7 +29,7 @@ add_library(lchf_core STATIC
   lchf/patch_probe.cpp
   lchf/verification.cpp
   lchf/pose_search.cpp
-  lchf/revolution_axis.cpp
+  lchf/near_symmetry.cpp
   lchf/votes.cpp
   lchf/training_data.cpp
   lchf/forest.cpp

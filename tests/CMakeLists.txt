@@ -49,7 +49,7 @@ add_executable(core_tests
   core/vsd_test.cpp
   core/pose_search_test.cpp
   core/background_prior_test.cpp
-  core/revolution_axis_test.cpp
+  core/near_symmetry_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs opencv_videoio)

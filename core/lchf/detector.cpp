@@ -18,7 +18,7 @@
 #include "lchf/packed_tree.h"
 #include "lchf/patch_probe.h"
 #include "lchf/pose_search.h"
-#include "lchf/revolution_axis.h"
+#include "lchf/near_symmetry.h"
 #include "lchf/verification.h"
 #include "lchf/vote_kernels.h"
 #include "lchf/votes.h"

@@ -71,7 +71,7 @@ struct DetectorOptions {
   // spread. 0: the vote modes only.
   int pose_search = 4;
   // Beyond the paper, with the verification: for an object that is nearly a surface of
-  // revolution (a cup: lathe body and handle; lchf/revolution_axis.h), the chosen candidate of
+  // revolution (a cup: lathe body and handle; lchf/near_symmetry.h), the chosen candidate of
   // each peak turned about that axis in `axis_turns` even steps joins the candidates, and the
   // choice is made again. The votes and the pose search get a cup's place and tilt right far
   // more often than its turn, which only the handle shows. 0 or 1: off; no effect on other

@@ -1,4 +1,4 @@
-#include "lchf/revolution_axis.h"
+#include "lchf/near_symmetry.h"
 
 #include <cmath>
 #include <algorithm>

@@ -1,8 +1,10 @@
-#include "lchf/revolution_axis.h"
+#include "lchf/near_symmetry.h"
 
 #include <gtest/gtest.h>
 
 #include "eval/pose_error.h"
+#include "lchf/detector.h"
+#include "lchf/train_object.h"
 #include "lchf/modalities.h"
 #include "lchf/verification.h"
 #include "render/rasterizer.h"
@@ -185,6 +187,47 @@ TEST(PrincipalQuarterTurns, TurnAboutTheBoxCentreAndRecoverACartonsQuarterTurn) 
   std::vector<Rigid3d> candidates = {start};
   for (const Rigid3d& turn : turns) candidates.push_back(start * turn);
   EXPECT_LT(eval::addError(points, chosenAmong(carton, candidates, scene), truth), 3.0);
+}
+
+// The detector with the turns: a cup alone in front of a wall, its handle in view, found by a
+// small forest (level-1 views, 2 trees) and verified; with the turns about its axis the best
+// hypothesis has the cup's turn (ADD within 0.1 x the diameter; measured 0.9 mm, 61 mm without
+// the turns), with or without them the place.
+TEST(DetectorTurns, TheCupsTurnIsRightWithTheTurnsAboutItsAxis) {
+  const ObjectModel cup = synth::bundledObject(1).model;
+  TrainRequest request;
+  request.obj_id = 1;
+  request.training.viewpoints.level = 1;
+  request.training.patch_stride_px = 12;
+  request.forest.trees = 2;
+  request.background_frames = 0;
+  const Forest forest = trainObjectForest(cup, request);
+  static const ObjectModel wall = test::makeBox(2000, 2000, 10);
+  const Eigen::Vector3d centre(40, 30, 750);
+  const Rigid3d truth = poseAt(cup, awkwardRotation(), centre);
+  const Modalities scene = frameOf({{&cup, truth}, {&wall, Rigid3d(Eigen::Matrix3d::Identity(), {0, 0, centre.z() + 150})}});
+  const std::vector<Eigen::Vector3f> points = eval::evaluationPoints(cup);
+  DetectorOptions options;
+  options.iterations = 0;
+  options.max_hypotheses = 3;
+  options.keep_trace = false;
+  auto best = [&](int axis_turns) {
+    options.axis_turns = axis_turns;
+    const DetectionResult r = detect(forest, scene, kCamera, options, &cup);
+    EXPECT_FALSE(r.hypotheses.empty());
+    return r.hypotheses.empty() ? Rigid3d() : r.hypotheses.front().cam_from_model;
+  };
+  const Rigid3d with_turns = best(36), without = best(0);
+  const double add_with = eval::addError(points, with_turns, truth), add_without = eval::addError(points, without, truth);
+  std::printf("cup ADD with the axis turns %.1f mm, without %.1f mm\n", add_with, add_without);
+  EXPECT_LT(add_with, 0.1 * cup.diameter());
+  // The place: the axis where it should be either way (the box centre, 12.5 mm off the axis,
+  // moves with the turn).
+  const Eigen::Vector3d on_axis = revolutionAxisFor(cup)->point;
+  EXPECT_LT((with_turns * on_axis - truth * on_axis).norm(), 15.0);
+  EXPECT_LT((without * on_axis - truth * on_axis).norm(), 15.0);
+  options.axis_turns = 361;
+  EXPECT_NE(options.validate().find("axis_turns"), std::string::npos);
 }
 
 }  // namespace lchf::detector
