@@ -1,7 +1,7 @@
 #include "lchf/near_symmetry.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <random>
@@ -49,9 +49,26 @@ std::vector<Face> surfaceSamples(const ObjectModel& model, double spacing) {
   return samples;
 }
 
+// The surface's total area and principal axes (eigenvectors of the area-weighted scatter of
+// the samples, by increasing spread).
+struct PrincipalAxes {
+  double total_area = 0.0;
+  Eigen::Matrix3d axes;  // columns
+};
+PrincipalAxes principalAxesOf(const std::vector<Face>& faces) {
+  PrincipalAxes p;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Face& f : faces) p.total_area += f.area, mean += f.area * f.centroid;
+  mean /= p.total_area;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Face& f : faces) scatter += f.area * (f.centroid - mean) * (f.centroid - mean).transpose();
+  p.axes = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors();
+  return p;
+}
+
 struct AxisFit {
   Eigen::Vector3d point;
-  double smooth_score = 0.0;   // sum of area x max(0, 1 - (r / tol)^2), over the total area
+  double smooth_score = 0.0;   // sum of area x max(0, 1 - (r / tol)^2) over the side (non-cap) area
   double surface_fraction = 0.0;
 };
 
@@ -114,18 +131,13 @@ RevolutionAxis bestRevolutionAxis(const ObjectModel& model) {
   const double tolerance = 0.02 * model.bboxSize().cast<double>().norm();
   const std::vector<Face> faces = surfaceSamples(model, tolerance);
   if (faces.empty()) throw std::invalid_argument("revolution axis: the mesh has no face of positive area");
-  double total_area = 0.0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Face& f : faces) total_area += f.area, mean += f.area * f.centroid;
-  mean /= total_area;
+  const PrincipalAxes principal = principalAxesOf(faces);
+  const double total_area = principal.total_area;
   const Eigen::Vector3d origin = model.bboxCentre().cast<double>();
   // Candidate directions: the sphere (~8 degrees apart), the model axes and the principal
   // axes of the surface (lathes are usually modelled along one of them).
   std::vector<Eigen::Vector3d> directions = icosahedronVertices(3);
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Face& f : faces) scatter += f.area * (f.centroid - mean) * (f.centroid - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(scatter);
-  for (int a = 0; a < 3; ++a) directions.push_back(Eigen::Vector3d::Unit(a)), directions.push_back(principal.eigenvectors().col(a));
+  for (int a = 0; a < 3; ++a) directions.push_back(Eigen::Vector3d::Unit(a)), directions.push_back(principal.axes.col(a));
   Eigen::Vector3d best_d = directions.front();
   AxisFit best = fitAxisPoint(faces, best_d, origin, tolerance, total_area);
   for (const Eigen::Vector3d& d : directions) {
@@ -173,18 +185,12 @@ std::optional<RevolutionAxis> revolutionAxisFor(const ObjectModel& model) {
 std::vector<Rigid3d> principalQuarterTurns(const ObjectModel& model) {
   const std::vector<Face> faces = surfaceSamples(model, 0.02 * model.bboxSize().cast<double>().norm());
   if (faces.empty()) throw std::invalid_argument("principal turns: the mesh has no face of positive area");
-  double total_area = 0.0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const Face& f : faces) total_area += f.area, mean += f.area * f.centroid;
-  mean /= total_area;
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  for (const Face& f : faces) scatter += f.area * (f.centroid - mean) * (f.centroid - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(scatter);
+  const PrincipalAxes principal = principalAxesOf(faces);
   RevolutionAxis axis;
   axis.point = model.bboxCentre().cast<double>();
   std::vector<Rigid3d> turns;
   for (int a = 0; a < 3; ++a) {
-    axis.direction = principal.eigenvectors().col(a).normalized();
+    axis.direction = principal.axes.col(a).normalized();
     for (int quarter = 1; quarter <= 3; ++quarter) turns.push_back(turnAbout(axis, 0.5 * M_PI * quarter));
   }
   return turns;

@@ -33,7 +33,7 @@ double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Mo
   // Appearance on the render's own crop (cheap: the object's box only).
   const cv::Rect crop = (box + cv::Size(4, 4) - cv::Point(2, 2)) & cv::Rect(0, 0, k.width, k.height);
   // Rendered features the image cannot show: where a measured surface lies in front of the
-  // render (an occluder), widened by the spreading so the outline of the hidden part goes too.
+  // render (an occluder), widened by two pixels so the outline of the hidden part goes too.
   // Counting them would let a pose score by where it puts the parts an occluder hides (a cup's
   // handle turned behind a neighbour gained or lost appearance there, and the rotations that
   // hide the handle no longer tied).
