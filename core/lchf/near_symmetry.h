@@ -17,7 +17,6 @@
 //
 // Quarter turns about the principal axes: a box-like carton's square section repeats under a
 // quarter turn about its long axis, its shape under a half turn.
-#include <memory>
 #include <optional>
 #include <vector>
 
@@ -40,7 +39,7 @@ struct RevolutionAxis {
 // Throws std::invalid_argument for a mesh without faces of positive area.
 RevolutionAxis bestRevolutionAxis(const ObjectModel& model);
 
-// The axis when at least `min_surface_fraction` of the surface turns about it; else none.
+// The axis when at least kRevolutionMinSurfaceFraction of the surface turns about it; else none.
 // Built on first use per mesh content and kept for the process. Thread-safe.
 inline constexpr double kRevolutionMinSurfaceFraction = 0.7;
 std::optional<RevolutionAxis> revolutionAxisFor(const ObjectModel& model);

@@ -15,6 +15,9 @@
 namespace lchf::detector {
 namespace {
 
+using test::awkwardRotation;
+using test::poseAt;
+
 const Intrinsics kCamera{575.0, 575.0, 319.5, 239.5, 640, 480};
 
 double distanceToLine(const Eigen::Vector3d& p, const RevolutionAxis& axis) {
@@ -38,18 +41,6 @@ Modalities frameOf(const std::vector<RenderInstance>& instances) {
   options.want_colour = true;
   const RenderResult r = render(kCamera, instances, options);
   return computeModalities(r.colour, r.depth_mm, kCamera);
-}
-
-Rigid3d poseAt(const ObjectModel& model, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& centre) {
-  return Rigid3d(rotation, centre - rotation * model.bboxCentre().cast<double>());
-}
-
-// Tilted towards the camera and turned about the ray: a pose no training view shows exactly
-// (the cup's handle to the right, a little towards the camera).
-Eigen::Matrix3d awkwardRotation() {
-  return (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(2.1, Eigen::Vector3d::UnitX()) *
-          Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()))
-      .toRotationMatrix();
 }
 
 // What the detector does with a place's candidates: the one with the best verification score x

@@ -11,11 +11,10 @@
 namespace lchf::detector {
 namespace {
 
-const Intrinsics kCamera{575.0, 575.0, 319.5, 239.5, 640, 480};
+using test::awkwardRotation;
+using test::poseAt;
 
-Rigid3d poseAt(const ObjectModel& model, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& centre) {
-  return Rigid3d(rotation, centre - rotation * model.bboxCentre().cast<double>());
-}
+const Intrinsics kCamera{575.0, 575.0, 319.5, 239.5, 640, 480};
 
 // A frame of `model` at `cam_from_model` in front of a grey wall 150 mm behind its centre.
 Modalities sceneWith(const ObjectModel& model, const Rigid3d& cam_from_model) {
@@ -28,15 +27,6 @@ Modalities sceneWith(const ObjectModel& model, const Rigid3d& cam_from_model) {
   m.depth_mm = r.depth_mm;
   m.colour = r.colour;
   return m;
-}
-
-// Upright in the image (the model's z up), tilted 30 degrees towards the camera, turned about
-// its own axis by 17 degrees (the cup's handle on the right, a little towards the camera) and
-// about the viewing ray by 29 degrees: a pose no table view shows exactly.
-Eigen::Matrix3d awkwardRotation() {
-  return (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(2.1, Eigen::Vector3d::UnitX()) *
-          Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()))
-      .toRotationMatrix();
 }
 
 }  // namespace

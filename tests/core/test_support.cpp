@@ -44,4 +44,14 @@ ObjectModel makeBox(float sx, float sy, float sz) {
   return m;
 }
 
+Rigid3d poseAt(const ObjectModel& model, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& centre) {
+  return Rigid3d(rotation, centre - rotation * model.bboxCentre().cast<double>());
+}
+
+Eigen::Matrix3d awkwardRotation() {
+  return (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(2.1, Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()))
+      .toRotationMatrix();
+}
+
 }  // namespace lchf::test

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "geometry/rigid3d.h"
 #include "model/object_model.h"
 #include "util/error.h"
 
@@ -29,6 +30,14 @@ void writeText(const std::filesystem::path& path, const std::string& text);
 
 // An axis-aligned box centred at the origin, 12 outward-facing triangles.
 ObjectModel makeBox(float sx, float sy, float sz);
+
+// cam_from_model placing the model's bounding-box centre at `centre` (camera frame) with `rotation`.
+Rigid3d poseAt(const ObjectModel& model, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& centre);
+
+// Upright in the image (the model's z up), tilted 30 degrees towards the camera, turned about
+// its own axis by 17 degrees (the cup's handle on the right, a little towards the camera) and
+// about the viewing ray by 29 degrees: a pose no table view shows exactly.
+Eigen::Matrix3d awkwardRotation();
 
 }  // namespace lchf::test
 
