@@ -50,6 +50,8 @@ run_set() {  # name, synth args..., then -- objects
   # What the turns about the axis (cups) and the quarter turns (cartons) do: the in-plane row
   # without them.
   "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 0 --axis-turns 0 --no-quarter-turns --out "$r/lchf-in-plane-no-turns-no-iterations.csv" >/dev/null
+  # What explaining away does (instances side by side in the pile): the in-plane row without it.
+  "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 0 --explain-away 0 --out "$r/lchf-in-plane-no-explaining-away-no-iterations.csv" >/dev/null
   # What the leaves' background and colour priors do: the in-plane rows without them.
   "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 0 --no-background-prior --out "$r/lchf-in-plane-no-priors-no-iterations.csv" >/dev/null
   "$lchf" detect --dataset "$set" "${in_plane[@]}" --iterations 10 --no-background-prior --out "$r/lchf-in-plane-no-priors.csv" >/dev/null
@@ -58,7 +60,7 @@ run_set() {  # name, synth args..., then -- objects
   echo "== $name"
   local all=("$r/lchf.csv" "$r/lchf-no-iterations.csv" "$r/lchf-paper.csv" "$r/lchf-rgb.csv" "$r/lchf-depth.csv"
              "$r/lchf-in-plane.csv" "$r/lchf-in-plane-no-iterations.csv" "$r/lchf-in-plane-verified.csv"
-             "$r/lchf-in-plane-no-turns-no-iterations.csv"
+             "$r/lchf-in-plane-no-turns-no-iterations.csv" "$r/lchf-in-plane-no-explaining-away-no-iterations.csv"
              "$r/lchf-in-plane-no-priors.csv" "$r/lchf-in-plane-no-priors-no-iterations.csv"
              "$r/linemod.csv" "$r/ppf.csv")
   "$lchf" eval --dataset "$set" --all-images --out "$out/$name" --results "${all[@]}"

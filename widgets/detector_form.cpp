@@ -48,6 +48,9 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
                                  "that join the verified candidates (0 = the vote modes only); for piles");
   axis_turns_ = intField(0, 360, "With verification: for an object that is nearly a surface of revolution (a cup), the "
                                  "chosen pose turned about its axis in n steps joins the candidates (0 = off)");
+  explain_away_ = intField(0, 10, "With verification: passes in which the patches on pixels the valid hypotheses explain "
+                                 "stop voting and the peaks of the remaining votes are verified too (instances side by "
+                                 "side in a pile; 0 = off)");
   verify_iterations_ = new QCheckBox;
   verify_iterations_->setToolTip("Verify in every iteration, so only verified hypotheses label foreground (about 5x slower)");
   in_plane_search_ = new QComboBox;
@@ -71,13 +74,14 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   form->addRow("Min verification", min_verification_);
   form->addRow("Pose search", pose_search_);
   form->addRow("Turns about the axis", axis_turns_);
+  form->addRow("Explaining away", explain_away_);
   form->addRow("Verify every iteration", verify_iterations_);
   form->addRow("In-plane search", in_plane_search_);
   form->addRow("Background priors", background_prior_);
   form->addRow("ICP refinement", icp_);
   form->addRow("Seed", seed_);
   setOptions({});
-  for (QSpinBox* box : {iterations_, trees_, trees_per_iteration_, hypotheses_, stride_, verify_, pose_search_, axis_turns_, seed_}) {
+  for (QSpinBox* box : {iterations_, trees_, trees_per_iteration_, hypotheses_, stride_, verify_, pose_search_, axis_turns_, explain_away_, seed_}) {
     connect(box, &QSpinBox::valueChanged, this, &DetectorForm::changed);
   }
   for (QDoubleSpinBox* box : {min_score_, min_verification_, update_rate_}) connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
@@ -97,6 +101,7 @@ detector::DetectorOptions DetectorForm::options() const {
   o.min_verification = min_verification_->value();
   o.pose_search = pose_search_->value();
   o.axis_turns = axis_turns_->value();
+  o.explain_away_passes = explain_away_->value();
   o.verify_iterations = verify_iterations_->isChecked();
   o.in_plane_search = in_plane_search_->currentData().toInt();
   o.background_prior = background_prior_->isChecked();
@@ -117,6 +122,7 @@ void DetectorForm::setOptions(const detector::DetectorOptions& o) {
   min_verification_->setValue(o.min_verification);
   pose_search_->setValue(o.pose_search);
   axis_turns_->setValue(o.axis_turns);
+  explain_away_->setValue(o.explain_away_passes);
   verify_iterations_->setChecked(o.verify_iterations);
   in_plane_search_->setCurrentIndex(std::max(0, in_plane_search_->findData(o.in_plane_search)));
   background_prior_->setChecked(o.background_prior);

@@ -36,6 +36,7 @@ class DetectorForm : public QWidget {
   QSpinBox* verify_ = nullptr;
   QSpinBox* pose_search_ = nullptr;
   QSpinBox* axis_turns_ = nullptr;
+  QSpinBox* explain_away_ = nullptr;
   QCheckBox* verify_iterations_ = nullptr;
   QComboBox* in_plane_search_ = nullptr;
   QDoubleSpinBox* min_verification_ = nullptr;

@@ -110,6 +110,10 @@ std::function<int()> addDetectCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-quarter-turns", [o](int64_t) { o->detector.quarter_turns = false; },
                 "with --verify: do not try the chosen pose's quarter turns about the model's principal axes");
+  cmd->add_option("--explain-away", o->detector.explain_away_passes,
+                  "with --verify: passes in which the patches on pixels the valid hypotheses explain stop voting and "
+                  "the remaining votes' peaks are verified too (0: off)")
+      ->capture_default_str();
   cmd->add_option("--min-verification", o->detector.min_verification, "with --verify: verification score a hypothesis needs to be valid")->capture_default_str();
   cmd->add_flag("--verify-iterations", o->detector.verify_iterations,
                 "with --verify: verify in every iteration, so only verified hypotheses label foreground (about 5x slower)");

@@ -15,6 +15,8 @@ struct CurveSeries {
   std::vector<cv::Point2d> points;  // (recall, precision) in [0, 1]
 };
 
+// Every chart's `size` is without its legend's extra width: the image grows to the right when
+// the series' names are too long for the default legend column (names are never cut).
 cv::Mat drawPrCurves(const std::string& title, const std::vector<CurveSeries>& series, cv::Size size = {640, 480});
 
 // values[m][g]: method m's value for group g, in [0, 1].

@@ -42,6 +42,8 @@ std::string DetectorOptions::validate() const {
   if (verify_rotations < 0 || verify_rotations > 20) return "verify_rotations: must be 0 to 20";
   if (pose_search < 0 || pose_search > 20) return "pose_search: must be 0 to 20";
   if (axis_turns < 0 || axis_turns > 360) return "axis_turns: must be 0 to 360";
+  if (explain_away_passes < 0 || explain_away_passes > 10) return "explain_away_passes: must be 0 to 10";
+  if (!(explained_overlap >= 0.0 && explained_overlap <= 1.0)) return "explained_overlap: must be in [0, 1]";
   if (in_plane_search != 1 && in_plane_search != 2 && in_plane_search != 4 && in_plane_search != 8)
     return "in_plane_search: must be 1, 2, 4 or 8";
   if (!(min_verification >= 0.0 && min_verification <= 1.0)) return "min_verification: must be in [0, 1]";
@@ -299,6 +301,19 @@ class Inference {
   // under wrong turns bias the peak of the right one; measured on the joystick scene).
 
   void castVotes(const std::vector<int>& voting, VoteMaps* maps) {
+    const float per_tree = 1.0f / static_cast<float>(voting.size());
+    for (int t : voting) {
+      const std::vector<float>& p_fg = p_fg_[t];
+      const std::vector<Vote>& votes = votes_[t];
+      std::vector<float>& weights = weights_[t];
+      for (size_t i = 0; i < votes.size(); ++i)
+        weights[i] = p_fg[votes[i].leaf] * votes[i].mode_weight * per_tree;  // Eq. 6-7: p(E | fg) p(fg), averaged over trees
+    }
+    accumulateVotes(voting, maps);
+  }
+
+  // The maps from the voting trees' current weights.
+  void accumulateVotes(const std::vector<int>& voting, VoteMaps* maps) {
     std::vector<float*> mass(rotations_), depth(rotations_);
     maps->raw.resize(rotations_), maps->depth.resize(rotations_), maps->mass.resize(rotations_);
     for (int r = 0; r < rotations_; ++r) {
@@ -309,18 +324,14 @@ class Inference {
       mass[r] = maps->raw[r].ptr<float>();
       depth[r] = maps->depth[r].ptr<float>();
     }
-    const float per_tree = 1.0f / static_cast<float>(voting.size());
     for (int t : voting) {
-      const std::vector<float>& p_fg = p_fg_[t];
       const std::vector<Vote>& votes = votes_[t];
-      std::vector<float>& weights = weights_[t];
+      const std::vector<float>& weights = weights_[t];
       for (size_t i = 0; i < votes.size(); ++i) {
         const Vote& c = votes[i];
-        const float w = p_fg[c.leaf] * c.mode_weight * per_tree;  // Eq. 6-7: p(E | fg) p(fg), averaged over trees
         const int turn = turnOf(c.patch);
-        weights[i] = w;
-        mass[turn][c.pixel] += w;
-        depth[turn][c.pixel] += w * c.centre.z();
+        mass[turn][c.pixel] += weights[i];
+        depth[turn][c.pixel] += weights[i] * c.centre.z();
       }
     }
     // Only the mass is smoothed: the depth of a peak is read from the raw sums around it
@@ -539,8 +550,95 @@ class Inference {
   // The peaks are independent once found: their mean shifts, and then every verification
   // render, run in parallel (each peak its own random stream, so results do not depend on
   // the scheduling).
-  std::vector<Hypothesis> localise(const std::vector<int>& voting, int round, const VoteMaps& maps) {
-    // The N strongest peaks over every turn's map.
+  std::vector<Hypothesis> localise(const std::vector<int>& voting, int round, VoteMaps& maps) {
+    const bool verify = verify_now_ && model_ != nullptr && options_.verify_rotations > 0;
+    std::vector<std::vector<int>> supports;  // patches supporting each hypothesis
+    std::vector<Hypothesis> kept = strongestApart(hypothesesAt(voting, round, 0, verify, maps, &supports), &supports);
+    if (verify) {
+      // Beyond the paper: explaining away. Side by side in a pile, two instances' peaks lie
+      // closer than the suppression disc, and the stronger hides the other. The pixels the
+      // valid hypotheses explain lose their patches' votes, the maps are built again from the
+      // rest and their peaks verified; a new hypothesis is kept when most of what it explains
+      // was not explained yet (each new one then counts as explained for the next).
+      for (int pass = 1; pass <= options_.explain_away_passes; ++pass) {
+        Stopwatch marking;
+        cv::Mat explained = cv::Mat::zeros(image_.depth_mm.size(), CV_8U);
+        RenderResult buffer;
+        for (const Hypothesis& h : kept)
+          if (h.valid) markExplainedPixels(*model_, h.cam_from_model, image_.depth_mm, k_, options_.verify_tolerance_mm, &buffer, &explained);
+        verification_seconds_ += marking.lap();
+        if (!silenceExplainedPatches(voting, explained)) break;
+        accumulateVotes(voting, &maps);
+        std::vector<std::vector<int>> more_supports;
+        std::vector<Hypothesis> more = hypothesesAt(voting, round, pass, verify, maps, &more_supports);
+        bool added = false;
+        marking.lap();
+        for (size_t i : byScore(more)) {
+          if (!more[i].valid) continue;
+          cv::Mat trial = explained.clone();
+          long already = 0;
+          const long count = markExplainedPixels(*model_, more[i].cam_from_model, image_.depth_mm, k_, options_.verify_tolerance_mm,
+                                                 &buffer, &trial, &already);
+          if (count == 0 || already > options_.explained_overlap * count) continue;
+          explained = trial;
+          kept.push_back(more[i]);
+          supports.push_back(std::move(more_supports[i]));
+          added = true;
+        }
+        verification_seconds_ += marking.lap();
+        if (!added) break;
+      }
+    }
+    // Sorted by score, with their supports.
+    std::vector<Hypothesis> sorted;
+    std::vector<std::vector<int>> sorted_supports;
+    for (size_t i : byScore(kept)) sorted.push_back(std::move(kept[i])), sorted_supports.push_back(std::move(supports[i]));
+    hypothesis_support_ = std::move(sorted_supports);
+    return sorted;
+  }
+
+  // Zeroes the weights of the votes cast by patches on `explained` pixels; false when none
+  // had weight.
+  bool silenceExplainedPatches(const std::vector<int>& voting, const cv::Mat& explained) {
+    bool any = false;
+    for (int t : voting) {
+      const std::vector<Vote>& votes = votes_[t];
+      std::vector<float>& weights = weights_[t];
+      for (size_t i = 0; i < votes.size(); ++i) {
+        if (weights[i] == 0.0f || !explained.at<uint8_t>(patchOf(votes[i].patch).pixel)) continue;
+        weights[i] = 0.0f;
+        any = true;
+      }
+    }
+    return any;
+  }
+
+  static std::vector<size_t> byScore(const std::vector<Hypothesis>& h) {
+    std::vector<size_t> order(h.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return h[a].score > h[b].score; });
+    return order;
+  }
+
+  // Two peaks on the same object: keep the stronger (with its support).
+  std::vector<Hypothesis> strongestApart(const std::vector<Hypothesis>& out, std::vector<std::vector<int>>* supports) const {
+    std::vector<Hypothesis> kept;
+    std::vector<std::vector<int>> kept_support;
+    for (size_t i : byScore(out)) {
+      bool duplicate = false;
+      for (const Hypothesis& k : kept) duplicate |= (k.centre_in_cam - out[i].centre_in_cam).norm() < 0.5 * forest_.diameter_mm;
+      if (duplicate) continue;
+      kept.push_back(out[i]);
+      kept_support.push_back(std::move((*supports)[i]));
+    }
+    *supports = std::move(kept_support);
+    return kept;
+  }
+
+  // One hypothesis per peak of `maps` (the strongest over every turn's map), and the patches
+  // supporting each (for Eq. 8).
+  std::vector<Hypothesis> hypothesesAt(const std::vector<int>& voting, int round, int pass, bool verify, const VoteMaps& maps,
+                                       std::vector<std::vector<int>>* supports) {
     std::vector<Peak> peaks;
     for (int r = 0; r < rotations_; ++r) {
       std::vector<Peak> more = findPeaks(maps.mass[r], maps.raw[r], maps.depth[r], r);
@@ -548,10 +646,9 @@ class Inference {
     }
     std::stable_sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.mass > b.mass; });
     if (static_cast<int>(peaks.size()) > options_.max_hypotheses) peaks.resize(options_.max_hypotheses);
-    const bool verify = verify_now_ && model_ != nullptr && options_.verify_rotations > 0;
     const int wanted = verify ? options_.verify_rotations : 1;
     tbb::parallel_for(size_t(0), peaks.size(), [&](size_t n) {
-      std::mt19937_64 rng(options_.seed * 1000003u + static_cast<uint64_t>(round) * 1009u + n);
+      std::mt19937_64 rng(options_.seed * 1000003u + static_cast<uint64_t>(round) * 1009u + static_cast<uint64_t>(pass) * 100003u + n);
       shiftToMode(voting, wanted, verify, rng, &peaks[n]);
     });
     if (verify) {
@@ -587,7 +684,7 @@ class Inference {
     const double rot_sigma = options_.rotation_bandwidth_deg * M_PI / 180.0;
     const double cos_half_agreeing = std::cos(0.5 * std::min(1.5 * rot_sigma, M_PI));
     std::vector<Hypothesis> out;
-    std::vector<std::vector<int>> supports;  // patches supporting each of `out`
+    supports->clear();
     for (Peak& p : peaks) {
       if (!p.found) continue;
       size_t chosen = 0;
@@ -617,23 +714,9 @@ class Inference {
       hyp.valid = verify ? agreement >= options_.min_verification && hyp.vote_score >= options_.min_vote_score
                          : hyp.vote_score >= options_.min_score;
       out.push_back(hyp);
-      supports.push_back(std::move(agreeing));  // remembered for Eq. 8
+      supports->push_back(std::move(agreeing));  // remembered for Eq. 8
     }
-    // Two peaks on the same object: keep the stronger.
-    std::vector<size_t> order(out.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return out[a].score > out[b].score; });
-    std::vector<Hypothesis> kept;
-    std::vector<std::vector<int>> kept_support;
-    for (size_t i : order) {
-      bool duplicate = false;
-      for (const Hypothesis& k : kept) duplicate |= (k.centre_in_cam - out[i].centre_in_cam).norm() < 0.5 * forest_.diameter_mm;
-      if (duplicate) continue;
-      kept.push_back(out[i]);
-      kept_support.push_back(std::move(supports[i]));
-    }
-    hypothesis_support_ = std::move(kept_support);
-    return kept;
+    return out;
   }
 
   // Eq. 8: a patch is foreground when it voted for a valid hypothesis and lies within the

@@ -81,6 +81,15 @@ struct DetectorOptions {
   // three-quarter turns about the model's principal axes (a carton's square section repeats
   // under a quarter turn about its long axis: its misses were such turns, centre within 7 mm).
   bool quarter_turns = true;
+  // Beyond the paper, with the verification: explaining away. After the peaks are verified,
+  // the patches on pixels the valid hypotheses explain (rendered, measured depth within the
+  // tolerance) stop voting, the peaks of the remaining votes are verified too, and a new valid
+  // hypothesis is kept when at most `explained_overlap` of the pixels it explains were
+  // explained already; `explain_away_passes` such passes at most (0: off). In a pile the
+  // peaks of instances side by side lie closer than the suppression disc and the stronger hid
+  // the other.
+  int explain_away_passes = 1;
+  double explained_overlap = 0.5;
   // With verification, a final hypothesis is valid when its verification score reaches
   // min_verification and its vote score reaches min_vote_score (the votes then only need to
   // say "something is here"; measured: true poses verify at 0.66-0.85, false peaks at

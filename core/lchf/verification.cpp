@@ -82,4 +82,26 @@ double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Mo
   return depth * (0.5 * appearance + 0.5 * colour);
 }
 
+long markExplainedPixels(const ObjectModel& model, const Rigid3d& cam_from_model, const cv::Mat& depth_mm,
+                         const Intrinsics& k, double tolerance_mm, RenderResult* buffer, cv::Mat* mask, long* already) {
+  RenderResult& render = *buffer;
+  renderInto(k, {{&model, cam_from_model}}, RenderOptions{}, &render);
+  const cv::Rect box = render.drawn;
+  long explained = 0, before = 0;
+  const float tol = static_cast<float>(tolerance_mm);
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const float* rendered = render.depth_mm.ptr<float>(y);
+    const float* measured = depth_mm.ptr<float>(y);
+    uint8_t* m = mask->ptr<uint8_t>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (!(rendered[x] > 0.0f) || !(measured[x] > 0.0f) || std::abs(measured[x] - rendered[x]) > tol) continue;
+      ++explained;
+      before += m[x] != 0;
+      m[x] = 255;
+    }
+  }
+  if (already != nullptr) *already = before;
+  return explained;
+}
+
 }  // namespace lchf::detector

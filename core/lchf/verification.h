@@ -25,4 +25,11 @@ double verificationScore(const ObjectModel& model, const Rigid3d& cam_from_model
                          const Intrinsics& intrinsics, const ModalityOptions& modalities, double tolerance_mm,
                          RenderResult* buffer, long* explained = nullptr);
 
+// Sets to 255 in `mask` (CV_8U, the image's size) the pixels the pose explains: rendered, with
+// a measured depth within `tolerance_mm` of the render's. Returns how many there are and, in
+// `already` (optional), how many of them were set in `mask` before.
+long markExplainedPixels(const ObjectModel& model, const Rigid3d& cam_from_model, const cv::Mat& depth_mm,
+                         const Intrinsics& intrinsics, double tolerance_mm, RenderResult* buffer, cv::Mat* mask,
+                         long* already = nullptr);
+
 }  // namespace lchf::detector

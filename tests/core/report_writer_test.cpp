@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "eval/plots.h"
 #include "eval/report_writer.h"
@@ -57,10 +58,24 @@ TEST(ReportWriter, WritesTablesDataAndCharts) {
   }
 }
 
-TEST(Plots, ThirteenMethodsGetThirteenColours) {
-  // make results compares thirteen methods on one chart.
-  for (int a = 0; a < 13; ++a)
-    for (int b = a + 1; b < 13; ++b) EXPECT_GT(cv::norm(seriesColour(a) - seriesColour(b)), 30.0) << a << " " << b;
+TEST(Plots, FourteenMethodsGetFourteenColours) {
+  // make results compares fourteen methods on one chart.
+  for (int a = 0; a < 14; ++a)
+    for (int b = a + 1; b < 14; ++b) EXPECT_GT(cv::norm(seriesColour(a) - seriesColour(b)), 30.0) << a << " " << b;
+}
+
+TEST(Plots, TheLegendShowsWholeNames) {
+  // Names that differ only at their ends (as the results' rows do) are drawn whole: the image
+  // grows to the right and ink reaches past the chart's default width.
+  const std::vector<std::string> names = {"lchf-in-plane-no-turns-no-iterations", "lchf-in-plane-no-priors-no-iterations"};
+  const cv::Mat bars = drawGroupedBars("t", {"a"}, names, {{0.5}, {0.6}});
+  ASSERT_GT(bars.cols, 720);
+  cv::Mat gray, ink;
+  cv::cvtColor(bars, gray, cv::COLOR_BGR2GRAY);
+  cv::threshold(gray, ink, 100, 255, cv::THRESH_BINARY_INV);
+  EXPECT_GT(cv::countNonZero(ink.colRange(720, bars.cols)), 20);
+  const cv::Mat short_names = drawGroupedBars("t", {"a"}, {"m0", "m1"}, {{0.5}, {0.6}});
+  EXPECT_EQ(short_names.cols, 720);
 }
 
 TEST(Plots, BarHeightsFollowTheValues) {
