@@ -31,12 +31,14 @@ add_library(lchf_core STATIC
   lchf/pose_search.cpp
   lchf/near_symmetry.cpp
   lchf/votes.cpp
+  lchf/vote_peaks.cpp
   lchf/training_data.cpp
   lchf/forest.cpp
   lchf/forest_io.cpp
   lchf/background_prior.cpp
   lchf/leaf_colour.cpp
   lchf/detector.cpp
+  lchf/detector_options.cpp
   lchf/trace_io.cpp
   lchf/icp_refine.cpp
   lchf/train_object.cpp

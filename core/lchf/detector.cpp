@@ -21,36 +21,13 @@
 #include "lchf/near_symmetry.h"
 #include "lchf/verification.h"
 #include "lchf/vote_kernels.h"
+#include "lchf/vote_peaks.h"
 #include "lchf/votes.h"
 #include "util/stopwatch.h"
 #include "lchf/training_data.h"
 #include "render/rasterizer.h"
 
 namespace lchf::detector {
-
-std::string DetectorOptions::validate() const {
-  if (stride_px < 1 || stride_px > 64) return "stride_px: must be 1 to 64";
-  if (iterations < 0 || iterations > 20) return "iterations: must be 0 to 20";
-  if (max_hypotheses < 1 || max_hypotheses > 100) return "max_hypotheses: must be 1 to 100";
-  if (!(min_score >= 0.0)) return "min_score: must be >= 0";
-  if (!(vote_sigma_px >= 0.0)) return "vote_sigma_px: must be >= 0";
-  if (!(translation_bandwidth > 0.0)) return "translation_bandwidth: must be positive";
-  if (!(rotation_bandwidth_deg > 0.0)) return "rotation_bandwidth_deg: must be positive";
-  if (!(foreground_radius > 0.0)) return "foreground_radius: must be positive";
-  if (trees_per_iteration < 0) return "trees_per_iteration: must be >= 0";
-  if (!(foreground_update_rate > 0.0 && foreground_update_rate <= 1.0)) return "foreground_update_rate: must be in (0, 1]";
-  if (verify_rotations < 0 || verify_rotations > 20) return "verify_rotations: must be 0 to 20";
-  if (pose_search < 0 || pose_search > 20) return "pose_search: must be 0 to 20";
-  if (axis_turns < 0 || axis_turns > 360) return "axis_turns: must be 0 to 360";
-  if (explain_away_passes < 0 || explain_away_passes > 10) return "explain_away_passes: must be 0 to 10";
-  if (!(explained_overlap >= 0.0 && explained_overlap <= 1.0)) return "explained_overlap: must be in [0, 1]";
-  if (in_plane_search != 1 && in_plane_search != 2 && in_plane_search != 4 && in_plane_search != 8)
-    return "in_plane_search: must be 1, 2, 4 or 8";
-  if (!(min_verification >= 0.0 && min_verification <= 1.0)) return "min_verification: must be in [0, 1]";
-  if (!(min_vote_score >= 0.0)) return "min_vote_score: must be >= 0";
-  if (!(verify_tolerance_mm > 0.0)) return "verify_tolerance_mm: must be positive";
-  return "";
-}
 
 namespace {
 
@@ -123,7 +100,7 @@ class Inference {
       // every round's validity too (see DetectorOptions).
       verify_now_ = final_round || options_.verify_iterations;
       verification_seconds_ = 0.0;
-      std::vector<Hypothesis> hypotheses = localise(voting, it, maps);
+      std::vector<Hypothesis> hypotheses = localise(voting, it, &maps);
       times.verification += verification_seconds_;
       times.localisation += clock.lap() - verification_seconds_;
       for (Hypothesis& h : hypotheses) {
@@ -344,21 +321,6 @@ class Inference {
     }
   }
 
-  // The vote-weighted depth of the centres voting at `peak`: the raw depth and mass sums
-  // (`z_map` holds weight x depth per pixel) under the same Gaussian window as the vote map.
-  double peakDepth(const cv::Mat& raw_mass, const cv::Mat& z_map, cv::Point peak) const {
-    const double sigma = std::max(0.3, options_.vote_sigma_px);
-    const int r = static_cast<int>(std::ceil(3.0 * sigma));
-    double mass = 0.0, depth = 0.0;
-    for (int y = std::max(0, peak.y - r); y <= std::min(z_map.rows - 1, peak.y + r); ++y) {
-      for (int x = std::max(0, peak.x - r); x <= std::min(z_map.cols - 1, peak.x + r); ++x) {
-        const double w = std::exp(-0.5 * ((x - peak.x) * (x - peak.x) + (y - peak.y) * (y - peak.y)) / (sigma * sigma));
-        mass += w * raw_mass.at<float>(y, x), depth += w * z_map.at<float>(y, x);
-      }
-    }
-    return mass > 0.0 ? depth / mass : 0.0;
-  }
-
   // Number of stride cells the object's silhouette covers at depth z (a disc of 0.6 x diameter).
   double expectedPatches(double z) const {
     const double r_px = 0.3 * forest_.diameter_mm * k_.fx / z;
@@ -386,34 +348,13 @@ class Inference {
     std::vector<long> explained;          // and the rendered pixels the measured depth agrees with
   };
 
-  // Stage 1: the top N peaks of the 2D vote map with non-maximum suppression (a disc of the
-  // object's half diameter at the peak's depth), in order of mass.
+  // Stage 1 (lchf/vote_peaks.h) on one turn's map.
   std::vector<Peak> findPeaks(const cv::Mat& vote_map, const cv::Mat& raw_mass, const cv::Mat& z_map, int turn) {
     std::vector<Peak> peaks;
-    cv::Mat& remaining = peak_scratch_;  // reused: one map per turn and round
-    vote_map.copyTo(remaining);
-    // The maximum of each row, refreshed only for the rows a suppression disc touched: the
-    // same peaks as a minMaxLoc of the whole map per peak, at a fraction of the reads.
-    std::vector<float> row_max(remaining.rows);
-    std::vector<int> row_arg(remaining.rows);
-    auto refresh = [&](int y) {
-      const float* r = remaining.ptr<float>(y);
-      const float* best = std::max_element(r, r + remaining.cols);
-      row_max[y] = *best, row_arg[y] = static_cast<int>(best - r);
-    };
-    for (int y = 0; y < remaining.rows; ++y) refresh(y);
-    for (int n = 0; n < options_.max_hypotheses; ++n) {
-      const int y = static_cast<int>(std::max_element(row_max.begin(), row_max.end()) - row_max.begin());
-      if (!(row_max[y] > 0.0f)) break;
+    for (const MapPeak& m : mapPeaks(vote_map, raw_mass, z_map, options_.max_hypotheses, 0.5 * forest_.diameter_mm, k_.fx,
+                                     options_.vote_sigma_px, &peak_scratch_)) {
       Peak p;
-      p.turn = turn;
-      p.mass = row_max[y];
-      p.pixel = {row_arg[y], y};
-      const double z_peak = peakDepth(raw_mass, z_map, p.pixel);
-      p.radius_px = 0.5 * forest_.diameter_mm * k_.fx / std::max(50.0, z_peak);
-      const int r = static_cast<int>(std::ceil(p.radius_px));
-      cv::circle(remaining, p.pixel, r, cv::Scalar(0), cv::FILLED);
-      for (int yy = std::max(0, y - r - 1); yy <= std::min(remaining.rows - 1, y + r + 1); ++yy) refresh(yy);
+      p.turn = turn, p.mass = m.mass, p.pixel = m.pixel, p.radius_px = m.radius_px;
       peaks.push_back(std::move(p));
     }
     return peaks;
@@ -468,32 +409,8 @@ class Inference {
       if ((v->centre.cast<double>() - t).norm() <= 2.0 * h) support.push_back(v);
     }
     if (support.empty()) return;
-    std::vector<VoteRef> sample = support;
-    if (sample.size() > 300) {
-      std::shuffle(sample.begin(), sample.end(), rng);
-      sample.resize(300);
-    }
-    std::vector<double> density(sample.size(), 0.0);
-    for (size_t i = 0; i < sample.size(); ++i) {
-      double sum = 0.0;
-      for (const VoteRef& v : sample) sum += v.weight * rotation_kernel_(sample[i]->rotation, v->rotation);
-      density[i] = sum;
-    }
     std::vector<Peak::Candidate>& candidates = p->candidates;
-    std::vector<bool> taken(sample.size(), false);
-    while (static_cast<int>(candidates.size()) < wanted) {
-      int best = -1;
-      for (size_t i = 0; i < sample.size(); ++i)
-        if (!taken[i] && (best < 0 || density[i] > density[best])) best = static_cast<int>(i);
-      if (best < 0) break;
-      const Eigen::Quaternionf ref = sample[best]->rotation;
-      QuaternionMean mode(ref);
-      for (const VoteRef& v : support) {
-        if (withinAngle(ref, v->rotation, cos_half_sigma)) mode.add(v->rotation, v.weight);
-      }
-      candidates.push_back({mode.mean(), t});
-      for (size_t i = 0; i < sample.size(); ++i) taken[i] = taken[i] || withinAngle(ref, sample[i]->rotation, cos_half_sigma);
-    }
+    for (const Eigen::Quaternionf& mode : rotationModes(support, wanted, rotation_kernel_, cos_half_sigma, rng)) candidates.push_back({mode, t});
     if (candidates.empty()) return;
     if (with_half_turns) {
       // Half turns about the model axes: the poses that orientation-only features confuse
@@ -550,10 +467,10 @@ class Inference {
   // The peaks are independent once found: their mean shifts, and then every verification
   // render, run in parallel (each peak its own random stream, so results do not depend on
   // the scheduling).
-  std::vector<Hypothesis> localise(const std::vector<int>& voting, int round, VoteMaps& maps) {
+  std::vector<Hypothesis> localise(const std::vector<int>& voting, int round, VoteMaps* maps) {
     const bool verify = verify_now_ && model_ != nullptr && options_.verify_rotations > 0;
     std::vector<std::vector<int>> supports;  // patches supporting each hypothesis
-    std::vector<Hypothesis> kept = strongestApart(hypothesesAt(voting, round, 0, verify, maps, &supports), &supports);
+    std::vector<Hypothesis> kept = strongestApart(hypothesesAt(voting, round, 0, verify, *maps, &supports), &supports);
     if (verify) {
       // Beyond the paper: explaining away. Side by side in a pile, two instances' peaks lie
       // closer than the suppression disc, and the stronger hides the other. The pixels the
@@ -568,9 +485,9 @@ class Inference {
           if (h.valid) markExplainedPixels(*model_, h.cam_from_model, image_.depth_mm, k_, options_.verify_tolerance_mm, &buffer, &explained);
         verification_seconds_ += marking.lap();
         if (!silenceExplainedPatches(voting, explained)) break;
-        accumulateVotes(voting, &maps);
+        accumulateVotes(voting, maps);  // the round's maps are not read again
         std::vector<std::vector<int>> more_supports;
-        std::vector<Hypothesis> more = hypothesesAt(voting, round, pass, verify, maps, &more_supports);
+        std::vector<Hypothesis> more = hypothesesAt(voting, round, pass, verify, *maps, &more_supports);
         bool added = false;
         marking.lap();
         for (size_t i : byScore(more)) {
@@ -828,7 +745,7 @@ class Inference {
   std::vector<Eigen::Quaternionf> turns_;   // [turn]: about the ray, by 360 / rotations_ each
   std::vector<int> leaves_;                // [virtual patch * trees + tree]
   VoteMaps maps_;                          // of the current round
-  cv::Mat peak_scratch_;                   // findPeaks' suppressed copy of a vote map
+  cv::Mat peak_scratch_;                   // mapPeaks' suppressed copy of a vote map
   std::vector<std::vector<Vote>> votes_;   // [tree], in pixel order
   std::vector<std::vector<int>> vote_rows_;  // [tree][row]: where the row's votes start (rows + 1)
   std::vector<std::vector<float>> weights_;  // [tree][vote]: the current round's weights
