@@ -5,7 +5,6 @@
 #include "eval/pose_error.h"
 #include "lchf/detector.h"
 #include "lchf/modalities.h"
-#include "lchf/train_object.h"
 #include "lchf/verification.h"
 #include "render/rasterizer.h"
 #include "synth/bundled_objects.h"
@@ -58,13 +57,7 @@ TEST(ExplainedPixels, MarksThePixelsWhoseDepthAgreesAndCountsThoseMarkedBefore) 
 // with one pass both (centre within 0.1 x the diameter).
 TEST(ExplainAway, FindsBothOfTwoCartonsSideBySide) {
   const ObjectModel carton = synth::bundledObject(2).model;
-  TrainRequest request;
-  request.obj_id = 2;
-  request.training.viewpoints.level = 1;
-  request.training.patch_stride_px = 12;
-  request.forest.trees = 2;
-  request.background_frames = 0;
-  const Forest forest = trainObjectForest(carton, request);
+  const Forest forest = test::smallForest(carton, 2);
   static const ObjectModel wall = test::makeBox(2000, 2000, 10);
   Eigen::Matrix3d upright;  // model z (the long axis) up the image, model y away from the camera
   upright.col(0) = Eigen::Vector3d(1, 0, 0), upright.col(1) = Eigen::Vector3d(0, 0, 1), upright.col(2) = Eigen::Vector3d(0, -1, 0);

@@ -4,7 +4,6 @@
 
 #include "eval/pose_error.h"
 #include "lchf/detector.h"
-#include "lchf/train_object.h"
 #include "lchf/modalities.h"
 #include "lchf/verification.h"
 #include "render/rasterizer.h"
@@ -186,13 +185,7 @@ TEST(PrincipalQuarterTurns, TurnAboutTheBoxCentreAndRecoverACartonsQuarterTurn) 
 // the turns), with or without them the place.
 TEST(DetectorTurns, TheCupsTurnIsRightWithTheTurnsAboutItsAxis) {
   const ObjectModel cup = synth::bundledObject(1).model;
-  TrainRequest request;
-  request.obj_id = 1;
-  request.training.viewpoints.level = 1;
-  request.training.patch_stride_px = 12;
-  request.forest.trees = 2;
-  request.background_frames = 0;
-  const Forest forest = trainObjectForest(cup, request);
+  const Forest forest = test::smallForest(cup, 1);
   static const ObjectModel wall = test::makeBox(2000, 2000, 10);
   const Eigen::Vector3d centre(40, 30, 750);
   const Rigid3d truth = poseAt(cup, awkwardRotation(), centre);

@@ -1,5 +1,7 @@
 #include "test_support.h"
 
+#include "lchf/train_object.h"
+
 #include <unistd.h>
 
 #include <atomic>
@@ -52,6 +54,16 @@ Eigen::Matrix3d awkwardRotation() {
   return (Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(2.1, Eigen::Vector3d::UnitX()) *
           Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()))
       .toRotationMatrix();
+}
+
+detector::Forest smallForest(const ObjectModel& model, int obj_id) {
+  detector::TrainRequest request;
+  request.obj_id = obj_id;
+  request.training.viewpoints.level = 1;
+  request.training.patch_stride_px = 12;
+  request.forest.trees = 2;
+  request.background_frames = 0;
+  return detector::trainObjectForest(model, request);
 }
 
 }  // namespace lchf::test

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "geometry/rigid3d.h"
+#include "lchf/forest.h"
 #include "model/object_model.h"
 #include "util/error.h"
 
@@ -38,6 +39,10 @@ Rigid3d poseAt(const ObjectModel& model, const Eigen::Matrix3d& rotation, const 
 // its own axis by 17 degrees (the cup's handle on the right, a little towards the camera) and
 // about the viewing ray by 29 degrees: a pose no table view shows exactly.
 Eigen::Matrix3d awkwardRotation();
+
+// A small forest of `model` (level-1 views, patches every 12 px, 2 trees, no background
+// frames): seconds to train, enough to find a lone or paired object in a rendered frame.
+detector::Forest smallForest(const ObjectModel& model, int obj_id);
 
 }  // namespace lchf::test
 
