@@ -471,19 +471,19 @@ class Inference {
     const bool verify = verify_now_ && model_ != nullptr && options_.verify_rotations > 0;
     std::vector<std::vector<int>> supports;  // patches supporting each hypothesis
     std::vector<Hypothesis> kept = strongestApart(hypothesesAt(voting, round, 0, verify, *maps, &supports), &supports);
-    if (verify) {
+    if (verify && options_.explain_away_passes > 0) {
       // Beyond the paper: explaining away. Side by side in a pile, two instances' peaks lie
       // closer than the suppression disc, and the stronger hides the other. The pixels the
       // valid hypotheses explain lose their patches' votes, the maps are built again from the
       // rest and their peaks verified; a new hypothesis is kept when most of what it explains
       // was not explained yet (each new one then counts as explained for the next).
+      Stopwatch marking;
+      cv::Mat explained = cv::Mat::zeros(image_.depth_mm.size(), CV_8U);
+      RenderResult buffer;
+      for (const Hypothesis& h : kept)
+        if (h.valid) markExplainedPixels(*model_, h.cam_from_model, image_.depth_mm, k_, options_.verify_tolerance_mm, &buffer, &explained);
+      verification_seconds_ += marking.lap();
       for (int pass = 1; pass <= options_.explain_away_passes; ++pass) {
-        Stopwatch marking;
-        cv::Mat explained = cv::Mat::zeros(image_.depth_mm.size(), CV_8U);
-        RenderResult buffer;
-        for (const Hypothesis& h : kept)
-          if (h.valid) markExplainedPixels(*model_, h.cam_from_model, image_.depth_mm, k_, options_.verify_tolerance_mm, &buffer, &explained);
-        verification_seconds_ += marking.lap();
         if (!silenceExplainedPatches(voting, explained)) break;
         accumulateVotes(voting, maps);  // the round's maps are not read again
         std::vector<std::vector<int>> more_supports;
