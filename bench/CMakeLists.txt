@@ -11,3 +11,7 @@ set_target_properties(detect_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 add_executable(parameter_study parameter_study.cpp)
 target_link_libraries(parameter_study PRIVATE lchf_core lchf_warnings opencv_imgcodecs)
 set_target_properties(parameter_study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(vote_diagnosis vote_diagnosis.cpp)
+target_link_libraries(vote_diagnosis PRIVATE lchf_core lchf_warnings opencv_imgproc)
+set_target_properties(vote_diagnosis PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

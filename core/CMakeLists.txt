@@ -5,6 +5,7 @@ add_library(lchf_core STATIC
   geometry/rigid3d.cpp
   geometry/camera.cpp
   geometry/depth_cloud.cpp
+  geometry/plane_fit.cpp
   model/object_model.cpp
   model/ply_check.cpp
   dataset/json_fields.cpp
@@ -23,6 +24,8 @@ add_library(lchf_core STATIC
   synth/mesh_builder.cpp
   synth/bundled_objects.cpp
   synth/scene_generator.cpp
+  synth/model_objects.cpp
+  synth/real_background.cpp
   synth/sensor_model.cpp
   lchf/modalities.cpp
   lchf/patch.cpp
@@ -39,6 +42,7 @@ add_library(lchf_core STATIC
   lchf/leaf_colour.cpp
   lchf/detector.cpp
   lchf/detector_options.cpp
+  lchf/detector_presets.cpp
   lchf/trace_io.cpp
   lchf/icp_refine.cpp
   lchf/train_object.cpp

@@ -24,6 +24,9 @@ add_executable(core_tests
   core/lmo_real_data_test.cpp
   core/bundled_objects_test.cpp
   core/scene_generator_test.cpp
+  core/synth_real_test.cpp
+  core/real_rgbd_test.cpp
+  core/detector_presets_test.cpp
   core/visibility_test.cpp
   core/viewpoints_test.cpp
   core/sensor_model_test.cpp

@@ -1,5 +1,7 @@
 #include "detector_form.h"
 
+#include "lchf/detector_presets.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -63,6 +65,14 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   icp_ = new QCheckBox;
   icp_->setToolTip("Refine final hypotheses with ICP (PCL) on the scene points of their occlusion-aware masks");
   seed_ = intField(0, 1 << 30, "Random seed of the tree bagging");
+  preset_ = new QComboBox;
+  QString preset_tip = "Sets every field below to a named configuration (the fields stay editable):";
+  for (const std::string& name : detector::detectorPresetNames()) {
+    preset_->addItem(QString::fromStdString(name));
+    preset_tip += QString("\n%1: %2").arg(QString::fromStdString(name), QString::fromStdString(detector::detectorPresetSummary(name)));
+  }
+  preset_->setToolTip(preset_tip);
+  form->addRow("Preset", preset_);
   form->addRow("Iterations", iterations_);
   form->addRow("Trees", trees_);
   form->addRow("Trees per iteration", trees_per_iteration_);
@@ -87,10 +97,20 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   for (QDoubleSpinBox* box : {min_score_, min_verification_, update_rate_}) connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
   for (QCheckBox* box : {icp_, verify_iterations_, background_prior_}) connect(box, &QCheckBox::toggled, this, &DetectorForm::changed);
   connect(in_plane_search_, &QComboBox::currentIndexChanged, this, &DetectorForm::changed);
+  connect(preset_, &QComboBox::activated, this, [this](int index) {
+    setOptions(detector::detectorPreset(preset_->itemText(index).toStdString()));
+  });
+}
+
+void DetectorForm::applyPreset(const std::string& name) {
+  const int index = preset_->findText(QString::fromStdString(name));
+  if (index < 0) return;
+  preset_->setCurrentIndex(index);
+  setOptions(detector::detectorPreset(name));
 }
 
 detector::DetectorOptions DetectorForm::options() const {
-  detector::DetectorOptions o;
+  detector::DetectorOptions o = base_;  // the fields the form does not show stay as set
   o.iterations = iterations_->value();
   o.trees_per_iteration = trees_per_iteration_->value();
   o.foreground_update_rate = update_rate_->value();
@@ -112,6 +132,7 @@ detector::DetectorOptions DetectorForm::options() const {
 }
 
 void DetectorForm::setOptions(const detector::DetectorOptions& o) {
+  base_ = o;
   iterations_->setValue(o.iterations);
   trees_per_iteration_->setValue(o.trees_per_iteration);
   update_rate_->setValue(o.foreground_update_rate);

@@ -2,6 +2,7 @@
 // The detector's parameters as a form: one field per DetectorOptions member a user tunes, with
 // its meaning as tooltip; validated by the core's own DetectorOptions::validate().
 #include <QWidget>
+#include <string>
 
 #include "lchf/detector.h"
 
@@ -21,11 +22,15 @@ class DetectorForm : public QWidget {
   // Trees of each forest that vote (the first n; 0: all).
   int maxTrees() const;
   void setIterations(int iterations);
+  // Sets every field to the named preset (lchf/detector_presets.h) and shows it in the menu.
+  void applyPreset(const std::string& name);
 
  signals:
   void changed();
 
  private:
+  detector::DetectorOptions base_;  // the last options set, for the members without a field
+  QComboBox* preset_ = nullptr;
   QSpinBox* iterations_ = nullptr;
   QSpinBox* trees_ = nullptr;
   QSpinBox* trees_per_iteration_ = nullptr;

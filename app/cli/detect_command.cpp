@@ -6,6 +6,7 @@
 #include "dataset/dataset.h"
 #include "dataset/results_csv.h"
 #include "lchf/detect_frame.h"
+#include "lchf/detector_presets.h"
 #include "lchf/forest_io.h"
 #include "lchf/trace_io.h"
 #include "progress_bar.h"
@@ -89,6 +90,16 @@ std::function<int()> addDetectCommand(CLI::App& app) {
   cmd->add_option("--dataset", o->dataset, "BOP dataset")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--forest", o->forests, "forest file(s), one per object")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "results CSV (scene_id,im_id,obj_id,score,R,t,time)")->required();
+  // Defined before every detector option: CLI11 runs the callbacks in the order the options
+  // are defined, so a preset sets its values first and any option given beside it wins.
+  std::string presets_help = "a named configuration, set before the options below (which override it):";
+  for (const std::string& name : detector::detectorPresetNames()) {
+    presets_help += "\n  " + name + ": " + detector::detectorPresetSummary(name);
+  }
+  presets_help += "\nDefault: accurate, the best configuration measured on real-like data (see docs/results/real-like).";
+  cmd->add_option_function<std::string>(
+         "--preset", [o](const std::string& name) { o->detector = detector::detectorPreset(name); }, presets_help)
+      ->check(CLI::IsMember(detector::detectorPresetNames()));
   cmd->add_option("--scenes", o->scenes, "scene ids to run (default: all)");
   cmd->add_option("--frames", o->max_frames, "at most this many frames per scene (0: all)")->capture_default_str();
   cmd->add_option("--frame-step", o->frame_step, "use every n-th frame")->capture_default_str();

@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "progress_bar.h"
 #include "synth/bundled_objects.h"
+#include "synth/real_background.h"
 #include "synth/scene_generator.h"
 
 namespace lchf::cli {
@@ -14,6 +15,9 @@ struct SynthCommandOptions {
   std::string out;
   synth::SceneGeneratorOptions generator;
   std::string container = "table";
+  std::string models_dir, backgrounds;
+  std::vector<int> obj_ids;
+  std::vector<std::string> background_images;
   bool no_depth_noise = false;
   bool no_quantisation = false;
   bool no_edge_dropout = false;
@@ -31,6 +35,22 @@ int runSynth(SynthCommandOptions& options) {
   sensor.random_holes = !options.no_holes;
   sensor.lighting_changes = !options.no_lighting_changes;
   options.generator.container = options.container == "bin" ? synth::Container::kBin : synth::Container::kTable;
+  if (!options.models_dir.empty()) {
+    options.generator.models_dir = options.models_dir;
+    options.generator.object_ids = options.obj_ids;
+  } else if (!options.obj_ids.empty()) {
+    std::fprintf(stderr, "error: --obj-ids names objects of --models; the bundled objects are chosen by --objects\n");
+    return 2;
+  }
+  options.generator.backgrounds_dataset = options.backgrounds;
+  try {
+    for (const std::string& ref : options.background_images) {
+      options.generator.background_frames.push_back(synth::parseFrameRef(ref));
+    }
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: --background-images: %s\n", e.what());
+    return 2;
+  }
   if (const std::string error = options.generator.validate(); !error.empty()) {
     std::fprintf(stderr, "error: %s\n", error.c_str());
     return 2;
@@ -57,6 +77,18 @@ std::function<int()> addSynthCommand(CLI::App& app) {
   std::string objects_help = "bundled object ids (default 1 2, the bin-picking objects):";
   for (const auto& o : synth::bundledObjects()) objects_help += " " + std::to_string(o.obj_id) + "=" + o.name;
   cmd->add_option("--objects", options->generator.object_ids, objects_help);
+  cmd->add_option("--models", options->models_dir,
+                  "a BOP models/ folder whose objects to place instead of the bundled ones (meshes in mm)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--obj-ids", options->obj_ids, "with --models: the objects to place (default: all of models_info.json)");
+  cmd->add_flag("--any-rotation", options->generator.any_rotation,
+                "objects lie at any rotation (default: standing or on one of three sides)");
+  cmd->add_option("--backgrounds", options->backgrounds,
+                  "a BOP dataset of real RGB-D frames: each frame is one of them with the objects on its dominant plane, "
+                  "composited by depth, with the frame's intrinsics (no camera sweep, no support mesh)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--background-images", options->background_images,
+                  "with --backgrounds: the frames to use, as SCENE:IMAGE (default: all of them)");
   cmd->add_option("--scenes", options->generator.scenes, "number of scenes")->capture_default_str();
   cmd->add_option("--frames", options->generator.frames_per_scene, "frames per scene")->capture_default_str();
   cmd->add_option("--instances", options->generator.instances_per_object, "instances of each object per scene")

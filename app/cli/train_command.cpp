@@ -8,12 +8,14 @@
 #include "lchf/forest_io.h"
 #include "lchf/train_object.h"
 #include "progress_bar.h"
+#include "synth/real_background.h"
 
 namespace lchf::cli {
 namespace {
 
 struct TrainOptions {
-  std::string dataset, out, feature_set = "rgbd";
+  std::string dataset, out, feature_set = "rgbd", background_dataset;
+  std::vector<std::string> background_images;
   detector::TrainRequest request;
 };
 
@@ -24,6 +26,13 @@ int runTrain(TrainOptions& o) {
     return 2;
   }
   if (dataset->datasetCamera()) o.request.training.camera = dataset->datasetCamera()->intrinsics;
+  o.request.background_dataset = o.background_dataset;
+  try {
+    for (const std::string& ref : o.background_images) o.request.background_images.push_back(synth::parseFrameRef(ref));
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: --background-images: %s\n", e.what());
+    return 2;
+  }
   o.request.patch.feature_set = detector::parseFeatureSet(o.feature_set);
   if (std::string e = o.request.validate(); !e.empty()) {
     std::fprintf(stderr, "error: %s\n", e.c_str());
@@ -66,6 +75,11 @@ std::function<int()> addTrainCommand(CLI::App& app) {
   cmd->add_option("--background-frames", o->request.background_frames,
                   "generic background frames (bins, tables, clutter; no object) the leaves' background priors are learnt from (0: none, the paper's p_fg = 1)")
       ->capture_default_str();
+  cmd->add_option("--background-dataset", o->background_dataset,
+                  "a BOP dataset of real RGB-D frames without the object whose patches the background priors also learn from")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--background-images", o->background_images,
+                  "with --background-dataset: its frames to use, as SCENE:IMAGE (default: all; never the frames you evaluate on)");
   cmd->add_option("--depth", o->request.forest.max_depth, "maximum tree depth")->capture_default_str();
   cmd->add_option("--min-samples", o->request.forest.min_samples, "minimum patches to split a node")->capture_default_str();
   cmd->add_option("--candidates", o->request.forest.candidate_templates, "candidate templates per node")->capture_default_str();

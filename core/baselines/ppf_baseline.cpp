@@ -1,6 +1,7 @@
 #include "baselines/ppf_baseline.h"
 
 #include <algorithm>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -9,6 +10,7 @@
 
 #include "baselines/depth_consistency.h"
 #include "baselines/nms.h"
+#include "geometry/plane_fit.h"
 #include "lchf/icp_refine.h"
 
 namespace lchf::baselines {
@@ -51,29 +53,14 @@ cv::Mat sampleSurface(const ObjectModel& model, int points, uint64_t seed) {
 }
 
 void removeDominantPlane(std::vector<cv::Vec3f>* points, double tolerance_mm, uint64_t seed) {
-  // RANSAC on a few hundred triples is all a table top needs; PCL's SACSegmentation would pull
-  // in another PCL module for these twenty lines.
-  if (points->size() < 3) return;
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<size_t> pick(0, points->size() - 1);
-  Eigen::Vector3f best_n = Eigen::Vector3f::UnitZ();
-  float best_d = 0.0f;
-  size_t best_inliers = 0;
-  auto at = [&](size_t i) { return Eigen::Vector3f((*points)[i][0], (*points)[i][1], (*points)[i][2]); };
-  for (int it = 0; it < 300; ++it) {
-    const Eigen::Vector3f a = at(pick(rng)), b = at(pick(rng)), c = at(pick(rng));
-    Eigen::Vector3f n = (b - a).cross(c - a);
-    if (n.norm() < 1e-3f) continue;
-    n.normalize();
-    const float d = -n.dot(a);
-    size_t inliers = 0;
-    for (size_t i = 0; i < points->size(); i += 3) inliers += std::abs(n.dot(at(i)) + d) < tolerance_mm;
-    if (inliers > best_inliers) best_inliers = inliers, best_n = n, best_d = d;
-  }
+  std::vector<Eigen::Vector3f> eigen_points;
+  eigen_points.reserve(points->size());
+  for (const cv::Vec3f& p : *points) eigen_points.emplace_back(p[0], p[1], p[2]);
   // Only a real plane: at least a fifth of the scene.
-  if (best_inliers * 3 < points->size() / 5) return;
+  const std::optional<Plane> plane = fitDominantPlane(eigen_points, tolerance_mm, seed, 0.2);
+  if (!plane) return;
   std::erase_if(*points, [&](const cv::Vec3f& p) {
-    return std::abs(best_n.dot(Eigen::Vector3f(p[0], p[1], p[2])) + best_d) < tolerance_mm;
+    return std::abs(plane->signedDistance(Eigen::Vector3f(p[0], p[1], p[2]))) < tolerance_mm;
   });
 }
 

@@ -5,6 +5,7 @@
 
 #include "lchf/background_prior.h"
 #include "lchf/training_data.h"
+#include "synth/real_background.h"
 
 namespace lchf::detector {
 
@@ -34,7 +35,13 @@ Forest trainObjectForest(const ObjectModel& model, const TrainRequest& request, 
   synth::BackgroundFrameOptions background;
   background.frames = request.background_frames;
   background.intrinsics = request.training.camera;
-  learnLeafPriors(&forest, data, synth::generateBackgroundFrames(background, progress), {}, progress);
+  std::vector<synth::BackgroundFrame> frames = synth::generateBackgroundFrames(background, progress);
+  if (!request.background_dataset.empty()) {
+    for (synth::BackgroundFrame& f : synth::loadBackgroundFrames(request.background_dataset, request.background_images)) {
+      frames.push_back(std::move(f));
+    }
+  }
+  learnLeafPriors(&forest, data, frames, {}, progress);
   return forest;
 }
 

@@ -2,7 +2,10 @@
 // One object's forest from its mesh: training views rendered, patches extracted, trees grown,
 // parameters stored with the trees. The one path `lchf train` and the studio's Train dialog
 // take, so both validate and train identically.
+#include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "lchf/forest.h"
 #include "model/object_model.h"
@@ -22,6 +25,11 @@ struct TrainRequest {
   // without the object) the leaves' background priors are learnt from (lchf/
   // background_prior.h). 0: none, every leaf starts at the paper's p_fg = 1.
   int background_frames = 16;
+  // Beyond the paper: real RGB-D frames with none of the objects (a BOP dataset; `frames`
+  // as (scene, image), all of its frames when empty) whose patches join the generated
+  // background frames above. Real clutter looks nothing like our bins and tables. Empty: none.
+  std::filesystem::path background_dataset;
+  std::vector<std::pair<int, int>> background_images;
 
   // Empty when valid; else the first rule broken, naming the field (the core's own message,
   // shown by the CLI and by the studio's form before anything runs).

@@ -1,5 +1,6 @@
 #include "synth/scene_generator.h"
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -12,6 +13,9 @@
 #include "render/visibility.h"
 #include "synth/bundled_objects.h"
 #include "synth/mesh_builder.h"
+#include "synth/model_objects.h"
+#include "synth/real_background.h"
+#include "util/error.h"
 
 namespace lchf::synth {
 namespace fs = std::filesystem;
@@ -23,8 +27,25 @@ struct Placed {
   int obj_id = 0;  // 0 for table and distractors
 };
 
-// A pose that rests the model on the table (z = 0) in one of its stable-ish orientations.
-Rigid3d restingPose(const ObjectModel& model, std::mt19937_64& rng, double x, double y) {
+// A uniformly random rotation (a normalised 4D Gaussian is a uniform unit quaternion).
+Eigen::Matrix3d randomRotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  Eigen::Quaterniond q(gauss(rng), gauss(rng), gauss(rng), gauss(rng));
+  if (q.norm() < 1e-9) return Eigen::Matrix3d::Identity();
+  return q.normalized().toRotationMatrix();
+}
+
+// The model at rotation r resting on the support (z = 0) at (x, y).
+Rigid3d droppedAt(const ObjectModel& model, const Eigen::Matrix3d& r, double x, double y) {
+  double min_z = 1e9;
+  for (const auto& v : model.vertices) min_z = std::min(min_z, (r * v.cast<double>()).z());
+  return {r, Eigen::Vector3d(x, y, -min_z)};
+}
+
+// A pose that rests the model on the table (z = 0) in one of its stable-ish orientations, or at
+// any rotation.
+Rigid3d restingPose(const ObjectModel& model, std::mt19937_64& rng, double x, double y, bool any_rotation) {
+  if (any_rotation) return droppedAt(model, randomRotation(rng), x, y);
   std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
   std::uniform_int_distribution<int> orientation(0, 2);
   Eigen::Matrix3d tilt = Eigen::Matrix3d::Identity();
@@ -32,9 +53,7 @@ Rigid3d restingPose(const ObjectModel& model, std::mt19937_64& rng, double x, do
   if (o == 1) tilt = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   if (o == 2) tilt = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::Matrix3d r = Eigen::AngleAxisd(angle(rng), Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt;
-  double min_z = 1e9;
-  for (const auto& v : model.vertices) min_z = std::min(min_z, (r * v.cast<double>()).z());
-  return {r, Eigen::Vector3d(x, y, -min_z)};
+  return droppedAt(model, r, x, y);
 }
 
 std::shared_ptr<const ObjectModel> makeTable() {
@@ -73,9 +92,12 @@ double topOf(const ObjectModel& m, const Rigid3d& world_from_model) {
 }  // namespace
 
 std::string SceneGeneratorOptions::validate() const {
-  if (object_ids.empty()) return "object_ids: at least one object is needed";
+  if (models_dir.empty() && object_ids.empty()) return "object_ids: at least one object is needed";
   for (int id : object_ids) {
-    if (id < 1 || id > 6) return "object_ids: " + std::to_string(id) + " is not a bundled object (1 to 6)";
+    if (models_dir.empty() && (id < 1 || id > 6)) {
+      return "object_ids: " + std::to_string(id) + " is not a bundled object (1 to 6)";
+    }
+    if (id < 1) return "object_ids: " + std::to_string(id) + " is not an object id (BOP ids start at 1)";
   }
   if (scenes < 1 || scenes > 1000) return "scenes: must be 1 to 1000";
   if (frames_per_scene < 1 || frames_per_scene > 10000) return "frames_per_scene: must be 1 to 10000";
@@ -106,16 +128,26 @@ struct ToPlace {
   int obj_id = 0;
 };
 
+// `background`: the scene stands on a real frame's plane (no support mesh, the area where the
+// plane is seen, the occluders between the real camera and the objects); nullptr: our own
+// table or bin.
 SceneSetup buildScene(const SceneGeneratorOptions& options, const std::vector<ToPlace>& objects,
-                      const std::vector<std::shared_ptr<const ObjectModel>>& distractors, std::mt19937_64& rng) {
+                      const std::vector<std::shared_ptr<const ObjectModel>>& distractors, std::mt19937_64& rng,
+                      const RealBackground* background = nullptr) {
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  const auto support = options.container == Container::kBin ? makeBin() : makeTable();
-  const double floor_z = options.container == Container::kBin ? 10.0 : 0.0;
-  // Where objects may stand: a disc on the table, the bin's inside.
-  const double half_x = options.container == Container::kBin ? 210.0 : 260.0;
-  const double half_y = options.container == Container::kBin ? 160.0 : 260.0;
+  const double floor_z = options.container == Container::kBin && !background ? 10.0 : 0.0;
+  // Where objects may stand: a disc on the table, the bin's inside, the seen part of a real plane.
+  Eigen::Vector2d centre(0, 0);
+  double half_x = options.container == Container::kBin ? 210.0 : 260.0;
+  double half_y = options.container == Container::kBin ? 160.0 : 260.0;
   SceneSetup scene;
-  scene.placed.push_back({support, Rigid3d(), 0});
+  if (background) {
+    centre = 0.5 * (background->area_min + background->area_max);
+    half_x = std::max(40.0, 0.5 * (background->area_max.x() - background->area_min.x()));
+    half_y = std::max(40.0, 0.5 * (background->area_max.y() - background->area_min.y()));
+  } else {
+    scene.placed.push_back({options.container == Container::kBin ? makeBin() : makeTable(), Rigid3d(), 0});
+  }
   struct Footprint {
     Eigen::Vector2d centre;
     double radius, top;
@@ -131,14 +163,15 @@ SceneSetup buildScene(const SceneGeneratorOptions& options, const std::vector<To
       // In the bin the whole footprint stays inside the walls; on the table objects may
       // overhang the placement disc a little.
       const double margin = pile ? o.radius : 0.5 * o.radius;
-      p = Eigen::Vector2d((2 * uniform(rng) - 1) * std::max(20.0, half_x - margin),
-                          (2 * uniform(rng) - 1) * std::max(20.0, half_y - margin));
-      if (options.container == Container::kTable && p.norm() > half_x) continue;
+      p = centre + Eigen::Vector2d((2 * uniform(rng) - 1) * std::max(20.0, half_x - margin),
+                                   (2 * uniform(rng) - 1) * std::max(20.0, half_y - margin));
+      if (!background && options.container == Container::kTable && p.norm() > half_x) continue;
+      if (background && !background->showsPlaneAt(p)) continue;
       bool free = true;
       for (const auto& f : footprints) free &= (p - f.centre).norm() > (pile ? 0.35 : 0.7) * (o.radius + f.radius);
       if (free) break;
     }
-    Rigid3d pose = restingPose(*o.model, rng, p.x(), p.y());
+    Rigid3d pose = restingPose(*o.model, rng, p.x(), p.y(), options.any_rotation);
     double base = floor_z;
     if (pile) {
       for (const auto& f : footprints) {
@@ -154,14 +187,40 @@ SceneSetup buildScene(const SceneGeneratorOptions& options, const std::vector<To
 
   scene.start_azimuth = 2 * M_PI * uniform(rng);
   // Foreground occluders stand between the sweep and the scene, so some frames see objects
-  // partly hidden behind them.
+  // partly hidden behind them; on a real frame, between its camera and the objects.
   for (int i = 0; i < options.foreground_occluders; ++i) {
-    const double a = scene.start_azimuth + 0.5 * M_PI * (i + 0.5) / options.foreground_occluders;
-    const double r = std::max(half_x, half_y) + (options.container == Container::kBin ? 130.0 : 60.0);
-    scene.placed.push_back({makeOccluder(260.0 + 60.0 * uniform(rng)), Rigid3d(Eigen::Matrix3d::Identity(),
-                            Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.0)), 0});
+    double a = scene.start_azimuth + 0.5 * M_PI * (i + 0.5) / options.foreground_occluders;
+    double r = std::max(half_x, half_y) + (options.container == Container::kBin ? 130.0 : 60.0);
+    if (background) {
+      const Eigen::Vector3d camera = background->cam_from_support.inverse().translation;
+      const Eigen::Vector2d towards = Eigen::Vector2d(camera.x(), camera.y()) - centre;
+      a = std::atan2(towards.y(), towards.x()) + 0.6 * (uniform(rng) - 0.5);
+      r = std::min(0.45 * towards.norm(), std::max(half_x, half_y) + 40.0);
+    }
+    double height = 260.0 + 60.0 * uniform(rng);
+    // Under a camera looking down from close by, a full-height occluder would fill the view.
+    if (background) height = std::min(height, 0.35 * background->cam_from_support.inverse().translation.z());
+    scene.placed.push_back({makeOccluder(height), Rigid3d(Eigen::Matrix3d::Identity(),
+                            Eigen::Vector3d(centre.x() + r * std::cos(a), centre.y() + r * std::sin(a), 0.0)), 0});
   }
   return scene;
+}
+
+// Colour and normals wanted, and with lighting changes a light direction within the cone about
+// the default and gains of +-20%.
+RenderOptions frameRenderOptions(const SensorOptions& sensor, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  RenderOptions render_options;
+  render_options.want_colour = true;
+  render_options.want_normals = sensor.grazing_dropout;
+  if (sensor.lighting_changes) {
+    const double cone = sensor.lighting_cone_deg * M_PI / 180.0;
+    const Eigen::Vector3d axis = Eigen::Vector3d(uniform(rng) - 0.5, uniform(rng) - 0.5, 0.0).normalized();
+    render_options.light_towards = Eigen::AngleAxisd(cone * uniform(rng), axis) * render_options.light_towards.normalized();
+    render_options.ambient *= 0.8 + 0.4 * uniform(rng);
+    render_options.diffuse *= 0.8 + 0.4 * uniform(rng);
+  }
+  return render_options;
 }
 
 // Frame f of the scene's handheld sweep, through the sensor model.
@@ -180,21 +239,50 @@ RenderResult renderSweepFrame(const SceneGeneratorOptions& options, const SceneS
 
   std::vector<RenderInstance> instances;
   for (const Placed& p : scene.placed) instances.push_back({p.model.get(), *cam_from_world * p.world_from_model});
-  RenderOptions render_options;
-  render_options.want_colour = true;
-  render_options.want_normals = options.sensor.grazing_dropout;
-  if (options.sensor.lighting_changes) {
-    // A light direction within the cone about the default, and gains of +-20%.
-    const double cone = options.sensor.lighting_cone_deg * M_PI / 180.0;
-    const Eigen::Vector3d axis = Eigen::Vector3d(uniform(rng) - 0.5, uniform(rng) - 0.5, 0.0).normalized();
-    render_options.light_towards = Eigen::AngleAxisd(cone * uniform(rng), axis) * render_options.light_towards.normalized();
-    render_options.ambient *= 0.8 + 0.4 * uniform(rng);
-    render_options.diffuse *= 0.8 + 0.4 * uniform(rng);
-  }
-  RenderResult r = render(options.intrinsics, instances, render_options);
+  RenderResult r = render(options.intrinsics, instances, frameRenderOptions(options.sensor, rng));
   applyDepthSensorModel(options.sensor, options.intrinsics, r.normals, rng, &r.depth_mm);
   applyColourNoise(options.sensor, rng, &r.colour);
   return r;
+}
+
+// The scene's objects on a real frame: rendered with its intrinsics from its camera, the
+// sensor model on the rendered pixels only, composited by depth.
+RenderResult renderOnBackground(const SceneGeneratorOptions& options, const SceneSetup& scene,
+                                const RealBackground& background, std::mt19937_64& rng) {
+  std::vector<RenderInstance> instances;
+  for (const Placed& p : scene.placed) instances.push_back({p.model.get(), background.cam_from_support * p.world_from_model});
+  RenderOptions render_options = frameRenderOptions(options.sensor, rng);
+  render_options.want_normals = true;  // also for the grazing dropout's sake below
+  RenderResult r = render(background.intrinsics, instances, render_options);
+  const cv::Mat clean_depth = r.depth_mm.clone();
+  applyDepthSensorModel(options.sensor, background.intrinsics, r.normals, rng, &r.depth_mm);
+  applyColourNoise(options.sensor, rng, &r.colour);
+  cv::Mat colour, depth;
+  compositeOverReal(background.colour, background.depth_mm, r.colour, clean_depth, r.depth_mm, &colour, &depth);
+  r.colour = colour;
+  r.depth_mm = depth;
+  return r;
+}
+
+// Domain randomisation on real backgrounds: every distractor of a frame gets a colour of its
+// own (uniform hue, varied saturation and value), so the clutter the objects lie among is
+// never the same few colours.
+std::vector<std::shared_ptr<const ObjectModel>> recolouredDistractors(
+    const std::vector<std::shared_ptr<const ObjectModel>>& distractors, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  std::vector<std::shared_ptr<const ObjectModel>> out;
+  for (const auto& d : distractors) {
+    auto m = std::make_shared<ObjectModel>(*d);
+    const double h = 6.0 * uniform(rng), sat = 0.2 + 0.8 * uniform(rng), val = 60 + 190 * uniform(rng);
+    const double c = val * sat, x = c * (1 - std::abs(std::fmod(h, 2.0) - 1)), base = val - c;
+    const int sector = static_cast<int>(h);
+    const double rgb[6][3] = {{c, x, 0}, {x, c, 0}, {0, c, x}, {0, x, c}, {x, 0, c}, {c, 0, x}};
+    const std::array<uint8_t, 3> colour{static_cast<uint8_t>(base + rgb[sector][0]), static_cast<uint8_t>(base + rgb[sector][1]),
+                                        static_cast<uint8_t>(base + rgb[sector][2])};
+    m->colours.assign(m->vertices.size(), colour);
+    out.push_back(std::move(m));
+  }
+  return out;
 }
 
 std::vector<std::shared_ptr<const ObjectModel>> distractorModels() {
@@ -208,9 +296,35 @@ std::vector<std::shared_ptr<const ObjectModel>> distractorModels() {
 GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptions& options, ProgressSink* progress) {
   if (const std::string error = options.validate(); !error.empty()) throw std::invalid_argument(error);
   std::vector<BundledObject> chosen;
-  for (int id : options.object_ids) chosen.push_back(bundledObject(id));
+  if (options.models_dir.empty()) {
+    for (int id : options.object_ids) chosen.push_back(bundledObject(id));
+  } else {
+    chosen = loadModelObjects(options.models_dir, options.object_ids);
+  }
+  std::vector<RealBackground> backgrounds;
+  if (!options.backgrounds_dataset.empty()) {
+    backgrounds = loadRealBackgrounds(options.backgrounds_dataset, options.background_frames);
+    if (backgrounds.empty()) {
+      throw DataError(ErrorKind::kInvalidValue, options.backgrounds_dataset, "", "the dataset has no frames to use as backgrounds");
+    }
+    for (const RealBackground& b : backgrounds) {
+      if (b.colour.size() != backgrounds[0].colour.size()) {
+        throw DataError(ErrorKind::kBadImage, options.backgrounds_dataset, "",
+                        "background frames of different sizes (scene " + std::to_string(b.scene_id) + " image " +
+                            std::to_string(b.im_id) + "); a dataset has one image size");
+      }
+    }
+  }
   writeModelsFolder((out / "models").string(), chosen);
-  bop::writeDatasetCamera(out / "camera.json", {options.intrinsics, options.depth_scale});
+  // With real backgrounds every frame has its own intrinsics in scene_camera.json (from 421 to
+  // 1067 px focal length in our real frames); camera.json keeps the generator's nominal camera
+  // at the frames' size, so training views (rendered with it) cost what they do on our own sets.
+  Intrinsics dataset_intrinsics = options.intrinsics;
+  if (!backgrounds.empty()) {
+    dataset_intrinsics.width = backgrounds[0].colour.cols;
+    dataset_intrinsics.height = backgrounds[0].colour.rows;
+  }
+  bop::writeDatasetCamera(out / "camera.json", {dataset_intrinsics, options.depth_scale});
 
   std::vector<ToPlace> objects;
   for (const BundledObject& o : chosen) {
@@ -224,14 +338,26 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
   for (int scene_id = 0; scene_id < options.scenes; ++scene_id) {
     // One generator per scene, seeded from (seed, scene): scenes do not depend on each other.
     std::mt19937_64 rng(options.seed * 1000003ULL + static_cast<uint64_t>(scene_id));
-    const SceneSetup scene = buildScene(options, objects, distractors, rng);
+    SceneSetup scene;
+    if (backgrounds.empty()) scene = buildScene(options, objects, distractors, rng);
     const bop::SceneLayout layout{out / "test" / bop::id6(scene_id)};
     SceneCameras cameras;
     SceneGt gt;
     SceneGtInfo gt_info;
     for (int f = 0; f < options.frames_per_scene; ++f) {
       Rigid3d cam_from_world;
-      const RenderResult r = renderSweepFrame(options, scene, scene_id, f, rng, &cam_from_world);
+      Intrinsics intrinsics = options.intrinsics;
+      RenderResult r;
+      if (backgrounds.empty()) {
+        r = renderSweepFrame(options, scene, scene_id, f, rng, &cam_from_world);
+      } else {
+        const RealBackground& background =
+            backgrounds[static_cast<size_t>(scene_id * options.frames_per_scene + f) % backgrounds.size()];
+        scene = buildScene(options, objects, recolouredDistractors(distractors, rng), rng, &background);
+        r = renderOnBackground(options, scene, background, rng);
+        cam_from_world = background.cam_from_support;
+        intrinsics = background.intrinsics;
+      }
       std::vector<PosedModel> posed;
       std::vector<GtInstance> frame_gt;
       for (const Placed& p : scene.placed) {
@@ -239,7 +365,7 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
         posed.push_back({p.model, cam_from_world * p.world_from_model});
         frame_gt.push_back({p.obj_id, cam_from_world * p.world_from_model});
       }
-      const std::vector<InstanceVisibility> visibility = computeVisibility(options.intrinsics, r.depth_mm, posed);
+      const std::vector<InstanceVisibility> visibility = computeVisibility(intrinsics, r.depth_mm, posed);
       std::vector<GtInfo> infos;
       for (size_t i = 0; i < visibility.size(); ++i) {
         writeMaskImage(layout.mask(f, static_cast<int>(i)), visibility[i].mask);
@@ -248,7 +374,9 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
       }
       writeColourImage(layout.rgbPng(f), r.colour);
       writeDepthImage(layout.depth(f), r.depth_mm, options.depth_scale);
-      cameras[f] = {Intrinsics::fromMatrix(options.intrinsics.matrix(), 0, 0), options.depth_scale, cam_from_world};
+      // Frames on real backgrounds share no world: no cam_from_world for them.
+      cameras[f] = {Intrinsics::fromMatrix(intrinsics.matrix(), 0, 0), options.depth_scale,
+                    backgrounds.empty() ? std::optional<Rigid3d>(cam_from_world) : std::nullopt};
       gt[f] = frame_gt;
       gt_info[f] = infos;
       summary.instances += static_cast<int>(frame_gt.size());

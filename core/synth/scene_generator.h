@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -22,7 +23,20 @@ enum class Container {
 
 struct SceneGeneratorOptions {
   std::vector<int> object_ids = {1, 2};  // bundled ids; default: the bin-picking objects
+  // The objects of a BOP models/ folder instead of the bundled ones (scanned meshes, a user's
+  // own): object_ids then name that folder's objects, all of them when empty.
+  std::filesystem::path models_dir;
   Container container = Container::kTable;
+  // Objects lie at any rotation (a uniform random rotation, dropped onto the support) instead
+  // of standing or lying on one of three sides.
+  bool any_rotation = false;
+  // Real RGB-D frames as backgrounds (synth/real_background.h): each generated frame is one of
+  // these frames (in turn) with its own arrangement of the objects on its dominant plane,
+  // composited by depth; the sensor model applies to the rendered pixels only, and the frame's
+  // own intrinsics are used. No support mesh, no camera sweep: the camera is the real one, and
+  // frames share no world frame (no cam_R_w2c is written). Empty: our own tables and bins.
+  std::filesystem::path backgrounds_dataset;
+  std::vector<std::pair<int, int>> background_frames;  // (scene, image); empty: all of them
   int scenes = 1;
   int frames_per_scene = 10;
   int instances_per_object = 3;

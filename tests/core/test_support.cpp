@@ -29,6 +29,12 @@ fs::path lmoDataset() {
   return fs::is_directory(p, ec) ? p : fs::path();
 }
 
+fs::path realRgbdDataset() {
+  const fs::path p = fs::path(LCHF_SHARED_DATA) / "real_rgbd";
+  std::error_code ec;
+  return fs::is_directory(p, ec) ? p : fs::path();
+}
+
 void writeText(const fs::path& path, const std::string& text) {
   fs::create_directories(path.parent_path());
   std::ofstream(path, std::ios::binary) << text;

@@ -26,6 +26,8 @@ class TempDir {
 
 // ../shared/data/lmo_scene2_rgb, or empty when absent (tests then GTEST_SKIP).
 std::filesystem::path lmoDataset();
+// ../shared/data/real_rgbd (real Kinect, Xtion and RealSense frames), or empty when absent.
+std::filesystem::path realRgbdDataset();
 
 void writeText(const std::filesystem::path& path, const std::string& text);
 
