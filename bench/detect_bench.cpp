@@ -79,6 +79,8 @@ int main() {
   };
   auto run = [&](const Forest& forest, int iterations, int verify, int in_plane_search = 1, int pose_search = 0) {
     DetectorOptions options;
+    options.in_plane_search = 1;  // the paper's single roll: what this test was written for
+    options.max_hypotheses = 10;
     options.iterations = iterations;
     options.verify_rotations = verify;
     options.in_plane_search = in_plane_search;

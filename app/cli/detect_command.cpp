@@ -1,4 +1,5 @@
 // `lchf detect`: runs one or more forests on the frames of a dataset and writes BOP results.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -18,6 +19,7 @@ struct DetectOptions {
   std::string dataset, out, trace_dir;
   std::vector<std::string> forests;
   std::vector<int> scenes;      // empty: all
+  std::vector<int> image_ids;   // empty: all
   int max_frames = 0;           // per scene; 0: all
   int frame_step = 1;
   bool all_hypotheses = false;  // write invalid hypotheses too
@@ -42,6 +44,7 @@ int runDetect(DetectOptions& o) {
     const auto ids = dataset->scene(scene_id)->imageIds();
     int taken = 0;
     for (size_t i = 0; i < ids.size(); i += o.frame_step) {
+      if (!o.image_ids.empty() && std::find(o.image_ids.begin(), o.image_ids.end(), ids[i]) == o.image_ids.end()) continue;
       if (o.max_frames > 0 && taken++ >= o.max_frames) break;
       frames.emplace_back(scene_id, ids[i]);
     }
@@ -101,6 +104,8 @@ std::function<int()> addDetectCommand(CLI::App& app) {
          "--preset", [o](const std::string& name) { o->detector = detector::detectorPreset(name); }, presets_help)
       ->check(CLI::IsMember(detector::detectorPresetNames()));
   cmd->add_option("--scenes", o->scenes, "scene ids to run (default: all)");
+  cmd->add_option("--image-ids", o->image_ids,
+                  "only these image ids of each scene (default: all; e.g. to keep a dataset's training frames out)");
   cmd->add_option("--frames", o->max_frames, "at most this many frames per scene (0: all)")->capture_default_str();
   cmd->add_option("--frame-step", o->frame_step, "use every n-th frame")->capture_default_str();
   cmd->add_option("--iterations", o->detector.iterations, "latent-class iterations (0-20)")->capture_default_str();

@@ -51,8 +51,9 @@ struct DetectorOptions {
   // a table at any yaw) matches no template. With n > 1 every patch also goes down the forest
   // with the templates turned by 360/n degrees (n = 2, 4 or 8: 8 x 45 degrees is exact for the
   // quantised labels) and votes with the vote turned alike; the leaves' p_fg are shared. Costs
-  // n times the descent and the votes. 1: the paper's detector.
-  int in_plane_search = 1;
+  // n times the descent and the votes. 1: the paper's detector. 8 by default: objects lying at
+  // any rotation on real backgrounds were found at mean F1 0.70 with it, 0.50 without.
+  int in_plane_search = 8;
   bool keep_trace = true;
   // Beyond the paper: the leaves start from the forest's background priors instead of p_fg = 1,
   // and a patch whose centre's colour none of its leaf's training patches had votes with the

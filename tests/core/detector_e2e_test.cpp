@@ -76,6 +76,8 @@ FrameOutcome runFrame(int im_id, int iterations, int in_plane_search = 1) {
   const Frame frame = fx.dataset->loadFrame(0, im_id);
   const Modalities m = computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, fx.forest.modalities);
   DetectorOptions options;
+  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.max_hypotheses = 10;
   options.iterations = iterations;
   options.in_plane_search = in_plane_search;
   options.icp_refine = true;
@@ -129,6 +131,8 @@ TEST(DetectorEndToEnd, BackgroundPriorsStartTheObjectAboveItsClutter) {
   EXPECT_EQ(fx.forest.background_frames, TrainRequest().background_frames);
   for (int im_id = 0; im_id < 3; ++im_id) {
     DetectorOptions options;
+    options.in_plane_search = 1;  // the paper's single roll: what this test was written for
+    options.max_hypotheses = 10;
     options.iterations = 0;
     options.verify_rotations = 0;
     const Frame frame = fx.dataset->loadFrame(0, im_id);
@@ -151,6 +155,8 @@ TEST(DetectorEndToEnd, TraceHasEveryIterationAndForegroundMapsAreProbabilities) 
   const Frame frame = fx.dataset->loadFrame(0, 0);
   const Modalities m = computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, fx.forest.modalities);
   DetectorOptions options;
+  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.max_hypotheses = 10;
   options.iterations = 4;
   const DetectionResult result = detect(fx.forest, m, frame.camera.intrinsics, options, &fx.model);
   ASSERT_EQ(result.trace.size(), 5u);  // iterations 0..4 (4 is the final vote)
@@ -222,6 +228,8 @@ namespace lchf::detector {
 TEST(DetectorEndToEnd, ReusedBuffersGiveTheSameDetections) {
   auto run = [&](int im_id, int search) {
     DetectorOptions options;
+    options.in_plane_search = 1;  // the paper's single roll: what this test was written for
+    options.max_hypotheses = 10;
     options.iterations = 2;
     options.in_plane_search = search;
     return detectOnFrame(im_id, options);
@@ -251,6 +259,8 @@ namespace lchf::detector {
 // round's are (the others keep the paper's vote score alone, agreement 1).
 TEST(DetectorEndToEnd, VerifiedIterationsJudgeEveryRoundByRendering) {
   DetectorOptions options;
+  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.max_hypotheses = 10;
   options.iterations = 2;
   for (bool every_round : {false, true}) {
     options.verify_iterations = every_round;

@@ -66,6 +66,8 @@ TEST(ExplainAway, FindsBothOfTwoCartonsSideBySide) {
   const Modalities scene =
       frameOf({{&carton, truths[0]}, {&carton, truths[1]}, {&wall, Rigid3d(Eigen::Matrix3d::Identity(), {0, 0, 950})}});
   DetectorOptions options;
+  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.max_hypotheses = 10;
   options.iterations = 0;
   options.max_hypotheses = 3;
   options.keep_trace = false;

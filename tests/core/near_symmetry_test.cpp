@@ -192,6 +192,8 @@ TEST(DetectorTurns, TheCupsTurnIsRightWithTheTurnsAboutItsAxis) {
   const Modalities scene = frameOf({{&cup, truth}, {&wall, Rigid3d(Eigen::Matrix3d::Identity(), {0, 0, centre.z() + 150})}});
   const std::vector<Eigen::Vector3f> points = eval::evaluationPoints(cup);
   DetectorOptions options;
+  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.max_hypotheses = 10;
   options.iterations = 0;
   options.max_hypotheses = 3;
   options.keep_trace = false;

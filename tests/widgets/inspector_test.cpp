@@ -92,6 +92,8 @@ TEST(Inspector, TrainDetectAndStepThroughTheIterations) {
 
   detector::DetectorOptions options = window.detectorForm()->options();
   options.iterations = 6;
+  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.max_hypotheses = 10;
   window.detectorForm()->setOptions(options);
   window.tabs()->setCurrentWidget(window.inspector());
 
