@@ -21,6 +21,14 @@ trap 'rm -rf "$tmp"' EXIT
 "$build/bin/lchf" synth --out "$tmp/household" --objects 1 2 3 4 5 6 --instances 1 --distractors 5 --frames 6 --seed 5 >/dev/null 2>&1
 "$build/bin/lchf" preview "$tmp/household" --frame 2 --out "$images/generated-household.png"
 echo "pictures written to docs/images/"
+# A real frame with its detection: the LINEMOD cat on the real Kinect frame of
+# ../shared/data/real_rgbd (its first scene), the default preset, in the studio's inspector.
+real="$here/../shared/data/real_rgbd"
+if [ -d "$real" ]; then
+  "$build/bin/lchf" train --dataset "$real" --obj-id 6 --out "$tmp/cat.lchf" >/dev/null 2>&1
+  run "$real" --forest "$tmp/cat.lchf" --detect --select 0 --size 1600x1000 --screenshot "$images/real-cat-detection.png"
+  echo "real-frame picture written"
+fi
 # A detection trace (vote map and foreground probability) on a generated joystick scene.
 "$build/bin/lchf" synth --out "$tmp/joy" --objects 4 --instances 3 --distractors 4 --frames 1 --seed 8 >/dev/null 2>&1
 "$build/bin/lchf" train --dataset "$tmp/joy" --obj-id 4 --out "$tmp/joy.lchf" --trees 4 --stride 10 >/dev/null 2>&1

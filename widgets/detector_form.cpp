@@ -66,6 +66,7 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   icp_->setToolTip("Refine final hypotheses with ICP (PCL) on the scene points of their occlusion-aware masks");
   seed_ = intField(0, 1 << 30, "Random seed of the tree bagging");
   preset_ = new QComboBox;
+  preset_->setObjectName("preset");
   QString preset_tip = "Sets every field below to a named configuration (the fields stay editable):";
   for (const std::string& name : detector::detectorPresetNames()) {
     preset_->addItem(QString::fromStdString(name));

@@ -4,6 +4,7 @@ add_executable(widget_tests
   widget_test_main.cpp
   main_window_test.cpp
   inspector_test.cpp
+  detector_form_test.cpp
   annotation_session_test.cpp
   annotation_panel_test.cpp
   no_qt5_test.cpp

@@ -1,0 +1,42 @@
+// The Detector form's preset menu: each preset sets every field, the members the form does not
+// show keep the preset's values, and the form starts at the default (accurate) preset.
+#include <gtest/gtest.h>
+
+#include <QComboBox>
+
+#include "detector_form.h"
+#include "lchf/detector_presets.h"
+
+namespace lchf::widgets {
+
+TEST(DetectorForm, StartsAtTheAccuratePresetAndAppliesEachPreset) {
+  DetectorForm form;
+  const detector::DetectorOptions defaults;
+  EXPECT_EQ(form.options().in_plane_search, defaults.in_plane_search);
+  EXPECT_EQ(form.options().max_hypotheses, defaults.max_hypotheses);
+  EXPECT_EQ(form.options().validate(), "");
+  for (const std::string& name : detector::detectorPresetNames()) {
+    form.applyPreset(name);
+    const detector::DetectorOptions shown = form.options(), preset = detector::detectorPreset(name);
+    EXPECT_EQ(shown.validate(), "") << name;
+    EXPECT_EQ(shown.iterations, preset.iterations) << name;
+    EXPECT_EQ(shown.in_plane_search, preset.in_plane_search) << name;
+    EXPECT_EQ(shown.verify_rotations, preset.verify_rotations) << name;
+    EXPECT_EQ(shown.pose_search, preset.pose_search) << name;
+    EXPECT_EQ(shown.background_prior, preset.background_prior) << name;
+    EXPECT_DOUBLE_EQ(shown.foreground_update_rate, preset.foreground_update_rate) << name;
+    EXPECT_EQ(shown.quarter_turns, preset.quarter_turns) << name;  // not a field of the form
+  }
+  // Choosing from the menu as a user would.
+  auto* menu = form.findChild<QComboBox*>("preset");
+  ASSERT_NE(menu, nullptr);
+  ASSERT_EQ(menu->itemText(0), "accurate");
+  const int paper = menu->findText("paper");
+  ASSERT_GE(paper, 0);
+  menu->setCurrentIndex(paper);
+  emit menu->activated(paper);
+  EXPECT_EQ(form.options().verify_rotations, 0);
+  EXPECT_FALSE(form.options().background_prior);
+}
+
+}  // namespace lchf::widgets
