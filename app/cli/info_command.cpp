@@ -50,6 +50,10 @@ int runInfo(const InfoOptions& options) {
     for (const auto& [im_id, list] : scene->gt) instances += static_cast<long>(list.size());
     total_frames += static_cast<long>(scene->cameras.size());
     total_instances += instances;
+    if (scene->cameras.empty()) {
+      std::printf("  scene %06d: no images (its scene_camera.json lists none)\n", scene_id);
+      continue;
+    }
     const SceneCamera& first = scene->cameras.begin()->second;
     std::printf("  scene %06d: %zu frames, %ld gt instances, fx %.3f fy %.3f cx %.3f cy %.3f%s\n",
                 scene_id, scene->cameras.size(), instances, first.intrinsics.fx, first.intrinsics.fy,

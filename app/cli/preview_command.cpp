@@ -30,6 +30,10 @@ int runPreview(const PreviewOptions& options) {
   }
   const int scene_id = options.scene_id >= 0 ? options.scene_id : dataset->sceneIds().front();
   const auto ids = dataset->scene(scene_id)->imageIds();
+  if (ids.empty()) {
+    std::fprintf(stderr, "error: scene %d has no images (its scene_camera.json lists none)\n", scene_id);
+    return 2;
+  }
   if (options.frame_index < 0 || options.frame_index >= static_cast<int>(ids.size())) {
     std::fprintf(stderr, "error: scene %d has %zu frames; --frame must be 0 to %zu\n", scene_id, ids.size(), ids.size() - 1);
     return 2;

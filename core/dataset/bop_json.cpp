@@ -1,5 +1,7 @@
 #include "dataset/bop_json.h"
 
+#include <cmath>
+
 #include "dataset/json_fields.h"
 
 namespace lchf::bop {
@@ -89,8 +91,16 @@ SceneCameras readSceneCameras(const fs::path& path) {
       k_cursor.fail(ErrorKind::kInvalidValue,
                     "not a pinhole matrix [fx s cx; 0 fy cy; 0 0 1] with positive focal lengths");
     }
+    // A focal length or principal point beyond a million pixels is no camera; such values
+    // (1e308) overflowed integer casts in the detector's discs.
+    if (k(0, 0) > 1e6 || k(1, 1) > 1e6 || std::abs(k(0, 2)) > 1e6 || std::abs(k(1, 2)) > 1e6 || std::abs(k(0, 1)) > 1e6) {
+      k_cursor.fail(ErrorKind::kInvalidValue, "focal lengths and principal point must be within a million pixels");
+    }
     camera.intrinsics = Intrinsics::fromMatrix(k, 0, 0);
     camera.depth_scale = entry.field("depth_scale").positiveNumber();
+    if (camera.depth_scale < 1e-6 || camera.depth_scale > 1e3) {
+      entry.field("depth_scale").fail(ErrorKind::kInvalidValue, "must be within 1e-6 and 1000 mm per unit");
+    }
     const bool has_r = entry.has("cam_R_w2c"), has_t = entry.has("cam_t_w2c");
     if (has_r != has_t) {
       entry.fail(ErrorKind::kMissingField, "cam_R_w2c and cam_t_w2c must be given together");

@@ -6,30 +6,33 @@ namespace lchf::detector {
 
 std::vector<std::string> detectorPresetNames() { return {"accurate", "fast", "paper"}; }
 
+namespace {
+
+// The defaults without the searches beyond the votes: one camera roll, 10 peaks, no pose
+// search, no turns, no explaining away, no iterations.
+DetectorOptions withoutSearches() {
+  DetectorOptions o;
+  o.iterations = 0;
+  o.in_plane_search = 1;
+  o.max_hypotheses = 10;
+  o.pose_search = 0;
+  o.explain_away_passes = 0;
+  o.axis_turns = 0;
+  o.quarter_turns = false;
+  return o;
+}
+
+}  // namespace
+
 DetectorOptions detectorPreset(const std::string& name) {
-  DetectorOptions o;  // accurate: the defaults are the best measured configuration
-  if (name == "accurate") return o;
-  if (name == "fast") {
-    o.iterations = 0;
-    o.in_plane_search = 1;
-    o.max_hypotheses = 10;
-    o.pose_search = 0;
-    o.explain_away_passes = 0;
-    o.axis_turns = 0;
-    o.quarter_turns = false;
-    return o;
-  }
+  if (name == "accurate") return {};  // the defaults are the best measured configuration
+  if (name == "fast") return withoutSearches();  // the rotation verification stays
   if (name == "paper") {
+    DetectorOptions o = withoutSearches();
+    o.verify_rotations = 0;  // the single rotation mode of the votes
+    o.background_prior = false;  // every leaf at p_fg = 1
+    o.foreground_update_rate = 1.0;  // Eq. 9 undamped
     o.iterations = 10;
-    o.in_plane_search = 1;
-    o.max_hypotheses = 10;
-    o.verify_rotations = 0;
-    o.pose_search = 0;
-    o.axis_turns = 0;
-    o.quarter_turns = false;
-    o.explain_away_passes = 0;
-    o.background_prior = false;
-    o.foreground_update_rate = 1.0;
     return o;
   }
   throw std::invalid_argument("preset must be accurate, fast or paper, not '" + name + "'");

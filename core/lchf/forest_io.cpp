@@ -1,5 +1,7 @@
 #include "lchf/forest_io.h"
 
+#include <cmath>
+
 #include <array>
 #include <cstring>
 #include <string>
@@ -226,12 +228,24 @@ Forest loadForest(const std::filesystem::path& path) {
     if (f.background_frames < 0) r.fail("negative background frame count");
   }
   if (std::string e = f.patch.validate() + o.validate() + f.modalities.validate(); !e.empty()) r.fail("invalid parameters: " + e);
+  // The geometry every vote and disc is computed from: finite, and of an object (0.1 mm to
+  // 100 m), so no NaN or 1e300 reaches an integer cast in the detector.
+  auto finiteIn = [](double v, double low, double high) { return std::isfinite(v) && v >= low && v <= high; };
+  if (!finiteIn(f.diameter_mm, 0.1, 1e5)) r.fail("diameter " + std::to_string(f.diameter_mm) + " mm is not that of an object");
+  for (int i = 0; i < 3; ++i) {
+    if (!finiteIn(f.centre_in_model[i], -1e5, 1e5) || !finiteIn(f.bbox_min[i], -1e5, 1e5) ||
+        !finiteIn(f.bbox_size[i], 0.0, 1e5)) {
+      r.fail("non-finite or absurd centre or bounding box");
+    }
+  }
   f.trees.resize(r.count("trees", 8));
+  if (f.trees.empty()) r.fail("a forest without trees");
   for (Tree& t : f.trees) {
     t.nodes.resize(r.count("nodes", 16));
     for (Node& n : t.nodes) {
       n.left = r.get<int32_t>("node"), n.right = r.get<int32_t>("node"), n.leaf = r.get<int32_t>("node");
       n.tau = r.get<float>("node");
+      if (!std::isfinite(n.tau)) r.fail("non-finite split threshold");
       if (!n.isLeaf()) n.templ = getTemplate(r);
     }
     t.leaves.resize(r.count("leaves", 8));
@@ -243,6 +257,9 @@ Forest loadForest(const std::filesystem::path& path) {
         m.offset_in_ray = getVector3(r, "mode");
         for (int i = 0; i < 4; ++i) m.rotation_in_ray.coeffs()[i] = r.get<float>("mode");
         m.weight = r.get<float>("mode");
+        bool finite = std::isfinite(m.weight) && m.offset_in_ray.allFinite();
+        for (int i = 0; i < 4; ++i) finite &= std::isfinite(m.rotation_in_ray.coeffs()[i]);
+        if (!finite) r.fail("non-finite vote (offset, rotation or weight)");
       }
       if (version >= 3) {
         for (uint64_t& bits : l.chroma_cells) bits = r.get<uint64_t>("leaf colours");

@@ -92,7 +92,9 @@ ObjectModel loadObjectModel(const fs::path& path, int obj_id) {
   checkPlyStructure(path);
   Assimp::Importer importer;
   // No JoinIdenticalVertices: the vertex list must stay the file's own (diameter, BOP tools).
-  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate);
+  // ValidateDataStructure runs before the triangulation and refuses faces with indices out of
+  // range or absurd vertex counts, on which the triangulation itself crashed.
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate);
   if (scene == nullptr) {
     throw DataError(ErrorKind::kBadModel, path, "", std::string("cannot read mesh: ") +
                                                          importer.GetErrorString());

@@ -1,5 +1,7 @@
 #include "model/ply_check.h"
 
+#include <algorithm>
+
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -101,6 +103,21 @@ void checkPlyStructure(const std::filesystem::path& path) {
   }
   if (format != "binary_little_endian" && format != "binary_big_endian") fail("unknown PLY format '" + format + "'");
   const bool big_endian = format == "binary_big_endian";
+  // Before walking the entries: every entry takes at least its fixed-size properties and its
+  // lists' counts, so a count the file cannot hold is truncation, found without looping over
+  // (or letting assimp allocate for) billions of entries.
+  size_t least = 0;
+  for (const Element& e : elements) {
+    size_t entry = 0;
+    for (const Property& p : e.properties) entry += p.is_list ? p.count_size : p.value_size;
+    const size_t left = bytes.size() - std::min(bytes.size(), body + least);
+    if (entry > 0 && static_cast<uint64_t>(e.count) > left / entry) {
+      fail("truncated: the header promises " + std::to_string(e.count) + " entries of element '" + e.name +
+           "' (at least " + std::to_string(entry) + " bytes each), the file has " + std::to_string(left) +
+           " bytes left for them");
+    }
+    least += entry * static_cast<size_t>(e.count);
+  }
   size_t offset = body;
   for (const Element& e : elements) {
     for (long i = 0; i < e.count; ++i) {
@@ -109,7 +126,10 @@ void checkPlyStructure(const std::filesystem::path& path) {
           offset += p.value_size;
           continue;
         }
-        if (offset + p.count_size > bytes.size()) break;
+        if (offset + p.count_size > bytes.size()) {
+          fail("truncated: element '" + e.name + "' entry " + std::to_string(i) + " of " + std::to_string(e.count) +
+               " runs past the end of the file (" + std::to_string(bytes.size()) + " bytes)");
+        }
         const uint64_t n = readUnsigned(bytes.data() + offset, p.count_size, big_endian);
         offset += p.count_size + n * p.value_size;
       }
