@@ -19,10 +19,19 @@
 
 namespace lchf::detector {
 
+// The defaults are the `accurate` preset (lchf/detector_presets.h): the best configuration
+// measured on real-like data (LINEMOD meshes on real RGB-D backgrounds at any rotation,
+// docs/results/real-like); `paper` names the paper's own pipeline.
 struct DetectorOptions {
   int stride_px = 6;          // patch centres every n pixels (with valid depth)
-  int iterations = 10;        // latent-class updates before the final vote (0 to 20)
-  int max_hypotheses = 10;    // N: vote peaks kept per object
+  // Latent-class iterations before the final vote (0 to 20). 0 by default: with the in-plane
+  // search, 10 iterations and 10 peaks gave mean F1 0.694 on the real-like set against 0.721
+  // without iterations and 20 peaks; on our own sets 10 iterations moved it by +0.017 (bin
+  // picking) and -0.008 (household) at 1.2-1.5 times the time (docs/results).
+  int iterations = 0;
+  // N: vote peaks kept per object. 20: with the in-plane search a peak's copies in
+  // neighbouring turns share the budget.
+  int max_hypotheses = 20;
   // A hypothesis is valid when its score reaches this. The score is the vote mass supporting the
   // pose divided by the number of patches the object's silhouette would hold at that distance
   // (so it does not depend on distance or stride); about the fraction of the object's patches

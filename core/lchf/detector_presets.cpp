@@ -26,7 +26,13 @@ DetectorOptions withoutSearches() {
 
 DetectorOptions detectorPreset(const std::string& name) {
   if (name == "accurate") return {};  // the defaults are the best measured configuration
-  if (name == "fast") return withoutSearches();  // the rotation verification stays
+  if (name == "fast") {
+    // The rotation verification and the pose search stay: without the pose search, objects at
+    // any rotation on real backgrounds were found at mean F1 0.095, with it 0.541 (docs/results/real-like).
+    DetectorOptions o = withoutSearches();
+    o.pose_search = DetectorOptions{}.pose_search;
+    return o;
+  }
   if (name == "paper") {
     DetectorOptions o = withoutSearches();
     o.verify_rotations = 0;  // the single rotation mode of the votes
@@ -43,7 +49,10 @@ std::string detectorPresetSummary(const std::string& name) {
     return "the default: every stage beyond the paper (priors, in-plane search, pose search, verification, turns, "
            "explaining away); the best measured on real-like data";
   }
-  if (name == "fast") return "votes and rotation verification only, no iterations: for stepping through frames live";
+  if (name == "fast") {
+    return "one camera roll, 10 peaks, pose search and rotation verification; no in-plane search, turns, explaining "
+           "away or iterations: about a third of the accurate preset's time";
+  }
   if (name == "paper") return "the paper's own pipeline: votes only, p_fg = 1, Eq. 9 undamped, 10 iterations";
   throw std::invalid_argument("preset must be accurate, fast or paper, not '" + name + "'");
 }

@@ -2,7 +2,8 @@
 // Named detector configurations: what `lchf detect --preset` and the studio's preset menu set.
 //   accurate  the default (DetectorOptions{}): the best configuration measured on real-like
 //             data (docs/results/real-like), with every stage beyond the paper;
-//   fast      the same detector with the costly stages cut, for live stepping in the studio;
+//   fast      the same detector with the costliest stages cut (the in-plane search, the turns,
+//             explaining away), for stepping through frames in the studio;
 //   paper     the paper's own pipeline: votes only (no verification, no pose search, no
 //             turns, no explaining away), no priors (p_fg = 1), Eq. 9 undamped, 10 iterations.
 #include <string>

@@ -16,6 +16,7 @@ constexpr double kPlaneToleranceMm = 12.0;
 constexpr double kOnPlaneMm = 30.0;
 
 double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
   const size_t k = std::min(values.size() - 1, static_cast<size_t>(q * static_cast<double>(values.size())));
   std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
   return values[k];

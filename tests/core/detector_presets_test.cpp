@@ -16,6 +16,13 @@ TEST(DetectorPresets, EveryPresetValidatesAndTheDefaultIsAccurate) {
   EXPECT_EQ(accurate.iterations, defaults.iterations);
   EXPECT_EQ(accurate.pose_search, defaults.pose_search);
   EXPECT_EQ(accurate.background_prior, defaults.background_prior);
+  // What the real-like measurements chose (docs/results/real-like).
+  EXPECT_EQ(accurate.in_plane_search, 8);
+  EXPECT_EQ(accurate.max_hypotheses, 20);
+  EXPECT_EQ(accurate.iterations, 0);
+  EXPECT_GT(accurate.pose_search, 0);
+  EXPECT_GT(accurate.explain_away_passes, 0);
+  EXPECT_TRUE(accurate.background_prior);
   EXPECT_THROW(detectorPreset("quick"), std::invalid_argument);
 }
 
@@ -34,8 +41,11 @@ TEST(DetectorPresets, FastCutsTheCostlyStages) {
   const DetectorOptions fast = detectorPreset("fast"), accurate = detectorPreset("accurate");
   EXPECT_LE(fast.in_plane_search, accurate.in_plane_search);
   EXPECT_LE(fast.max_hypotheses, accurate.max_hypotheses);
-  EXPECT_EQ(fast.pose_search, 0);
+  EXPECT_EQ(fast.in_plane_search, 1);
   EXPECT_EQ(fast.explain_away_passes, 0);
+  EXPECT_EQ(fast.axis_turns, 0);
+  EXPECT_GT(fast.pose_search, 0);  // without it, objects at any rotation were hardly found
+  EXPECT_GT(fast.verify_rotations, 0);
   EXPECT_EQ(fast.iterations, 0);
 }
 

@@ -14,6 +14,8 @@ TEST(DetectorForm, StartsAtTheAccuratePresetAndAppliesEachPreset) {
   const detector::DetectorOptions defaults;
   EXPECT_EQ(form.options().in_plane_search, defaults.in_plane_search);
   EXPECT_EQ(form.options().max_hypotheses, defaults.max_hypotheses);
+  EXPECT_EQ(form.options().iterations, defaults.iterations);
+  EXPECT_EQ(form.options().pose_search, defaults.pose_search);
   EXPECT_EQ(form.options().validate(), "");
   for (const std::string& name : detector::detectorPresetNames()) {
     form.applyPreset(name);
@@ -40,3 +42,4 @@ TEST(DetectorForm, StartsAtTheAccuratePresetAndAppliesEachPreset) {
 }
 
 }  // namespace lchf::widgets
+
