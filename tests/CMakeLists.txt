@@ -27,6 +27,7 @@ add_executable(core_tests
   core/synth_real_test.cpp
   core/real_rgbd_test.cpp
   core/bad_input_regression_test.cpp
+  core/detect_cancel_test.cpp
   core/detector_presets_test.cpp
   core/visibility_test.cpp
   core/viewpoints_test.cpp

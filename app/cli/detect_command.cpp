@@ -60,7 +60,9 @@ int runDetect(DetectOptions& o) {
         std::fprintf(stderr, "\nskipping scene %d image %d: no depth\n", scene_id, im_id);
         continue;
       }
-      const detector::FrameDetection detection = detector::detectInFrame(forests, frame, o.detector, models);
+      // Ctrl+C stops within the frame, between its objects and rounds, not only between frames.
+      CancellationOf cancellation(&progress);
+      const detector::FrameDetection detection = detector::detectInFrame(forests, frame, o.detector, models, &cancellation);
       // The BOP convention: the time column is the whole image's time for all objects.
       times.push_back(detection.seconds);
       for (const detector::ObjectDetection& object : detection.objects) {

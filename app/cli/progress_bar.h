@@ -23,4 +23,16 @@ class ProgressBar : public ProgressSink {
   bool drew_ = false;
 };
 
+// Passes another sink's cancellation through and drops its reports: for inner work whose
+// progress would overwrite the outer loop's bar (one frame's objects inside `lchf detect`).
+class CancellationOf : public ProgressSink {
+ public:
+  explicit CancellationOf(const ProgressSink* outer) : outer_(outer) {}
+  void report(const std::string&, long, long) override {}
+  bool cancelled() const override { return outer_ != nullptr && outer_->cancelled(); }
+
+ private:
+  const ProgressSink* outer_;
+};
+
 }  // namespace lchf::cli
