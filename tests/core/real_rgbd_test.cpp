@@ -55,7 +55,8 @@ TEST_F(RealRgbd, TheDefaultDetectorFindsTheCatOnTheRealKinectFrame) {
 TEST_F(RealRgbd, TheCatForestFindsFewCatsInRealClutterWithoutCats) {
   int valid = 0, frames = 0;
   for (const auto& [scene_id, im_id] : std::vector<std::pair<int, int>>{{900, 4}, {900, 5}, {901, 0}}) {
-    for (const auto& h : detectCat(scene_id, im_id, DetectorOptions{}).objects.at(0).result.hypotheses) valid += h.valid;
+    const FrameDetection detection = detectCat(scene_id, im_id, DetectorOptions{});
+    for (const auto& h : detection.objects.at(0).result.hypotheses) valid += h.valid;
     ++frames;
   }
   // The real-data issue's bound is 0.2 false detections per frame and forest on average over
