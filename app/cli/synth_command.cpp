@@ -44,9 +44,7 @@ int runSynth(SynthCommandOptions& options) {
   }
   options.generator.backgrounds_dataset = options.backgrounds;
   try {
-    for (const std::string& ref : options.background_images) {
-      options.generator.background_frames.push_back(synth::parseFrameRef(ref));
-    }
+    options.generator.background_frames = synth::parseFrameRefs(options.background_images);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "error: --background-images: %s\n", e.what());
     return 2;

@@ -28,7 +28,7 @@ int runTrain(TrainOptions& o) {
   if (dataset->datasetCamera()) o.request.training.camera = dataset->datasetCamera()->intrinsics;
   o.request.background_dataset = o.background_dataset;
   try {
-    for (const std::string& ref : o.background_images) o.request.background_images.push_back(synth::parseFrameRef(ref));
+    o.request.background_images = synth::parseFrameRefs(o.background_images);
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "error: --background-images: %s\n", e.what());
     return 2;

@@ -50,6 +50,12 @@ std::pair<int, int> parseFrameRef(const std::string& text) {
   }
 }
 
+std::vector<std::pair<int, int>> parseFrameRefs(const std::vector<std::string>& texts) {
+  std::vector<std::pair<int, int>> refs;
+  for (const std::string& text : texts) refs.push_back(parseFrameRef(text));
+  return refs;
+}
+
 std::optional<SupportPlane> findSupportPlane(const cv::Mat& depth_mm, const Intrinsics& intrinsics, uint64_t seed) {
   const ColouredCloud cloud = backProjectDepth(depth_mm, intrinsics, cv::Mat(), 4);
   std::optional<Plane> plane = fitDominantPlane(cloud.points, kPlaneToleranceMm, seed, 0.1);

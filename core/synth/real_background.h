@@ -41,6 +41,8 @@ struct RealBackground {
 
 // Parses "SCENE:IMAGE" (e.g. "900:4"). Throws std::invalid_argument naming the text otherwise.
 std::pair<int, int> parseFrameRef(const std::string& text);
+// Each of `texts` through parseFrameRef (the CLI's --background-images of synth and train).
+std::vector<std::pair<int, int>> parseFrameRefs(const std::vector<std::string>& texts);
 
 // The frames `frames` (scene, image) of the BOP dataset at `dataset_root` (all its frames when
 // empty), each with its support plane. Throws DataError naming the file for a missing or bad
