@@ -15,3 +15,7 @@ set_target_properties(parameter_study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAK
 add_executable(vote_diagnosis vote_diagnosis.cpp)
 target_link_libraries(vote_diagnosis PRIVATE lchf_core lchf_warnings opencv_imgproc)
 set_target_properties(vote_diagnosis PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(verification_diagnosis verification_diagnosis.cpp)
+target_link_libraries(verification_diagnosis PRIVATE lchf_core lchf_warnings opencv_imgproc)
+set_target_properties(verification_diagnosis PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -56,6 +56,7 @@ add_executable(core_tests
   core/background_prior_test.cpp
   core/near_symmetry_test.cpp
   core/explain_away_test.cpp
+  core/silhouette_evidence_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs opencv_videoio)

@@ -46,6 +46,12 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   verify_ = intField(0, 20, "Rotation modes per hypothesis verified by rendering against the depth (0 = the "
                             "paper's single rotation mode)");
   min_verification_ = realField(0.0, 1.0, 0.05, 2, "With verification: score a final hypothesis needs to be valid");
+  silhouette_scoring_ = new QCheckBox;
+  silhouette_scoring_->setToolTip("With verification: score hypotheses by how much their silhouette stands out of the "
+                                  "measured depth and how much of them the depth confirms (rejects meshes fitted into "
+                                  "real clutter)");
+  min_contrast_ = realField(0.0, 1.0, 0.05, 2, "With silhouette scoring: share of the measured pixels just outside a "
+                                               "valid hypothesis' silhouette that must lie behind it (0 = any)");
   pose_search_ = intField(0, 20, "With verification: poses found by searching the depth and colour around each peak "
                                  "that join the verified candidates (0 = the vote modes only); for piles");
   axis_turns_ = intField(0, 360, "With verification: for an object that is nearly a surface of revolution (a cup), the "
@@ -83,6 +89,8 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   form->addRow("Min score", min_score_);
   form->addRow("Verified rotations", verify_);
   form->addRow("Min verification", min_verification_);
+  form->addRow("Silhouette scoring", silhouette_scoring_);
+  form->addRow("Min silhouette contrast", min_contrast_);
   form->addRow("Pose search", pose_search_);
   form->addRow("Turns about the axis", axis_turns_);
   form->addRow("Explaining away", explain_away_);
@@ -95,8 +103,8 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   for (QSpinBox* box : {iterations_, trees_, trees_per_iteration_, hypotheses_, stride_, verify_, pose_search_, axis_turns_, explain_away_, seed_}) {
     connect(box, &QSpinBox::valueChanged, this, &DetectorForm::changed);
   }
-  for (QDoubleSpinBox* box : {min_score_, min_verification_, update_rate_}) connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
-  for (QCheckBox* box : {icp_, verify_iterations_, background_prior_}) connect(box, &QCheckBox::toggled, this, &DetectorForm::changed);
+  for (QDoubleSpinBox* box : {min_score_, min_verification_, min_contrast_, update_rate_}) connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
+  for (QCheckBox* box : {icp_, verify_iterations_, background_prior_, silhouette_scoring_}) connect(box, &QCheckBox::toggled, this, &DetectorForm::changed);
   connect(in_plane_search_, &QComboBox::currentIndexChanged, this, &DetectorForm::changed);
   connect(preset_, &QComboBox::activated, this, [this](int index) {
     setOptions(detector::detectorPreset(preset_->itemText(index).toStdString()));
@@ -120,6 +128,8 @@ detector::DetectorOptions DetectorForm::options() const {
   o.min_score = min_score_->value();
   o.verify_rotations = verify_->value();
   o.min_verification = min_verification_->value();
+  o.silhouette_scoring = silhouette_scoring_->isChecked();
+  o.min_silhouette_contrast = min_contrast_->value();
   o.pose_search = pose_search_->value();
   o.axis_turns = axis_turns_->value();
   o.explain_away_passes = explain_away_->value();
@@ -142,6 +152,8 @@ void DetectorForm::setOptions(const detector::DetectorOptions& o) {
   min_score_->setValue(o.min_score);
   verify_->setValue(o.verify_rotations);
   min_verification_->setValue(o.min_verification);
+  silhouette_scoring_->setChecked(o.silhouette_scoring);
+  min_contrast_->setValue(o.min_silhouette_contrast);
   pose_search_->setValue(o.pose_search);
   axis_turns_->setValue(o.axis_turns);
   explain_away_->setValue(o.explain_away_passes);

@@ -45,6 +45,8 @@ class DetectorForm : public QWidget {
   QCheckBox* verify_iterations_ = nullptr;
   QComboBox* in_plane_search_ = nullptr;
   QDoubleSpinBox* min_verification_ = nullptr;
+  QCheckBox* silhouette_scoring_ = nullptr;
+  QDoubleSpinBox* min_contrast_ = nullptr;
   QCheckBox* background_prior_ = nullptr;
   QCheckBox* icp_ = nullptr;
   QSpinBox* seed_ = nullptr;

@@ -133,6 +133,12 @@ std::function<int()> addDetectCommand(CLI::App& app) {
                   "the remaining votes' peaks are verified too (0: off)")
       ->capture_default_str();
   cmd->add_option("--min-verification", o->detector.min_verification, "with --verify: verification score a hypothesis needs to be valid")->capture_default_str();
+  cmd->add_flag("--no-silhouette-scoring", [o](int64_t) { o->detector.silhouette_scoring = false; },
+                "with --verify: do not score hypotheses by how much their silhouette stands out of the measured depth "
+                "and how much of them the depth confirms");
+  cmd->add_option("--min-silhouette-contrast", o->detector.min_silhouette_contrast,
+                  "with silhouette scoring: share of the measured pixels just outside a valid hypothesis' silhouette "
+                  "that must lie behind it (0: any)")->capture_default_str();
   cmd->add_flag("--verify-iterations", o->detector.verify_iterations,
                 "with --verify: verify in every iteration, so only verified hypotheses label foreground (about 5x slower)");
   cmd->add_flag("--no-background-prior", [o](int64_t) { o->detector.background_prior = false; },

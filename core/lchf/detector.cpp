@@ -449,6 +449,27 @@ class Inference {
     });
   }
 
+  // Beyond the paper: every verified hypothesis, once its pose is chosen, is scored also by how
+  // much it stands out of the measured depth and how much of it the depth confirms
+  // (lchf/verification.h, silhouetteEvidence); a valid one must stand out by
+  // DetectorOptions::min_silhouette_contrast. When the ring cannot be judged (no depth around
+  // it) the contrast counts as just enough.
+  void scoreSilhouettes(std::vector<Hypothesis>* hypotheses) {
+    Stopwatch judging;
+    tbb::enumerable_thread_specific<RenderResult> buffers;
+    tbb::parallel_for(size_t(0), hypotheses->size(), [&](size_t n) {
+      Hypothesis& h = (*hypotheses)[n];
+      const SilhouetteEvidence e = silhouetteEvidence(*model_, h.cam_from_model, image_.depth_mm, k_,
+                                                      options_.verify_tolerance_mm, &buffers.local());
+      h.silhouette_contrast = e.contrast;
+      h.explained_share = e.explained;
+      const double contrast = e.contrast >= 0.0 ? e.contrast : options_.min_silhouette_contrast;
+      h.score *= contrast * e.explained;
+      if (contrast < options_.min_silhouette_contrast) h.valid = false;
+    });
+    verification_seconds_ += judging.lap();
+  }
+
   // The candidate that explains the image best and most of it: verification score x
   // sqrt(pixels it explains); the first of equals. The score alone is a fraction of the
   // candidate's own pixels, so a cup turned to hide its handle scores as well as the truth,
@@ -633,6 +654,7 @@ class Inference {
       out.push_back(hyp);
       supports->push_back(std::move(agreeing));  // remembered for Eq. 8
     }
+    if (verify && options_.silhouette_scoring) scoreSilhouettes(&out);
     return out;
   }
 

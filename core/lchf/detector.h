@@ -106,6 +106,18 @@ struct DetectorOptions {
   // 0.13-0.42).
   double min_verification = 0.5;
   double min_vote_score = 0.005;
+  // Beyond the paper, with the verification: silhouette scoring. The score of a verified
+  // hypothesis is multiplied by its silhouette contrast (the share of the measured pixels just
+  // outside its rendered silhouette that lie behind it) and by the share of its rendered pixels
+  // the depth confirms (lchf/verification.h, silhouetteEvidence), and a valid one needs a
+  // contrast of at least min_silhouette_contrast. Real clutter (boxes, heaps, walls, other
+  // objects) holds many places where a mesh fits the depth and the colours well enough; there
+  // the silhouette continues into the surroundings. Chosen on a tuning set of its own (the
+  // LINEMOD meshes on the real training frames 900:1-3): mean F1 0.686 -> 0.738; measured on
+  // the real-like benchmark and the real clutter frames in docs/results (real-like,
+  // real-frames).
+  bool silhouette_scoring = true;
+  double min_silhouette_contrast = 0.3;
   // Beyond the paper: verify (and search poses) in every iteration, not only the final one, so
   // the iterations' foreground labels (Eq. 8) come from verified hypotheses only. Without it a
   // peak on the bin's walls is "valid" by its votes and the iterations teach the forest that
@@ -127,6 +139,8 @@ struct Hypothesis {
   double score = 0.0;
   double vote_score = 0.0;       // the vote mass part of the score (the paper's score)
   double depth_agreement = 1.0;  // verification score in [0, 1] (1 without verification)
+  double silhouette_contrast = -1.0;  // with silhouette scoring (-1: not judged)
+  double explained_share = 0.0;       // with silhouette scoring: rendered pixels the depth confirms
   bool valid = false;
   int first_iteration = 0;  // the iteration in which a hypothesis here was first found
   cv::Mat consensus_mask;   // CV_8U: cells of the foreground patches that voted for it

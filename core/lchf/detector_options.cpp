@@ -23,6 +23,7 @@ std::string DetectorOptions::validate() const {
     return "in_plane_search: must be 1, 2, 4 or 8";
   if (!(min_verification >= 0.0 && min_verification <= 1.0)) return "min_verification: must be in [0, 1]";
   if (!(min_vote_score >= 0.0)) return "min_vote_score: must be >= 0";
+  if (!(min_silhouette_contrast >= 0.0 && min_silhouette_contrast <= 1.0)) return "min_silhouette_contrast: must be in [0, 1]";
   if (!(verify_tolerance_mm > 0.0)) return "verify_tolerance_mm: must be positive";
   return "";
 }

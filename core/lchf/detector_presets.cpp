@@ -36,6 +36,7 @@ DetectorOptions detectorPreset(const std::string& name) {
   if (name == "paper") {
     DetectorOptions o = withoutSearches();
     o.verify_rotations = 0;  // the single rotation mode of the votes
+    o.silhouette_scoring = false;  // (needs the verification anyway)
     o.background_prior = false;  // every leaf at p_fg = 1
     o.foreground_update_rate = 1.0;  // Eq. 9 undamped
     o.iterations = 10;
@@ -47,11 +48,11 @@ DetectorOptions detectorPreset(const std::string& name) {
 std::string detectorPresetSummary(const std::string& name) {
   if (name == "accurate") {
     return "the default: every stage beyond the paper (priors, in-plane search, pose search, verification, turns, "
-           "explaining away); the best measured on real-like data";
+           "silhouette scoring, explaining away); the best measured on real-like data";
   }
   if (name == "fast") {
-    return "one camera roll, 10 peaks, pose search and rotation verification; no in-plane search, turns, explaining "
-           "away or iterations: about a third of the accurate preset's time";
+    return "one camera roll, 10 peaks, pose search, rotation verification and silhouette scoring; no in-plane "
+           "search, turns, explaining away or iterations: about a third of the accurate preset's time";
   }
   if (name == "paper") return "the paper's own pipeline: votes only, p_fg = 1, Eq. 9 undamped, 10 iterations";
   throw std::invalid_argument("preset must be accurate, fast or paper, not '" + name + "'");

@@ -82,6 +82,46 @@ double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Mo
   return depth * (0.5 * appearance + 0.5 * colour);
 }
 
+SilhouetteEvidence silhouetteEvidence(const ObjectModel& model, const Rigid3d& cam_from_model, const cv::Mat& depth_mm,
+                                      const Intrinsics& k, double tolerance_mm, RenderResult* buffer, long min_pixels) {
+  RenderResult& render = *buffer;
+  renderInto(k, {{&model, cam_from_model}}, RenderOptions{}, &render);
+  SilhouetteEvidence evidence;
+  if (render.drawn.area() == 0) return evidence;
+  // Work on the drawn box widened by the ring and the reference window only.
+  const int margin = 8;
+  const cv::Rect crop = (render.drawn + cv::Size(2 * margin, 2 * margin) - cv::Point(margin, margin)) &
+                        cv::Rect(0, 0, k.width, k.height);
+  const cv::Mat rendered = render.depth_mm(crop);
+  const cv::Mat measured = depth_mm(crop);
+  const cv::Mat silhouette = rendered > 0.0f;
+  cv::Mat outer, inner, farthest;
+  cv::dilate(silhouette, outer, cv::getStructuringElement(cv::MORPH_ELLIPSE, {11, 11}));
+  cv::dilate(silhouette, inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+  cv::dilate(rendered, farthest, cv::getStructuringElement(cv::MORPH_ELLIPSE, {13, 13}));
+  const float tol = static_cast<float>(tolerance_mm);
+  long behind = 0, level = 0, drawn = 0, agreeing = 0;
+  for (int y = 0; y < crop.height; ++y) {
+    const uint8_t* o = outer.ptr<uint8_t>(y);
+    const uint8_t* i = inner.ptr<uint8_t>(y);
+    const float* r = rendered.ptr<float>(y);
+    const float* m = measured.ptr<float>(y);
+    const float* ref = farthest.ptr<float>(y);
+    for (int x = 0; x < crop.width; ++x) {
+      if (r[x] > 0.0f) {
+        ++drawn;
+        agreeing += m[x] > 0.0f && std::abs(m[x] - r[x]) <= tol;
+      }
+      if (!o[x] || i[x] || !(m[x] > 0.0f) || !(ref[x] > 0.0f)) continue;
+      if (m[x] > ref[x] + tol) ++behind;
+      else if (m[x] > ref[x] - 3.0f * tol) ++level;
+    }
+  }
+  evidence.explained = drawn > 0 ? static_cast<double>(agreeing) / static_cast<double>(drawn) : 0.0;
+  if (behind + level >= min_pixels) evidence.contrast = static_cast<double>(behind) / static_cast<double>(behind + level);
+  return evidence;
+}
+
 long markExplainedPixels(const ObjectModel& model, const Rigid3d& cam_from_model, const cv::Mat& depth_mm,
                          const Intrinsics& k, double tolerance_mm, RenderResult* buffer, cv::Mat* mask, long* already) {
   RenderResult& render = *buffer;

@@ -25,6 +25,26 @@ double verificationScore(const ObjectModel& model, const Rigid3d& cam_from_model
                          const Intrinsics& intrinsics, const ModalityOptions& modalities, double tolerance_mm,
                          RenderResult* buffer, long* explained = nullptr);
 
+// Beyond the paper: how much the pose's silhouette stands out of the measured depth, and how
+// much of the object the depth confirms.
+// contrast: a real object is seen against what lies behind it; a pose laid into a continuous
+// surface (a mesh fitted into a wall, a box or a heap of clutter) is not. Of the measured pixels
+// in a ring 2 to 5 pixels outside the rendered silhouette, the share behind the silhouette (the
+// farthest rendered depth within 6 pixels) by more than the tolerance; pixels nearer than that
+// by more than three tolerances are an occluder's and count for neither, nor do pixels without
+// depth. -1 when fewer than `min_pixels` ring pixels can be judged (nothing to say).
+// explained: of all rendered pixels, the share whose measured depth is within the tolerance.
+// Measured (bench/verification_diagnosis, the accurate preset's valid detections): contrast of
+// true poses on real-like frames 0.44-0.56 (10th percentile) to 0.99, of the real LINEMOD cat
+// 0.61; of false detections on real clutter frames 0.0 (median) to 0.27 (90th percentile).
+struct SilhouetteEvidence {
+  double contrast = -1.0;
+  double explained = 0.0;
+};
+SilhouetteEvidence silhouetteEvidence(const ObjectModel& model, const Rigid3d& cam_from_model, const cv::Mat& depth_mm,
+                                      const Intrinsics& intrinsics, double tolerance_mm, RenderResult* buffer,
+                                      long min_pixels = 20);
+
 // Sets to 255 in `mask` (CV_8U, the image's size) the pixels the pose explains: rendered, with
 // a measured depth within `tolerance_mm` of the render's. Returns how many there are and, in
 // `already` (optional), how many of them were set in `mask` before.

@@ -23,6 +23,7 @@ TEST(DetectorPresets, EveryPresetValidatesAndTheDefaultIsAccurate) {
   EXPECT_GT(accurate.pose_search, 0);
   EXPECT_GT(accurate.explain_away_passes, 0);
   EXPECT_TRUE(accurate.background_prior);
+  EXPECT_TRUE(accurate.silhouette_scoring);  // the false positives on real clutter
   EXPECT_THROW(detectorPreset("quick"), std::invalid_argument);
 }
 
@@ -35,6 +36,7 @@ TEST(DetectorPresets, PaperIsThePapersOwnPipeline) {
   EXPECT_EQ(paper.foreground_update_rate, 1.0);  // Eq. 9 undamped
   EXPECT_EQ(paper.in_plane_search, 1);
   EXPECT_EQ(paper.iterations, 10);
+  EXPECT_FALSE(paper.silhouette_scoring);
 }
 
 TEST(DetectorPresets, FastCutsTheCostlyStages) {
@@ -46,6 +48,7 @@ TEST(DetectorPresets, FastCutsTheCostlyStages) {
   EXPECT_EQ(fast.axis_turns, 0);
   EXPECT_GT(fast.pose_search, 0);  // without it, objects at any rotation were hardly found
   EXPECT_GT(fast.verify_rotations, 0);
+  EXPECT_TRUE(fast.silhouette_scoring);
   EXPECT_EQ(fast.iterations, 0);
 }
 
