@@ -430,22 +430,47 @@ class Inference {
     return Rigid3d(r, centre - r * forest_.centre_in_model.cast<double>());
   }
 
-  // Renders and scores every candidate not scored yet (in parallel).
+  // Renders and scores every candidate not scored yet, in two phases. First the depth agreement
+  // of each (in parallel): an upper bound of its score. Then per peak (peaks in parallel), the
+  // new candidates from the highest bound down, the whole score only for those whose bound x
+  // sqrt(explained) can still beat the peak's best choice so far; the others cannot be chosen
+  // and get -1. The choice is the same as with every candidate scored.
   void verifyCandidates(std::vector<Peak>* peaks) const {
     std::vector<std::pair<size_t, size_t>> jobs;  // (peak, candidate)
+    std::vector<size_t> first_new(peaks->size());
     for (size_t n = 0; n < peaks->size(); ++n) {
       Peak& p = (*peaks)[n];
-      const size_t scored = p.agreement.size();
+      first_new[n] = p.agreement.size();
       p.agreement.resize(p.candidates.size(), -1.0);
       p.explained.resize(p.candidates.size(), 0);
-      for (size_t c = scored; c < p.candidates.size(); ++c) jobs.emplace_back(n, c);
+      for (size_t c = first_new[n]; c < p.candidates.size(); ++c) jobs.emplace_back(n, c);
     }
     tbb::enumerable_thread_specific<RenderResult> buffers;
+    std::vector<double> bound(jobs.size());
     tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
       Peak& p = (*peaks)[jobs[j].first];
       const Peak::Candidate& c = p.candidates[jobs[j].second];
-      p.agreement[jobs[j].second] = verificationScore(*model_, poseOf(c.rotation, c.centre), image_, k_, forest_.modalities,
-                                                      options_.verify_tolerance_mm, &buffers.local(), &p.explained[jobs[j].second]);
+      const DepthAgreement d = depthAgreement(*model_, poseOf(c.rotation, c.centre), image_.depth_mm, k_,
+                                              options_.verify_tolerance_mm, &buffers.local());
+      bound[j] = d.fraction * std::sqrt(static_cast<double>(d.explained));
+      p.explained[jobs[j].second] = d.explained;
+    });
+    tbb::parallel_for(size_t(0), peaks->size(), [&](size_t n) {
+      Peak& p = (*peaks)[n];
+      double best = -1.0;
+      for (size_t c = 0; c < first_new[n]; ++c) best = std::max(best, p.agreement[c] * std::sqrt(static_cast<double>(p.explained[c])));
+      std::vector<std::pair<double, size_t>> order;  // (bound, candidate)
+      for (size_t j = 0; j < jobs.size(); ++j)
+        if (jobs[j].first == n) order.emplace_back(bound[j], jobs[j].second);
+      std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      for (const auto& [upper, c] : order) {
+        if (upper < best) break;  // neither this nor any later one can be chosen
+        const Peak::Candidate& candidate = p.candidates[c];
+        long explained = 0;
+        p.agreement[c] = verificationScore(*model_, poseOf(candidate.rotation, candidate.centre), image_, k_,
+                                           forest_.modalities, options_.verify_tolerance_mm, &buffers.local(), &explained);
+        best = std::max(best, p.agreement[c] * std::sqrt(static_cast<double>(explained)));
+      }
     });
   }
 

@@ -7,6 +7,42 @@
 
 namespace lchf::detector {
 
+namespace {
+
+// Of the rendered pixels with a measurement: within tolerance, and behind it (seeing through).
+struct DepthCounts {
+  long inliers = 0, against = 0;
+  double fraction() const {
+    return inliers + against > 0 ? static_cast<double>(inliers) / static_cast<double>(inliers + against) : 0.0;
+  }
+};
+
+DepthCounts countDepth(const RenderResult& render, const cv::Mat& depth_mm, float tol) {
+  DepthCounts counts;
+  const cv::Rect box = render.drawn;
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const float* rendered = render.depth_mm.ptr<float>(y);
+    const float* measured = depth_mm.ptr<float>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) {
+      if (!(rendered[x] > 0.0f) || !(measured[x] > 0.0f)) continue;
+      const float d = measured[x] - rendered[x];
+      if (std::abs(d) <= tol) ++counts.inliers;
+      else if (d > tol) ++counts.against;
+    }
+  }
+  return counts;
+}
+
+}  // namespace
+
+DepthAgreement depthAgreement(const ObjectModel& model, const Rigid3d& cam_from_model, const cv::Mat& depth_mm,
+                              const Intrinsics& k, double tolerance_mm, RenderResult* buffer) {
+  renderInto(k, {{&model, cam_from_model}}, RenderOptions{}, buffer);
+  if (buffer->drawn.area() == 0) return {};
+  const DepthCounts counts = countDepth(*buffer, depth_mm, static_cast<float>(tolerance_mm));
+  return {counts.fraction(), counts.inliers};
+}
+
 double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Modalities& image, const Intrinsics& k,
                          const ModalityOptions& modalities, double tolerance_mm, RenderResult* buffer, long* explained) {
   RenderResult& render = *buffer;
@@ -16,20 +52,10 @@ double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Mo
   const cv::Rect box = render.drawn;
   if (explained != nullptr) *explained = 0;
   if (box.area() == 0) return 0.0;
-  long inliers = 0, against = 0;
   const float tol = static_cast<float>(tolerance_mm);
-  for (int y = box.y; y < box.y + box.height; ++y) {
-    const float* rendered = render.depth_mm.ptr<float>(y);
-    const float* measured = image.depth_mm.ptr<float>(y);
-    for (int x = box.x; x < box.x + box.width; ++x) {
-      if (!(rendered[x] > 0.0f) || !(measured[x] > 0.0f)) continue;
-      const float d = measured[x] - rendered[x];
-      if (std::abs(d) <= tol) ++inliers;
-      else if (d > tol) ++against;
-    }
-  }
-  if (explained != nullptr) *explained = inliers;
-  const double depth = inliers + against > 0 ? static_cast<double>(inliers) / static_cast<double>(inliers + against) : 0.0;
+  const DepthCounts counts = countDepth(render, image.depth_mm, tol);
+  if (explained != nullptr) *explained = counts.inliers;
+  const double depth = counts.fraction();
   // Appearance on the render's own crop (cheap: the object's box only).
   const cv::Rect crop = (box + cv::Size(4, 4) - cv::Point(2, 2)) & cv::Rect(0, 0, k.width, k.height);
   // Rendered features the image cannot show: where a measured surface lies in front of the

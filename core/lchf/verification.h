@@ -45,6 +45,17 @@ SilhouetteEvidence silhouetteEvidence(const ObjectModel& model, const Rigid3d& c
                                       const Intrinsics& intrinsics, double tolerance_mm, RenderResult* buffer,
                                       long min_pixels = 20);
 
+// The depth part of verificationScore alone, from a render without colour: `fraction` is an
+// upper bound of the whole score (the appearance factor is at most 1), `explained` the same
+// count verificationScore gives. The detector scores the appearance only of candidates whose
+// bound can still win (early rejection: the appearance is most of the cost).
+struct DepthAgreement {
+  double fraction = 0.0;
+  long explained = 0;
+};
+DepthAgreement depthAgreement(const ObjectModel& model, const Rigid3d& cam_from_model, const cv::Mat& depth_mm,
+                              const Intrinsics& intrinsics, double tolerance_mm, RenderResult* buffer);
+
 // Sets to 255 in `mask` (CV_8U, the image's size) the pixels the pose explains: rendered, with
 // a measured depth within `tolerance_mm` of the render's. Returns how many there are and, in
 // `already` (optional), how many of them were set in `mask` before.
