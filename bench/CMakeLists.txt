@@ -19,3 +19,7 @@ set_target_properties(vote_diagnosis PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE
 add_executable(verification_diagnosis verification_diagnosis.cpp)
 target_link_libraries(verification_diagnosis PRIVATE lchf_core lchf_warnings opencv_imgproc)
 set_target_properties(verification_diagnosis PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(colour_gap colour_gap.cpp)
+target_link_libraries(colour_gap PRIVATE lchf_core lchf_warnings)
+set_target_properties(colour_gap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

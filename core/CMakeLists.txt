@@ -8,6 +8,7 @@ add_library(lchf_core STATIC
   geometry/plane_fit.cpp
   model/object_model.cpp
   model/ply_check.cpp
+  model/mesh_decimation.cpp
   dataset/json_fields.cpp
   dataset/bop_json.cpp
   dataset/images.cpp

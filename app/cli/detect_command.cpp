@@ -139,6 +139,9 @@ std::function<int()> addDetectCommand(CLI::App& app) {
   cmd->add_option("--min-silhouette-contrast", o->detector.min_silhouette_contrast,
                   "with silhouette scoring: share of the measured pixels just outside a valid hypothesis' silhouette "
                   "that must lie behind it (0: any)")->capture_default_str();
+  cmd->add_option("--render-cell", o->detector.render_cell,
+                  "with --verify: the verification renders the mesh with its vertices clustered in cells of this "
+                  "fraction of the diameter (0: the full mesh)")->capture_default_str();
   cmd->add_flag("--verify-iterations", o->detector.verify_iterations,
                 "with --verify: verify in every iteration, so only verified hypotheses label foreground (about 5x slower)");
   cmd->add_flag("--no-background-prior", [o](int64_t) { o->detector.background_prior = false; },

@@ -19,13 +19,14 @@
 #include "lchf/patch_probe.h"
 #include "lchf/pose_search.h"
 #include "lchf/near_symmetry.h"
+#include "lchf/training_data.h"
 #include "lchf/verification.h"
 #include "lchf/vote_kernels.h"
 #include "lchf/vote_peaks.h"
 #include "lchf/votes.h"
-#include "util/stopwatch.h"
-#include "lchf/training_data.h"
+#include "model/mesh_decimation.h"
 #include "render/rasterizer.h"
+#include "util/stopwatch.h"
 
 namespace lchf::detector {
 
@@ -54,6 +55,16 @@ class Inference {
     std::swap(votes_, w.votes), std::swap(vote_rows_, w.vote_rows), std::swap(weights_, w.weights), std::swap(maps_, w.maps);
     if (model_ != nullptr && options_.verify_rotations > 0 && options_.pose_search > 0) search_table_ = poseSearchTableFor(*model_);
     if (model_ != nullptr && options_.verify_rotations > 0) {
+      // A mesh of at most kCoarseMeshFaces triangles is rendered as it is: it is as coarse as
+      // the copy would be (the bundled procedural objects, whose colours change sharply from
+      // face to face, would lose them to the clustering).
+      constexpr size_t kCoarseMeshFaces = 5000;
+      if (options_.render_cell > 0.0 && model_->faces.size() > kCoarseMeshFaces) {
+        coarse_mesh_ = clusterVertices(*model_, options_.render_cell * forest_.diameter_mm);
+        render_mesh_ = &coarse_mesh_;
+      } else {
+        render_mesh_ = model_;
+      }
       if (options_.axis_turns > 1) {
         if (const std::optional<RevolutionAxis> axis = revolutionAxisFor(*model_)) {
           for (int t = 1; t < options_.axis_turns; ++t) candidate_turns_.push_back(turnAbout(*axis, 2.0 * M_PI * t / options_.axis_turns));
@@ -450,7 +461,7 @@ class Inference {
     tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
       Peak& p = (*peaks)[jobs[j].first];
       const Peak::Candidate& c = p.candidates[jobs[j].second];
-      const DepthAgreement d = depthAgreement(*model_, poseOf(c.rotation, c.centre), image_.depth_mm, k_,
+      const DepthAgreement d = depthAgreement(*render_mesh_, poseOf(c.rotation, c.centre), image_.depth_mm, k_,
                                               options_.verify_tolerance_mm, &buffers.local());
       bound[j] = d.fraction * std::sqrt(static_cast<double>(d.explained));
       p.explained[jobs[j].second] = d.explained;
@@ -467,7 +478,7 @@ class Inference {
         if (upper < best) break;  // neither this nor any later one can be chosen
         const Peak::Candidate& candidate = p.candidates[c];
         long explained = 0;
-        p.agreement[c] = verificationScore(*model_, poseOf(candidate.rotation, candidate.centre), image_, k_,
+        p.agreement[c] = verificationScore(*render_mesh_, poseOf(candidate.rotation, candidate.centre), image_, k_,
                                            forest_.modalities, options_.verify_tolerance_mm, &buffers.local(), &explained);
         best = std::max(best, p.agreement[c] * std::sqrt(static_cast<double>(explained)));
       }
@@ -484,7 +495,7 @@ class Inference {
     tbb::enumerable_thread_specific<RenderResult> buffers;
     tbb::parallel_for(size_t(0), hypotheses->size(), [&](size_t n) {
       Hypothesis& h = (*hypotheses)[n];
-      const SilhouetteEvidence e = silhouetteEvidence(*model_, h.cam_from_model, image_.depth_mm, k_,
+      const SilhouetteEvidence e = silhouetteEvidence(*render_mesh_, h.cam_from_model, image_.depth_mm, k_,
                                                       options_.verify_tolerance_mm, &buffers.local());
       h.silhouette_contrast = e.contrast;
       h.explained_share = e.explained;
@@ -527,7 +538,7 @@ class Inference {
       cv::Mat explained = cv::Mat::zeros(image_.depth_mm.size(), CV_8U);
       RenderResult buffer;
       for (const Hypothesis& h : kept)
-        if (h.valid) markExplainedPixels(*model_, h.cam_from_model, image_.depth_mm, k_, options_.verify_tolerance_mm, &buffer, &explained);
+        if (h.valid) markExplainedPixels(*render_mesh_, h.cam_from_model, image_.depth_mm, k_, options_.verify_tolerance_mm, &buffer, &explained);
       verification_seconds_ += marking.lap();
       for (int pass = 1; pass <= options_.explain_away_passes; ++pass) {
         if (!silenceExplainedPatches(voting, explained)) break;
@@ -540,7 +551,7 @@ class Inference {
           if (!more[i].valid) continue;
           cv::Mat trial = explained.clone();
           long already = 0;
-          const long count = markExplainedPixels(*model_, more[i].cam_from_model, image_.depth_mm, k_, options_.verify_tolerance_mm,
+          const long count = markExplainedPixels(*render_mesh_, more[i].cam_from_model, image_.depth_mm, k_, options_.verify_tolerance_mm,
                                                  &buffer, &trial, &already);
           if (count == 0 || already > options_.explained_overlap * count) continue;
           explained = trial;
@@ -775,6 +786,9 @@ class Inference {
   const Intrinsics& k_;
   const DetectorOptions& options_;
   const ObjectModel* model_;
+  // What the verification renders: the mesh, or with DetectorOptions::render_cell its coarse copy.
+  const ObjectModel* render_mesh_ = nullptr;
+  ObjectModel coarse_mesh_;
   std::shared_ptr<const PoseSearchTable> search_table_;  // with DetectorOptions::pose_search
   std::vector<Rigid3d> candidate_turns_;  // model_from_model: DetectorOptions::axis_turns, quarter_turns
   bool verify_now_ = false;

@@ -128,6 +128,14 @@ struct DetectorOptions {
   // occlusion-aware masks only. Needs the mesh too.
   bool icp_refine = false;
   double verify_tolerance_mm = 15.0;
+  // Beyond the paper, with the verification: the renders of the verification use a copy of the
+  // mesh whose vertices are clustered in cells of this fraction of the diameter
+  // (model/mesh_decimation.h; 0: the mesh itself), when it has more than 5,000. Scanned meshes have tens of thousands of
+  // triangles, most below a pixel, and rasterising them was half of the accurate preset's time.
+  // At 0.04 the LINEMOD meshes keep 1,700-3,200 of their 11,700-45,700 triangles, and their
+  // renders agree with the full mesh's within 5 mm on 95% of the pixels or more
+  // (tests/core/mesh_decimation_test.cpp).
+  double render_cell = 0.04;
   uint64_t seed = 1;
   std::string validate() const;
 };

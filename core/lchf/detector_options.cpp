@@ -25,6 +25,7 @@ std::string DetectorOptions::validate() const {
   if (!(min_vote_score >= 0.0)) return "min_vote_score: must be >= 0";
   if (!(min_silhouette_contrast >= 0.0 && min_silhouette_contrast <= 1.0)) return "min_silhouette_contrast: must be in [0, 1]";
   if (!(verify_tolerance_mm > 0.0)) return "verify_tolerance_mm: must be positive";
+  if (!(render_cell >= 0.0 && render_cell <= 0.2)) return "render_cell: must be in [0, 0.2]";
   return "";
 }
 

@@ -9,6 +9,8 @@ namespace lchf::detector {
 
 namespace {
 
+constexpr float kChromaTolerance = 0.08f;
+
 // Of the rendered pixels with a measurement: within tolerance, and behind it (seeing through).
 struct DepthCounts {
   long inliers = 0, against = 0;
@@ -87,9 +89,15 @@ double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Mo
   }
   const double appearance = n > 0 ? sum / static_cast<double>(n) : 0.0;
   // Colour, as LINEMOD's final colour check: on pixels where the depth agrees, the fraction
-  // whose chromaticity (r, g, b) / (r + g + b) matches the render's within 0.08. Gradients
-  // are orientation-only (mod 180 degrees), so a box turned half a turn looks the same to
-  // them; a red button on the wrong side does not look the same to this.
+  // whose chromaticity (r, g, b) / (r + g + b) matches the render's within kChromaTolerance.
+  // Gradients are orientation-only (mod 180 degrees), so a box turned half a turn looks the
+  // same to them; a red button on the wrong side does not look the same to this.
+  // The tolerance against real cameras (bench/colour_gap, the meshes rendered at the true
+  // pose): on the 24 real Linemod-Occluded frames the median share of an instance's pixels
+  // within 0.08 is 0.10-0.79 per object (0.46 for the real cat of ../shared/data/real_rgbd),
+  // within 0.16 0.64-0.97 (0.89); our own composites match at 0.89-1.00 within 0.08. Yet 0.16
+  // lowered the real-like tuning set's mean F1 0.745 -> 0.698 and raised the valid detections on
+  // the real clutter frames from 2 to 10: colour still separates more than it loses, so 0.08.
   long colour_match = 0, colour_total = 0;
   if (!image.colour.empty()) {
     for (int y = box.y; y < box.y + box.height; y += 2) {
@@ -99,7 +107,7 @@ double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Mo
         const cv::Vec3b a = render.colour.at<cv::Vec3b>(y, x), b = image.colour.at<cv::Vec3b>(y, x);
         const float sa = 1.0f + a[0] + a[1] + a[2], sb = 1.0f + b[0] + b[1] + b[2];
         const float d = std::abs(a[0] / sa - b[0] / sb) + std::abs(a[1] / sa - b[1] / sb) + std::abs(a[2] / sa - b[2] / sb);
-        colour_match += d < 0.08f;
+        colour_match += d < kChromaTolerance;
         ++colour_total;
       }
     }
