@@ -33,6 +33,7 @@ add_library(lchf_core STATIC
   lchf/patch_probe.cpp
   lchf/verification.cpp
   lchf/pose_search.cpp
+  lchf/pose_search_cache.cpp
   lchf/near_symmetry.cpp
   lchf/votes.cpp
   lchf/vote_peaks.cpp

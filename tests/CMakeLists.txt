@@ -58,6 +58,7 @@ add_executable(core_tests
   core/explain_away_test.cpp
   core/silhouette_evidence_test.cpp
   core/mesh_decimation_test.cpp
+  core/pose_search_cache_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs opencv_videoio)

@@ -1,5 +1,7 @@
 #include "lchf/pose_search.h"
 
+#include "lchf/pose_search_cache.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -10,6 +12,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "lchf/pose_search_cache.h"
 #include "lchf/training_data.h"
 #include "render/rasterizer.h"
 #include "render/viewpoints.h"
@@ -201,7 +204,22 @@ std::shared_ptr<const PoseSearchTable> poseSearchTableFor(const ObjectModel& mod
   const uint64_t key = meshFingerprint(model);
   std::lock_guard<std::mutex> lock(mutex);  // built under the lock: two detections of one object wait for one build
   auto& slot = tables[key];
-  if (!slot) slot = std::make_shared<const PoseSearchTable>(buildPoseSearchTable(model));
+  if (slot) return slot;
+  // Then the disk cache (lchf/pose_search_cache.h), then a build, which is saved for the next
+  // process; a cache that cannot be written costs only that.
+  const std::filesystem::path dir = poseSearchCacheDir();
+  const std::filesystem::path file = dir.empty() ? std::filesystem::path() : poseSearchCacheFile(dir, key);
+  std::optional<PoseSearchTable> cached = file.empty() ? std::nullopt : loadPoseSearchTable(file, key);
+  if (!cached) {
+    cached = buildPoseSearchTable(model);
+    if (!file.empty()) {
+      try {
+        savePoseSearchTable(file, *cached, key);
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  slot = std::make_shared<const PoseSearchTable>(std::move(*cached));
   return slot;
 }
 

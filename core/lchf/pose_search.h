@@ -66,7 +66,7 @@ struct SearchedPose {
 PoseSearchTable buildPoseSearchTable(const ObjectModel& model, const PoseSearchOptions& options = {});
 
 // The table of a mesh, built on first use and kept for the process (keyed by the mesh's
-// content, not its address). Thread-safe.
+// content, not its address), and on disk for the next ones (lchf/pose_search_cache.h). Thread-safe.
 std::shared_ptr<const PoseSearchTable> poseSearchTableFor(const ObjectModel& model);
 
 // The view that saw the object from where the camera sees it at this pose (camera frame): the

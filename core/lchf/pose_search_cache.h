@@ -1,0 +1,28 @@
+#pragma once
+// The pose search's tables on disk: built once per mesh (keyed by its content), not once per
+// process. Building one renders 642 views of the mesh (1-2 s for a scanned LINEMOD mesh), and
+// every `lchf detect` run and every studio session did it again for every object.
+// Folder: $LCHF_CACHE_DIR, else $XDG_CACHE_HOME/lchf, else $HOME/.cache/lchf (empty when none
+// is set: no disk cache). A file that is missing, truncated, corrupt or of another version or
+// mesh is ignored and the table built again; a folder that cannot be written costs only that.
+#include <filesystem>
+#include <optional>
+
+#include "lchf/pose_search.h"
+
+namespace lchf::detector {
+
+std::filesystem::path poseSearchCacheDir();
+
+// The file of a mesh's table in `dir`.
+std::filesystem::path poseSearchCacheFile(const std::filesystem::path& dir, uint64_t mesh_fingerprint);
+
+// Binary, little-endian, with a format version, the mesh's fingerprint, the table options it
+// was built with and a checksum. Writes atomically; throws DataError (kWriteFailed) naming the file.
+void savePoseSearchTable(const std::filesystem::path& path, const PoseSearchTable& table, uint64_t mesh_fingerprint);
+
+// std::nullopt (never an exception) when the file is absent or is not a valid table of this
+// mesh built with today's defaults.
+std::optional<PoseSearchTable> loadPoseSearchTable(const std::filesystem::path& path, uint64_t mesh_fingerprint);
+
+}  // namespace lchf::detector
