@@ -15,18 +15,15 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.h"
 #include "dataset/dataset.h"
+#include "lchf/verification.h"
 #include "render/rasterizer.h"
 
 using namespace lchf;
+using bench::median;
 
 namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
 
 struct Tally {
   std::vector<double> within8, within12, within16, distance;
@@ -45,13 +42,8 @@ int main(int argc, char** argv) {
   try {
     const auto dataset = Dataset::open(argv[1]);
     std::map<int, Tally> tallies;
-    int frames = 0;
-    for (int scene_id : dataset->sceneIds()) {
-      for (int im_id : dataset->scene(scene_id)->imageIds()) {
-        if (max_frames > 0 && frames >= max_frames) break;
-        const Frame frame = dataset->loadFrame(scene_id, im_id);
-        if (frame.gt.empty()) continue;
-        ++frames;
+    const int frames = bench::forEachFrame(*dataset, max_frames, [&](const Frame& frame) {
+        if (frame.gt.empty()) return false;
         std::vector<std::shared_ptr<const ObjectModel>> models;
         std::vector<RenderInstance> instances;
         for (const GtInstance& g : frame.gt) {
@@ -66,9 +58,7 @@ int main(int argc, char** argv) {
           for (int y = 0; y < r.depth_mm.rows; y += 2) {
             for (int x = 0; x < r.depth_mm.cols; x += 2) {
               if (r.instance_id.at<uint16_t>(y, x) != g + 1) continue;
-              const cv::Vec3b a = r.colour.at<cv::Vec3b>(y, x), b = frame.colour.at<cv::Vec3b>(y, x);
-              const float sa = 1.0f + a[0] + a[1] + a[2], sb = 1.0f + b[0] + b[1] + b[2];
-              d.push_back(std::abs(a[0] / sa - b[0] / sb) + std::abs(a[1] / sa - b[1] / sb) + std::abs(a[2] / sa - b[2] / sb));
+              d.push_back(detector::chromaticityDistance(r.colour.at<cv::Vec3b>(y, x), frame.colour.at<cv::Vec3b>(y, x)));
             }
           }
           if (d.size() < 50) continue;  // hidden by the others
@@ -77,8 +67,8 @@ int main(int argc, char** argv) {
           t.within8.push_back(share(0.08)), t.within12.push_back(share(0.12)), t.within16.push_back(share(0.16));
           t.distance.push_back(median(d));
         }
-      }
-    }
+        return true;
+    });
     std::printf("%d frames\nobject  instances  within 0.08  within 0.12  within 0.16  median distance\n", frames);
     for (const auto& [obj_id, t] : tallies) {
       std::printf("%6d  %9zu  %11.3f  %11.3f  %11.3f  %15.3f\n", obj_id, t.distance.size(), median(t.within8),

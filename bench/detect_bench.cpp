@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "bench_support.h"
 #include "dataset/dataset.h"
 #include "lchf/detector.h"
 #include "lchf/pose_search.h"
@@ -21,16 +22,12 @@
 
 using namespace lchf;
 using namespace lchf::detector;
+using lchf::bench::median;
 
 namespace {
 
 double seconds(const std::chrono::steady_clock::time_point& start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
 Forest train(const ObjectModel& model, int trees, double fraction, double* train_seconds) {

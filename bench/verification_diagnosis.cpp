@@ -6,12 +6,13 @@
 //   verify   the detector's verification score (lchf/verification.h)
 //   depth    of the rendered pixels with a measurement, within tolerance / (within + behind)
 //   visible  within tolerance / all rendered pixels (how much of the object the image shows)
-//   edge     of the measured pixels in a ring 2-5 px outside the silhouette, the share behind
-//            the silhouette's depth by more than the tolerance (a real object stands out of
-//            its surroundings; a pose laid into a continuous surface does not)
+//   edge     the silhouette contrast (lchf/verification.h, silhouetteEvidence): of the measured
+//            pixels in a ring 2-5 px outside the silhouette, the share behind it (a real object
+//            stands out of its surroundings; a pose laid into a continuous surface does not);
+//            -1 when too few ring pixels can be judged
 //   normals  of the pixels within tolerance, the share whose measured and rendered surface
 //            normals are within 30 degrees
-//   colour   the verification's chromaticity agreement
+//   colour   the verification's chromaticity agreement (colourAgreement; -1: no pixel to judge)
 // The real-data issue's false-positive work is measured with it (bench/README in the closing
 // notes). Usage: verification_diagnosis DATASET RESULTS.csv FOREST
 #include <cmath>
@@ -67,7 +68,7 @@ int main(int argc, char** argv) {
     const auto rows = readResultsCsv(argv[2]);
     const detector::Forest forest = detector::loadForest(argv[3]);
     const ModalityOptions modality_options = forest.modalities;
-    const float tol = 15.0f;
+    const double tol = 15.0;  // the detector's verify_tolerance_mm
     std::map<std::pair<int, int>, Frame> frames;
     std::map<std::pair<int, int>, Modalities> modalities;
     std::map<int, std::vector<Eigen::Vector3f>> points;
@@ -93,37 +94,15 @@ int main(int argc, char** argv) {
       }
       const double verify = detector::verificationScore(*model, row.cam_from_model, modalities.at(key), k,
                                                         modality_options, tol, &scratch);
-      RenderOptions options;
-      renderInto(k, {{model.get(), row.cam_from_model}}, options, &render);
+      const detector::DepthAgreement depth = detector::depthAgreement(*model, row.cam_from_model, frame.depth_mm, k, tol, &render);
+      const detector::SilhouetteEvidence silhouette =
+          detector::silhouetteEvidence(*model, row.cam_from_model, frame.depth_mm, k, tol, &render);
+      // Normals, not a cue of the detector's: measured and rendered, on the pixels within tolerance.
+      RenderOptions colour_options;
+      colour_options.want_colour = true;
+      renderInto(k, {{model.get(), row.cam_from_model}}, colour_options, &render);
       const cv::Mat& rz = render.depth_mm;
       const cv::Mat& mz = frame.depth_mm;
-      long rendered = 0, inliers = 0, behind = 0;
-      for (int y = 0; y < rz.rows; ++y) {
-        for (int x = 0; x < rz.cols; ++x) {
-          const float r = rz.at<float>(y, x), m = mz.at<float>(y, x);
-          if (!(r > 0)) continue;
-          ++rendered;
-          if (!(m > 0)) continue;
-          if (std::abs(m - r) <= tol) ++inliers;
-          else if (m - r > tol) ++behind;
-        }
-      }
-      // The ring outside the silhouette, and the farthest rendered depth near each ring pixel.
-      const cv::Mat silhouette = rz > 0;
-      cv::Mat outer, inner, far;
-      cv::dilate(silhouette, outer, cv::getStructuringElement(cv::MORPH_ELLIPSE, {11, 11}));
-      cv::dilate(silhouette, inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
-      cv::dilate(rz, far, cv::getStructuringElement(cv::MORPH_ELLIPSE, {13, 13}));
-      long edge_for = 0, edge_against = 0;
-      for (int y = 0; y < rz.rows; ++y) {
-        for (int x = 0; x < rz.cols; ++x) {
-          if (!outer.at<uint8_t>(y, x) || inner.at<uint8_t>(y, x)) continue;
-          const float m = mz.at<float>(y, x), ref = far.at<float>(y, x);
-          if (!(m > 0) || !(ref > 0)) continue;
-          if (m > ref + tol) ++edge_for;
-          else if (m > ref - 3 * tol) ++edge_against;  // nearer still: an occluder, neither
-        }
-      }
       const cv::Mat rn = normalsOf(rz, k), mn = normalsOf(mz, k);
       long normal_ok = 0, normal_n = 0;
       for (int y = 0; y < rz.rows; ++y) {
@@ -136,26 +115,11 @@ int main(int argc, char** argv) {
           normal_ok += a.dot(b) > std::cos(30.0 * M_PI / 180.0);
         }
       }
-      // The verification's colour term alone (its definition repeated: the score is a product).
-      long colour_match = 0, colour_total = 0;
-      RenderOptions colour_options;
-      colour_options.want_colour = true;
-      renderInto(k, {{model.get(), row.cam_from_model}}, colour_options, &render);
-      for (int y = 0; y < rz.rows; y += 2) {
-        for (int x = 0; x < rz.cols; x += 2) {
-          const float r = render.depth_mm.at<float>(y, x), m = mz.at<float>(y, x);
-          if (!(r > 0) || !(m > 0) || std::abs(m - r) > tol) continue;
-          const cv::Vec3b a = render.colour.at<cv::Vec3b>(y, x), b = frame.colour.at<cv::Vec3b>(y, x);
-          const float sa = 1.0f + a[0] + a[1] + a[2], sb = 1.0f + b[0] + b[1] + b[2];
-          const float d = std::abs(a[0] / sa - b[0] / sb) + std::abs(a[1] / sa - b[1] / sb) + std::abs(a[2] / sa - b[2] / sb);
-          colour_match += d < 0.08f;
-          ++colour_total;
-        }
-      }
+      const double colour = detector::colourAgreement(render, frame.colour, frame.depth_mm, tol);
       auto share = [](long a, long b) { return b > 0 ? static_cast<double>(a) / static_cast<double>(b) : 0.0; };
       std::printf("%d %d %d %.4f %d %.3f %.3f %.3f %.3f %.3f %.3f\n", row.scene_id, row.im_id, row.obj_id, row.score,
-                  correct ? 1 : 0, verify, share(inliers, inliers + behind), share(inliers, rendered),
-                  share(edge_for, edge_for + edge_against), share(normal_ok, normal_n), share(colour_match, colour_total));
+                  correct ? 1 : 0, verify, depth.fraction, silhouette.explained, silhouette.contrast,
+                  share(normal_ok, normal_n), colour);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

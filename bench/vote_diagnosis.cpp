@@ -21,12 +21,14 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "bench_support.h"
 #include "dataset/dataset.h"
 #include "dataset/images.h"
 #include "lchf/detect_frame.h"
 #include "lchf/forest_io.h"
 
 using namespace lchf;
+using bench::median;
 
 namespace {
 
@@ -35,12 +37,6 @@ struct Tally {
   int instances = 0, with_peak = 0;
   double fg_in = 0.0, fg_out = 0.0;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
 
 }  // namespace
 
@@ -67,11 +63,8 @@ int main(int argc, char** argv) {
     const auto dataset = Dataset::open(argv[1]);
     std::map<int, Tally> tallies;
     int frames = 0;
-    for (int scene_id : dataset->sceneIds()) {
-      for (int im_id : dataset->scene(scene_id)->imageIds()) {
-        if (max_frames > 0 && frames >= max_frames) break;
+    bench::forEachFrame(*dataset, max_frames, [&](const Frame& frame) {
         ++frames;
-        const Frame frame = dataset->loadFrame(scene_id, im_id);
         const auto detection = detector::detectInFrame(forests, frame, options, nullptr);
         for (const auto& object : detection.objects) {
           const detector::IterationTrace& round = object.result.trace.at(0);
@@ -94,7 +87,7 @@ int main(int argc, char** argv) {
             bool peak = false;
             for (const auto& h : round.hypotheses) peak |= (h.centre_in_cam - centre).norm() < 0.15 * diameter;
             t.with_peak += peak;
-            const cv::Mat visible = readMaskImage(dataset->scene(scene_id)->layout.maskVisib(im_id, static_cast<int>(g)));
+            const cv::Mat visible = readMaskImage(dataset->scene(frame.scene_id)->layout.maskVisib(frame.im_id, static_cast<int>(g)));
             const cv::Mat has_depth = frame.depth_mm > 0;
             const cv::Mat fg = round.foreground_probability;
             t.fg_in += cv::mean(fg, visible & has_depth)[0];
@@ -102,8 +95,8 @@ int main(int argc, char** argv) {
           }
         }
         std::fprintf(stderr, "\rframe %d", frames);
-      }
-    }
+        return true;
+    });
     std::printf("\nobject  instances  median ratio  peak within 0.15 d  p_fg on object  p_fg elsewhere\n");
     for (const auto& [obj_id, t] : tallies) {
       std::printf("%6d  %9d  %12.3f  %17.2f  %14.3f  %14.3f\n", obj_id, t.instances, median(t.ratios),

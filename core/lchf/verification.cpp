@@ -45,6 +45,26 @@ DepthAgreement depthAgreement(const ObjectModel& model, const Rigid3d& cam_from_
   return {counts.fraction(), counts.inliers};
 }
 
+float chromaticityDistance(const cv::Vec3b& a, const cv::Vec3b& b) {
+  const float sa = 1.0f + a[0] + a[1] + a[2], sb = 1.0f + b[0] + b[1] + b[2];
+  return std::abs(a[0] / sa - b[0] / sb) + std::abs(a[1] / sa - b[1] / sb) + std::abs(a[2] / sa - b[2] / sb);
+}
+
+double colourAgreement(const RenderResult& render, const cv::Mat& colour, const cv::Mat& depth_mm, double tolerance_mm) {
+  const cv::Rect box = render.drawn;
+  const float tol = static_cast<float>(tolerance_mm);
+  long colour_match = 0, colour_total = 0;
+  for (int y = box.y; y < box.y + box.height; y += 2) {
+    for (int x = box.x; x < box.x + box.width; x += 2) {
+      const float rz = render.depth_mm.at<float>(y, x), mz = depth_mm.at<float>(y, x);
+      if (!(rz > 0.0f) || !(mz > 0.0f) || std::abs(mz - rz) > tol) continue;
+      colour_match += chromaticityDistance(render.colour.at<cv::Vec3b>(y, x), colour.at<cv::Vec3b>(y, x)) < kChromaTolerance;
+      ++colour_total;
+    }
+  }
+  return colour_total > 0 ? static_cast<double>(colour_match) / colour_total : -1.0;
+}
+
 double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Modalities& image, const Intrinsics& k,
                          const ModalityOptions& modalities, double tolerance_mm, RenderResult* buffer, long* explained) {
   RenderResult& render = *buffer;
@@ -98,21 +118,8 @@ double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Mo
   // within 0.16 0.64-0.97 (0.89); our own composites match at 0.89-1.00 within 0.08. Yet 0.16
   // lowered the real-like tuning set's mean F1 0.745 -> 0.698 and raised the valid detections on
   // the real clutter frames from 2 to 10: colour still separates more than it loses, so 0.08.
-  long colour_match = 0, colour_total = 0;
-  if (!image.colour.empty()) {
-    for (int y = box.y; y < box.y + box.height; y += 2) {
-      for (int x = box.x; x < box.x + box.width; x += 2) {
-        const float rz = render.depth_mm.at<float>(y, x), mz = image.depth_mm.at<float>(y, x);
-        if (!(rz > 0.0f) || !(mz > 0.0f) || std::abs(mz - rz) > tol) continue;
-        const cv::Vec3b a = render.colour.at<cv::Vec3b>(y, x), b = image.colour.at<cv::Vec3b>(y, x);
-        const float sa = 1.0f + a[0] + a[1] + a[2], sb = 1.0f + b[0] + b[1] + b[2];
-        const float d = std::abs(a[0] / sa - b[0] / sb) + std::abs(a[1] / sa - b[1] / sb) + std::abs(a[2] / sa - b[2] / sb);
-        colour_match += d < kChromaTolerance;
-        ++colour_total;
-      }
-    }
-  }
-  const double colour = colour_total > 0 ? static_cast<double>(colour_match) / colour_total : appearance;
+  const double matching = image.colour.empty() ? -1.0 : colourAgreement(render, image.colour, image.depth_mm, tolerance_mm);
+  const double colour = matching >= 0.0 ? matching : appearance;
   return depth * (0.5 * appearance + 0.5 * colour);
 }
 

@@ -45,6 +45,14 @@ SilhouetteEvidence silhouetteEvidence(const ObjectModel& model, const Rigid3d& c
                                       const Intrinsics& intrinsics, double tolerance_mm, RenderResult* buffer,
                                       long min_pixels = 20);
 
+// L1 distance of two colours' chromaticities (b, g, r) / (1 + b + g + r), in [0, 2).
+float chromaticityDistance(const cv::Vec3b& a, const cv::Vec3b& b);
+
+// The colour part of verificationScore alone, on a render made with colour: of every second
+// rendered pixel (both ways) whose measured depth is within the tolerance, the share whose
+// chromaticity is within the verification's tolerance (0.08) of `colour`'s; -1 when there are none.
+double colourAgreement(const RenderResult& render, const cv::Mat& colour, const cv::Mat& depth_mm, double tolerance_mm);
+
 // The depth part of verificationScore alone, from a render without colour: `fraction` is an
 // upper bound of the whole score (the appearance factor is at most 1), `explained` the same
 // count verificationScore gives. The detector scores the appearance only of candidates whose
