@@ -23,3 +23,7 @@ set_target_properties(verification_diagnosis PROPERTIES RUNTIME_OUTPUT_DIRECTORY
 add_executable(colour_gap colour_gap.cpp)
 target_link_libraries(colour_gap PRIVATE lchf_core lchf_warnings)
 set_target_properties(colour_gap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_executable(real_frame_bench real_frame_bench.cpp)
+target_link_libraries(real_frame_bench PRIVATE lchf_core lchf_warnings opencv_rgbd)
+set_target_properties(real_frame_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -76,8 +76,7 @@ LinemodBaseline::LinemodBaseline(std::shared_ptr<const ObjectModel> model, int o
 
 LinemodBaseline::~LinemodBaseline() = default;
 
-std::vector<BaselineDetection> LinemodBaseline::detect(const cv::Mat& bgr, const cv::Mat& depth_mm, const Intrinsics& k,
-                                                       const BaselineOptions& options) const {
+std::vector<cv::linemod::Match> LinemodBaseline::match(const cv::Mat& bgr, const cv::Mat& depth_mm) const {
   if (bgr.type() != CV_8UC3 || depth_mm.type() != CV_32FC1 || bgr.size() != depth_mm.size()) {
     throw std::invalid_argument("LINEMOD needs an 8-bit colour image and a float depth image of one size");
   }
@@ -97,6 +96,12 @@ std::vector<BaselineDetection> LinemodBaseline::detect(const cv::Mat& bgr, const
   }
   std::vector<cv::linemod::Match> matches;
   detector_->match({colour, depth16}, options_.match_threshold, matches);
+  return matches;
+}
+
+std::vector<BaselineDetection> LinemodBaseline::detect(const cv::Mat& bgr, const cv::Mat& depth_mm, const Intrinsics& k,
+                                                       const BaselineOptions& options) const {
+  const std::vector<cv::linemod::Match> matches = match(bgr, depth_mm);
   std::vector<BaselineDetection> candidates;
   // Matches come sorted by similarity; many overlap. Look at the best few hundred only.
   const size_t limit = std::min<size_t>(matches.size(), 300);

@@ -19,6 +19,7 @@
 
 namespace cv::linemod {
 class Detector;
+struct Match;
 }
 
 namespace lchf::baselines {
@@ -43,6 +44,9 @@ class LinemodBaseline {
   // `bgr` CV_8UC3 and `depth_mm` CV_32F of one size (DataError-free: std::invalid_argument).
   std::vector<BaselineDetection> detect(const cv::Mat& bgr, const cv::Mat& depth_mm, const Intrinsics& intrinsics,
                                         const BaselineOptions& options = {}) const;
+  // cv::linemod's own match alone (no depth check, no ICP, no suppression): the plain baseline
+  // the speed benchmark compares the detector with. Sorted by similarity.
+  std::vector<cv::linemod::Match> match(const cv::Mat& bgr, const cv::Mat& depth_mm) const;
   int templateCount() const { return static_cast<int>(views_.size()); }
 
  private:

@@ -8,12 +8,14 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "geometry/quaternions.h"
+#include "lchf/detection_memo.h"
 #include "lchf/icp_refine.h"
 #include "lchf/packed_tree.h"
 #include "lchf/patch_probe.h"
@@ -446,7 +448,7 @@ class Inference {
   // new candidates from the highest bound down, the whole score only for those whose bound x
   // sqrt(explained) can still beat the peak's best choice so far; the others cannot be chosen
   // and get -1. The choice is the same as with every candidate scored.
-  void verifyCandidates(std::vector<Peak>* peaks) const {
+  void verifyCandidates(std::vector<Peak>* peaks) {
     std::vector<std::pair<size_t, size_t>> jobs;  // (peak, candidate)
     std::vector<size_t> first_new(peaks->size());
     for (size_t n = 0; n < peaks->size(); ++n) {
@@ -456,33 +458,52 @@ class Inference {
       p.explained.resize(p.candidates.size(), 0);
       for (size_t c = first_new[n]; c < p.candidates.size(); ++c) jobs.emplace_back(n, c);
     }
+    // The poses met before in this detection (detection_memo.h) are not rendered again.
+    std::vector<PoseKey> keys(jobs.size());
+    std::vector<VerifiedPose> known(jobs.size());
+    std::vector<char> is_known(jobs.size(), 0);
+    for (size_t j = 0; j < jobs.size(); ++j) {
+      const Peak::Candidate& c = (*peaks)[jobs[j].first].candidates[jobs[j].second];
+      keys[j] = poseKey(c.rotation, c.centre);
+      if (auto it = memo_.verified.find(keys[j]); it != memo_.verified.end()) known[j] = it->second, is_known[j] = 1;
+    }
     tbb::enumerable_thread_specific<RenderResult> buffers;
     std::vector<double> bound(jobs.size());
     tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
       Peak& p = (*peaks)[jobs[j].first];
       const Peak::Candidate& c = p.candidates[jobs[j].second];
-      const DepthAgreement d = depthAgreement(*render_mesh_, poseOf(c.rotation, c.centre), image_.depth_mm, k_,
-                                              options_.verify_tolerance_mm, &buffers.local());
-      bound[j] = d.fraction * std::sqrt(static_cast<double>(d.explained));
-      p.explained[jobs[j].second] = d.explained;
+      if (!is_known[j]) {
+        known[j].depth = depthAgreement(*render_mesh_, poseOf(c.rotation, c.centre), image_.depth_mm, k_,
+                                        options_.verify_tolerance_mm, &buffers.local());
+      }
+      bound[j] = known[j].depth.fraction * std::sqrt(static_cast<double>(known[j].depth.explained));
+      p.explained[jobs[j].second] = known[j].depth.explained;
     });
     tbb::parallel_for(size_t(0), peaks->size(), [&](size_t n) {
       Peak& p = (*peaks)[n];
       double best = -1.0;
       for (size_t c = 0; c < first_new[n]; ++c) best = std::max(best, p.agreement[c] * std::sqrt(static_cast<double>(p.explained[c])));
-      std::vector<std::pair<double, size_t>> order;  // (bound, candidate)
+      std::vector<std::pair<double, size_t>> order;  // (bound, job)
       for (size_t j = 0; j < jobs.size(); ++j)
-        if (jobs[j].first == n) order.emplace_back(bound[j], jobs[j].second);
+        if (jobs[j].first == n) order.emplace_back(bound[j], j);
       std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-      for (const auto& [upper, c] : order) {
+      for (const auto& [upper, j] : order) {
         if (upper < best) break;  // neither this nor any later one can be chosen
-        const Peak::Candidate& candidate = p.candidates[c];
-        long explained = 0;
-        p.agreement[c] = verificationScore(*render_mesh_, poseOf(candidate.rotation, candidate.centre), image_, k_,
-                                           forest_.modalities, options_.verify_tolerance_mm, &buffers.local(), &explained);
-        best = std::max(best, p.agreement[c] * std::sqrt(static_cast<double>(explained)));
+        const size_t c = jobs[j].second;
+        VerifiedPose& v = known[j];  // this job's own slot: no other thread writes it
+        if (v.score < 0.0) {
+          const Peak::Candidate& candidate = p.candidates[c];
+          v.score = verificationScore(*render_mesh_, poseOf(candidate.rotation, candidate.centre), image_, k_, forest_.modalities,
+                                      options_.verify_tolerance_mm, &buffers.local(), &v.score_explained);
+        }
+        p.agreement[c] = v.score;
+        best = std::max(best, v.score * std::sqrt(static_cast<double>(v.score_explained)));
       }
     });
+    for (size_t j = 0; j < jobs.size(); ++j) {
+      VerifiedPose& slot = memo_.verified[keys[j]];
+      if (slot.score < 0.0) slot = known[j];
+    }
   }
 
   // Beyond the paper: every verified hypothesis, once its pose is chosen, is scored also by how
@@ -628,13 +649,26 @@ class Inference {
     if (verify) {
       Stopwatch verifying;
       if (search_table_) {
+        // Each peak centre searched once per detection (detection_memo.h): explaining away
+        // finds the first pass's invalid peaks again.
         PoseSearchOptions search;
         search.returned = options_.pose_search;
-        tbb::parallel_for(size_t(0), peaks.size(), [&](size_t n) {
-          if (!peaks[n].found) return;
-          for (const SearchedPose& s : searchPoses(*search_table_, peaks[n].centre, image_, k_, search))
-            peaks[n].candidates.push_back({s.cam_from_model_rotation, s.centre_in_cam, true});
+        std::vector<size_t> to_search;
+        std::map<CentreKey, size_t> in_batch;
+        for (size_t n = 0; n < peaks.size(); ++n) {
+          const CentreKey key = centreKey(peaks[n].centre);
+          if (peaks[n].found && !memo_.searched.count(key) && in_batch.emplace(key, n).second) to_search.push_back(n);
+        }
+        std::vector<std::vector<SearchedPose>> found(to_search.size());
+        tbb::parallel_for(size_t(0), to_search.size(), [&](size_t i) {
+          found[i] = searchPoses(*search_table_, peaks[to_search[i]].centre, image_, k_, search);
         });
+        for (size_t i = 0; i < to_search.size(); ++i) memo_.searched[centreKey(peaks[to_search[i]].centre)] = std::move(found[i]);
+        for (Peak& p : peaks) {
+          if (!p.found) continue;
+          for (const SearchedPose& s : memo_.searched.at(centreKey(p.centre)))
+            p.candidates.push_back({s.cam_from_model_rotation, s.centre_in_cam, true});
+        }
       }
       verifyCandidates(&peaks);
       if (!candidate_turns_.empty()) {
@@ -792,6 +826,7 @@ class Inference {
   std::shared_ptr<const PoseSearchTable> search_table_;  // with DetectorOptions::pose_search
   std::vector<Rigid3d> candidate_turns_;  // model_from_model: DetectorOptions::axis_turns, quarter_turns
   bool verify_now_ = false;
+  DetectionMemo memo_;                     // pose searches and verifications done so far
   std::mt19937_64 rng_;
   RotationKernel rotation_kernel_;
   TranslationKernel translation_kernel_;
