@@ -55,7 +55,10 @@ class Inference {
       turns_.emplace_back(Eigen::AngleAxisf(static_cast<float>(2.0 * M_PI * r / rotations_), Eigen::Vector3f::UnitZ()));
     Workspace& w = threadWorkspace();
     std::swap(votes_, w.votes), std::swap(vote_rows_, w.vote_rows), std::swap(weights_, w.weights), std::swap(maps_, w.maps);
-    if (model_ != nullptr && options_.verify_rotations > 0 && options_.pose_search > 0) search_table_ = poseSearchTableFor(*model_);
+    if (model_ != nullptr && options_.verify_rotations > 0 && options_.pose_search > 0) {
+      search_table_ = poseSearchTableFor(*model_);
+      search_image_.emplace(image_);
+    }
     if (model_ != nullptr && options_.verify_rotations > 0) {
       // A mesh of at most kCoarseMeshFaces triangles is rendered as it is: it is as coarse as
       // the copy would be (the bundled procedural objects, whose colours change sharply from
@@ -661,7 +664,7 @@ class Inference {
         }
         std::vector<std::vector<SearchedPose>> found(to_search.size());
         tbb::parallel_for(size_t(0), to_search.size(), [&](size_t i) {
-          found[i] = searchPoses(*search_table_, peaks[to_search[i]].centre, image_, k_, search);
+          found[i] = searchPoses(*search_table_, peaks[to_search[i]].centre, *search_image_, k_, search);
         });
         for (size_t i = 0; i < to_search.size(); ++i) memo_.searched[centreKey(peaks[to_search[i]].centre)] = std::move(found[i]);
         for (Peak& p : peaks) {
@@ -824,6 +827,7 @@ class Inference {
   const ObjectModel* render_mesh_ = nullptr;
   ObjectModel coarse_mesh_;
   std::shared_ptr<const PoseSearchTable> search_table_;  // with DetectorOptions::pose_search
+  std::optional<PoseSearchImage> search_image_;          // the frame as the pose search reads it
   std::vector<Rigid3d> candidate_turns_;  // model_from_model: DetectorOptions::axis_turns, quarter_turns
   bool verify_now_ = false;
   DetectionMemo memo_;                     // pose searches and verifications done so far

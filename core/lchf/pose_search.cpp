@@ -60,7 +60,7 @@ std::vector<Candidate> distinct(const PoseSearchTable& table, std::vector<Candid
 
 // Steepest ascent of the fine score over small turns about the camera axes and shifts along
 // them, at four scales (from half the grid step and 6 degrees, halving).
-void refine(const PoseSearchTable& table, const Modalities& image, const Intrinsics& k,
+void refine(const PoseSearchTable& table, const PoseSearchImage& image, const Intrinsics& k,
             const PoseSearchOptions& options, Candidate* c) {
   const float tol = static_cast<float>(options.fine_tolerance_mm);
   const float step = static_cast<float>(options.grid_step * table.diameter_mm);
@@ -187,6 +187,24 @@ PoseSearchTable buildPoseSearchTable(const ObjectModel& model, const PoseSearchO
   return table;
 }
 
+PoseSearchImage::PoseSearchImage(const Modalities& image)
+    : cols_(image.depth_mm.cols), rows_(image.depth_mm.rows), has_colour_(!image.colour.empty()) {
+  if (image.depth_mm.type() != CV_32F) throw std::invalid_argument("pose search: the depth image must be CV_32F");
+  if (has_colour_ && (image.colour.type() != CV_8UC3 || image.colour.size() != image.depth_mm.size()))
+    throw std::invalid_argument("pose search: the colour image must be CV_8UC3 of the depth's size");
+  cells_.resize(static_cast<size_t>(cols_) * rows_);
+  for (int v = 0; v < rows_; ++v) {
+    const float* z = image.depth_mm.ptr<float>(v);
+    Cell* out = &cells_[static_cast<size_t>(v) * cols_];
+    for (int u = 0; u < cols_; ++u) {
+      out[u].z = z[u];
+      if (!has_colour_) continue;
+      const Eigen::Vector3f c = chromaticity(image.colour.ptr<cv::Vec3b>(v)[u]);  // as the table's points have it
+      out[u].b = c.x(), out[u].g = c.y(), out[u].r = c.z();
+    }
+  }
+}
+
 int nearestView(const PoseSearchTable& table, const Eigen::Matrix3f& cam_from_model_rotation, const Eigen::Vector3f& centre) {
   const Eigen::Vector3f ray_in_model = cam_from_model_rotation.transpose() * centre.normalized();
   int best = 0;
@@ -231,39 +249,36 @@ namespace {
 // `beat`: the coarse pass only wants the best centre of each view and turn.
 double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chroma, size_t count,
                        const Eigen::Vector3f* ring, size_t ring_count, const Eigen::Vector3f& centre,
-                       const Modalities& image, const Intrinsics& k, float tolerance, double beat = -2.0) {
+                       const PoseSearchImage& image, const Intrinsics& k, float tolerance, double beat = -2.0) {
   if (count == 0) return 0.0;
   const float needed = static_cast<float>(beat * static_cast<double>(count));
-  const cv::Mat& depth_mm = image.depth_mm;
-  const cv::Mat& colour = image.colour;
+  const bool colour = image.hasColour();
   const float fx = static_cast<float>(k.fx), fy = static_cast<float>(k.fy);
   // + 0.5: the truncation below then rounds (negative coordinates are rejected before it).
   const float cx = static_cast<float>(k.cx) + 0.5f, cy = static_cast<float>(k.cy) + 0.5f;
-  const float cols = static_cast<float>(depth_mm.cols), rows = static_cast<float>(depth_mm.rows);
+  const float cols = static_cast<float>(image.cols()), rows = static_cast<float>(image.rows());
   const float inv_tol2 = 1.0f / (tolerance * tolerance);
-  // The measured depth where camera-frame point p projects (0: none, or outside the image).
-  int u = 0, v = 0;
-  auto measuredAt = [&](const Eigen::Vector3f& p) {
-    if (!(p.z() > 1.0f)) return 0.0f;
+  // The measured cell where camera-frame point p projects (nullptr: none, or outside the image).
+  auto measuredAt = [&](const Eigen::Vector3f& p) -> const PoseSearchImage::Cell* {
+    if (!(p.z() > 1.0f)) return nullptr;
     const float fu = fx * p.x() / p.z() + cx, fv = fy * p.y() / p.z() + cy;
-    if (!(fu >= 0.0f && fv >= 0.0f && fu < cols && fv < rows)) return 0.0f;
-    u = static_cast<int>(fu), v = static_cast<int>(fv);
-    return depth_mm.ptr<float>(v)[u];
+    if (!(fu >= 0.0f && fv >= 0.0f && fu < cols && fv < rows)) return nullptr;
+    return image.row(static_cast<int>(fv)) + static_cast<int>(fu);
   };
   float sum = 0.0f;
   for (size_t i = 0; i < count; ++i) {
     if (sum + static_cast<float>(count - i) < needed) return -2.0;
     const Eigen::Vector3f p = turned[i] + centre;
-    const float d = measuredAt(p);
-    if (!(d > 0.0f)) continue;
-    const float r = d - p.z();
+    const PoseSearchImage::Cell* cell = measuredAt(p);
+    if (cell == nullptr || !(cell->z > 0.0f)) continue;
+    const float r = cell->z - p.z();
     if (r > tolerance) {
       sum -= 1.0f;  // seeing through the object
     } else if (r >= -tolerance) {  // on its surface
       float agreement = 1.0f;
-      if (!colour.empty()) {
+      if (colour) {
         // Chromaticity distance (L1) 0 -> 1, 0.15 and more -> 0.
-        const float distance = (chromaticity(colour.ptr<cv::Vec3b>(v)[u]) - chroma[i]).lpNorm<1>();
+        const float distance = (Eigen::Vector3f(cell->b, cell->g, cell->r) - chroma[i]).lpNorm<1>();
         agreement = std::max(0.0f, 1.0f - distance / 0.15f);
       }
       sum += (1.0f - r * r * inv_tol2) * (0.2f + 0.8f * agreement);
@@ -273,8 +288,8 @@ double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chr
   // something the pose leaves unexplained (the cup's handle where the pose has none).
   for (size_t i = 0; i < ring_count; ++i) {
     const Eigen::Vector3f p = ring[i] + centre;
-    const float d = measuredAt(p);
-    if (d > 0.0f && std::abs(d - p.z()) <= tolerance) sum -= kRingWeight;
+    const PoseSearchImage::Cell* cell = measuredAt(p);
+    if (cell != nullptr && cell->z > 0.0f && std::abs(cell->z - p.z()) <= tolerance) sum -= kRingWeight;
   }
   return sum / static_cast<float>(count);
 }
@@ -296,7 +311,7 @@ void turnPoints(const PoseSearchTable::View& view, size_t count, const Eigen::Ma
 }  // namespace
 
 double poseAgreement(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation,
-                     const Eigen::Vector3f& centre, const Modalities& image, const Intrinsics& k, float tolerance) {
+                     const Eigen::Vector3f& centre, const PoseSearchImage& image, const Intrinsics& k, float tolerance) {
   thread_local std::vector<Eigen::Vector3f> turned;
   count = std::min(count, view.points.size());
   turnPoints(view, count, rotation, &turned);
@@ -305,9 +320,9 @@ double poseAgreement(const PoseSearchTable::View& view, size_t count, const Eige
 }
 
 std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen::Vector3d& peak_centre,
-                                      const Modalities& image, const Intrinsics& k,
+                                      const PoseSearchImage& image, const Intrinsics& k,
                                       const PoseSearchOptions& options) {
-  if (table.views.empty() || image.depth_mm.empty() || !(peak_centre.z() > 0.0)) return {};
+  if (table.views.empty() || image.empty() || !(peak_centre.z() > 0.0)) return {};
   const Eigen::Vector3f peak = peak_centre.cast<float>();
   const float d = static_cast<float>(table.diameter_mm);
   const float step = static_cast<float>(options.grid_step) * d;
@@ -316,13 +331,16 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
   std::vector<Eigen::Matrix3f> turned(options.rolls);
   for (int r = 0; r < options.rolls; ++r)
     turned[r] = ray * Eigen::AngleAxisf(static_cast<float>(2.0 * M_PI * r / options.rolls), Eigen::Vector3f::UnitZ()).toRotationMatrix();
-  // Coarse: every view and roll at every centre of the grid; the best centre of each. Only the
+  // Coarse: the views and rolls at the centres of the grid; the best centre of each. Only the
   // best few hundred can be refined, so a pose is dropped as soon as it cannot beat the worst
   // of the best `keep` so far (a min-heap of their scores).
   const size_t keep = 6 * static_cast<size_t>(options.refined);
+  // (Tried: placing every view and roll at the peak itself first and trying the grid of centres
+  // only for the best 400 or 1,500 of the 3,888: fast preset's mean F1 on the real-like tuning
+  // set 0.467 -> 0.334 / 0.368. The centre matters too much to be screened.)
+  std::vector<Eigen::Vector3f> points;
   std::vector<double> worst_kept;  // min-heap
   std::vector<Candidate> coarse;  // most poses are dropped: no reserve for all of them (fresh pages are dear)
-  std::vector<Eigen::Vector3f> points;
   for (size_t v = 0; v < std::min(table.views.size(), table.coarse_views); ++v) {
     const PoseSearchTable::View& view = table.views[v];
     const size_t count = std::min<size_t>(options.coarse_points, view.points.size());
@@ -351,6 +369,10 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
   }
   const float distinct_angle = static_cast<float>(20.0 * M_PI / 180.0);
   std::vector<Candidate> refined = distinct(table, std::move(coarse), options.refined, distinct_angle, step);
+  // (Tried: only the best 6, 12 or 20 distinct of them on to the two fine scales, which score
+  // three times the points: the real-like tuning set kept its mean F1 (0.740) at 0.8 of the
+  // time, but the bin-picking set's cartons lost 0.064 / 0.027 / 0 and the awkward cup of
+  // PoseSearch.FindsAnAwkwardPoseFromAPeakOffItsCentre was lost at every one of them.)
   for (Candidate& c : refined) refine(table, image, k, options, &c);
   std::vector<SearchedPose> out;
   for (const Candidate& c : distinct(table, std::move(refined), options.returned, 0.5f * distinct_angle, 0.5f * step))
@@ -359,7 +381,7 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
 }
 
 SearchedPose refinePose(const PoseSearchTable& table, const Eigen::Quaternionf& cam_from_model_rotation,
-                        const Eigen::Vector3d& centre_in_cam, const Modalities& image, const Intrinsics& k,
+                        const Eigen::Vector3d& centre_in_cam, const PoseSearchImage& image, const Intrinsics& k,
                         const PoseSearchOptions& options) {
   if (table.views.empty()) return {cam_from_model_rotation, centre_in_cam, 0.0};
   // Any view to start with: refine picks the nearest.

@@ -56,6 +56,29 @@ struct PoseSearchOptions {
   int returned = 4;            // distinct refined poses returned
 };
 
+// The image as the search reads it: per pixel the measured depth and its chromaticity
+// (b, g, r) / (1 + b + g + r) in one 16-byte cell, built once per frame. A point's score then
+// reads one cache line, not two, and divides nothing (the search scores millions of points per
+// peak; the pixel reads were most of its time).
+class PoseSearchImage {
+ public:
+  explicit PoseSearchImage(const Modalities& image);
+  struct Cell {
+    float z = 0.0f;  // 0: no measurement
+    float b = 0.0f, g = 0.0f, r = 0.0f;
+  };
+  int cols() const { return cols_; }
+  int rows() const { return rows_; }
+  bool hasColour() const { return has_colour_; }
+  const Cell* row(int v) const { return cells_.data() + static_cast<size_t>(v) * cols_; }
+  bool empty() const { return cells_.empty(); }
+
+ private:
+  int cols_ = 0, rows_ = 0;
+  bool has_colour_ = false;
+  std::vector<Cell> cells_;
+};
+
 struct SearchedPose {
   Eigen::Quaternionf cam_from_model_rotation;
   Eigen::Vector3d centre_in_cam;  // of the bounding-box centre
@@ -87,17 +110,17 @@ int nearestView(const PoseSearchTable& table, const Eigen::Matrix3f& cam_from_mo
 // unexplained; measured with points not within 2 px of the outline: the search's best pose
 // right for 31 of 75 without the ring, 34 with 0.5, 34 with 1). Divided by the point count.
 double poseAgreement(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation,
-                     const Eigen::Vector3f& centre, const Modalities& image, const Intrinsics& k, float tolerance);
+                     const Eigen::Vector3f& centre, const PoseSearchImage& image, const Intrinsics& k, float tolerance);
 
 // The best `options.returned` distinct poses of the object near `peak_centre` (camera frame).
 // `image` needs its depth; its colour is used when present.
 std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen::Vector3d& peak_centre,
-                                      const Modalities& image, const Intrinsics& k, const PoseSearchOptions& options = {});
+                                      const PoseSearchImage& image, const Intrinsics& k, const PoseSearchOptions& options = {});
 
 // The local refinement of searchPoses alone, from a given pose (the table's view nearest to
 // the direction the camera sees it from supplies the points).
 SearchedPose refinePose(const PoseSearchTable& table, const Eigen::Quaternionf& cam_from_model_rotation,
-                        const Eigen::Vector3d& centre_in_cam, const Modalities& image, const Intrinsics& k,
+                        const Eigen::Vector3d& centre_in_cam, const PoseSearchImage& image, const Intrinsics& k,
                         const PoseSearchOptions& options = {});
 
 }  // namespace lchf::detector

@@ -79,7 +79,7 @@ TEST(PoseSearch, AgreementCountsSurfaceForOccludersNeitherAndSeeingThroughAgains
     Modalities m;
     m.depth_mm = r.depth_mm + shift;  // a new matrix: r.depth_mm is not touched
     m.depth_mm.setTo(0.0f, nothing);
-    return poseAgreement(view, view.points.size(), rotation, centre, m, kCamera, tol);
+    return poseAgreement(view, view.points.size(), rotation, centre, PoseSearchImage(m), kCamera, tol);
   };
   EXPECT_GT(scoreWithDepth(0.0f), 0.9);
   // Everything measured 50 mm in front: an occluder hides the object, no evidence either way.
@@ -89,16 +89,16 @@ TEST(PoseSearch, AgreementCountsSurfaceForOccludersNeitherAndSeeingThroughAgains
   // No measurement at all.
   Modalities m;
   m.depth_mm = cv::Mat::zeros(r.depth_mm.size(), CV_32F);
-  EXPECT_EQ(poseAgreement(view, view.points.size(), rotation, centre, m, kCamera, tol), 0.0);
+  EXPECT_EQ(poseAgreement(view, view.points.size(), rotation, centre, PoseSearchImage(m), kCamera, tol), 0.0);
   // Colour: the carton's own render agrees, a grey one agrees on depth only (0.2 of the weight).
   RenderOptions colour_options;
   colour_options.want_colour = true;
   const RenderResult coloured = render(kCamera, {{&carton, poseAt(carton, cam_from_model, centre.cast<double>())}}, colour_options);
   m.depth_mm = r.depth_mm;
   m.colour = coloured.colour;
-  const double with_colour = poseAgreement(view, view.points.size(), rotation, centre, m, kCamera, tol);
+  const double with_colour = poseAgreement(view, view.points.size(), rotation, centre, PoseSearchImage(m), kCamera, tol);
   m.colour = cv::Mat(coloured.colour.size(), CV_8UC3, cv::Scalar(128, 128, 128));
-  const double grey = poseAgreement(view, view.points.size(), rotation, centre, m, kCamera, tol);
+  const double grey = poseAgreement(view, view.points.size(), rotation, centre, PoseSearchImage(m), kCamera, tol);
   EXPECT_GT(with_colour, 0.8);
   EXPECT_LT(grey, 0.5 * with_colour);
 }
@@ -111,7 +111,7 @@ TEST(PoseSearch, FindsAnAwkwardPoseFromAPeakOffItsCentre) {
   const Modalities scene = sceneWith(cup, truth);
   const std::vector<Eigen::Vector3f> points = eval::evaluationPoints(cup);
   // The vote peaks of the bin-picking set lie 10-25 mm off the centre.
-  const std::vector<SearchedPose> found = searchPoses(*table, centre + Eigen::Vector3d(12, -9, 10), scene, kCamera);
+  const std::vector<SearchedPose> found = searchPoses(*table, centre + Eigen::Vector3d(12, -9, 10), PoseSearchImage(scene), kCamera);
   ASSERT_EQ(found.size(), 4u);
   for (size_t i = 1; i < found.size(); ++i) EXPECT_LE(found[i].score, found[i - 1].score);
   // The truth is among the candidates the verification chooses from, refined to within 2 mm.
@@ -124,13 +124,13 @@ TEST(PoseSearch, FindsAnAwkwardPoseFromAPeakOffItsCentre) {
   // The handle side is told apart: the truth turned half a turn about the cup's axis scores
   // far below it (the search's candidates that beat the truth by a hair are other poses that
   // explain the same depth; the rendering verification chooses among them).
-  const SearchedPose at_truth = refinePose(*table, Eigen::Quaternionf(awkwardRotation().cast<float>()), centre, scene, kCamera);
+  const SearchedPose at_truth = refinePose(*table, Eigen::Quaternionf(awkwardRotation().cast<float>()), centre, PoseSearchImage(scene), kCamera);
   const Eigen::Matrix3d turned = awkwardRotation() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const auto view_points = [&](const Eigen::Matrix3d& rotation) {
     // The score of a pose as it is, without refinement: through the view nearest to it.
     const PoseSearchTable::View& view = table->views[nearestView(*table, rotation.cast<float>(), centre.cast<float>())];
     return poseAgreement(view, view.points.size(), rotation.cast<float>() * view.cam_from_model.transpose(),
-                         centre.cast<float>(), scene, kCamera, 10.0f);
+                         centre.cast<float>(), PoseSearchImage(scene), kCamera, 10.0f);
   };
   EXPECT_GT(at_truth.score, 0.9);
   EXPECT_GT(view_points(awkwardRotation()), 0.9);
@@ -147,7 +147,7 @@ TEST(PoseSearch, RefinementConvergesFromASmallError) {
   const Eigen::Vector3d start = centre + Eigen::Vector3d(10, 8, -9);
   const std::vector<Eigen::Vector3f> points = eval::evaluationPoints(carton);
   const double before = eval::addError(points, poseAt(carton, off, start), truth);
-  const SearchedPose refined = refinePose(*table, Eigen::Quaternionf(off.cast<float>()), start, scene, kCamera);
+  const SearchedPose refined = refinePose(*table, Eigen::Quaternionf(off.cast<float>()), start, PoseSearchImage(scene), kCamera);
   const Eigen::Matrix3d r = refined.cam_from_model_rotation.toRotationMatrix().cast<double>();
   const double after = eval::addError(points, poseAt(carton, r, refined.centre_in_cam), truth);
   EXPECT_GT(before, 15.0);
