@@ -32,6 +32,7 @@ add_library(lchf_core STATIC
   lchf/patch.cpp
   lchf/patch_probe.cpp
   lchf/verification.cpp
+  lchf/placed_agreement.cpp
   lchf/pose_search.cpp
   lchf/pose_search_cache.cpp
   lchf/near_symmetry.cpp

@@ -52,6 +52,7 @@ add_executable(core_tests
   core/add_model_test.cpp
   core/eval_metrics_test.cpp
   core/vsd_test.cpp
+  core/placed_agreement_test.cpp
   core/pose_search_test.cpp
   core/background_prior_test.cpp
   core/near_symmetry_test.cpp

@@ -12,7 +12,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "lchf/pose_search_cache.h"
+#include "lchf/placed_agreement.h"
 #include "lchf/training_data.h"
 #include "render/rasterizer.h"
 #include "render/viewpoints.h"
@@ -20,7 +20,7 @@
 namespace lchf::detector {
 namespace {
 
-constexpr float kRingWeight = 0.5f;  // per ring point, against +1 per surface point
+using detail::placedAgreement;
 
 Eigen::Vector3f chromaticity(const cv::Vec3b& c) {
   const float sum = 1.0f + c[0] + c[1] + c[2];
@@ -242,57 +242,6 @@ std::shared_ptr<const PoseSearchTable> poseSearchTableFor(const ObjectModel& mod
 }
 
 namespace {
-
-// The score of poseAgreement for points already turned into the camera frame (minus the
-// centre): the coarse pass turns a view's points once and tries them at 27 centres.
-// With `beat` > -1 it gives up (returns -2) once even +1 for every point left could not reach
-// `beat`: the coarse pass only wants the best centre of each view and turn.
-double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chroma, size_t count,
-                       const Eigen::Vector3f* ring, size_t ring_count, const Eigen::Vector3f& centre,
-                       const PoseSearchImage& image, const Intrinsics& k, float tolerance, double beat = -2.0) {
-  if (count == 0) return 0.0;
-  const float needed = static_cast<float>(beat * static_cast<double>(count));
-  const bool colour = image.hasColour();
-  const float fx = static_cast<float>(k.fx), fy = static_cast<float>(k.fy);
-  // + 0.5: the truncation below then rounds (negative coordinates are rejected before it).
-  const float cx = static_cast<float>(k.cx) + 0.5f, cy = static_cast<float>(k.cy) + 0.5f;
-  const float cols = static_cast<float>(image.cols()), rows = static_cast<float>(image.rows());
-  const float inv_tol2 = 1.0f / (tolerance * tolerance);
-  // The measured cell where camera-frame point p projects (nullptr: none, or outside the image).
-  auto measuredAt = [&](const Eigen::Vector3f& p) -> const PoseSearchImage::Cell* {
-    if (!(p.z() > 1.0f)) return nullptr;
-    const float fu = fx * p.x() / p.z() + cx, fv = fy * p.y() / p.z() + cy;
-    if (!(fu >= 0.0f && fv >= 0.0f && fu < cols && fv < rows)) return nullptr;
-    return image.row(static_cast<int>(fv)) + static_cast<int>(fu);
-  };
-  float sum = 0.0f;
-  for (size_t i = 0; i < count; ++i) {
-    if (sum + static_cast<float>(count - i) < needed) return -2.0;
-    const Eigen::Vector3f p = turned[i] + centre;
-    const PoseSearchImage::Cell* cell = measuredAt(p);
-    if (cell == nullptr || !(cell->z > 0.0f)) continue;
-    const float r = cell->z - p.z();
-    if (r > tolerance) {
-      sum -= 1.0f;  // seeing through the object
-    } else if (r >= -tolerance) {  // on its surface
-      float agreement = 1.0f;
-      if (colour) {
-        // Chromaticity distance (L1) 0 -> 1, 0.15 and more -> 0.
-        const float distance = (Eigen::Vector3f(cell->b, cell->g, cell->r) - chroma[i]).lpNorm<1>();
-        agreement = std::max(0.0f, 1.0f - distance / 0.15f);
-      }
-      sum += (1.0f - r * r * inv_tol2) * (0.2f + 0.8f * agreement);
-    }
-  }
-  // The ring: a surface measured right beside the silhouette, at the object's depth, is
-  // something the pose leaves unexplained (the cup's handle where the pose has none).
-  for (size_t i = 0; i < ring_count; ++i) {
-    const Eigen::Vector3f p = ring[i] + centre;
-    const PoseSearchImage::Cell* cell = measuredAt(p);
-    if (cell != nullptr && cell->z > 0.0f && std::abs(cell->z - p.z()) <= tolerance) sum -= kRingWeight;
-  }
-  return sum / static_cast<float>(count);
-}
 
 // The ring points that go with the first `count` surface points (the same share of them).
 size_t ringCount(const PoseSearchTable::View& view, size_t count) {

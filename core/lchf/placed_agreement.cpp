@@ -1,0 +1,175 @@
+#include "lchf/placed_agreement.h"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace lchf::detector::detail {
+namespace {
+
+constexpr size_t kBlock = 8;
+
+struct Projection {
+  float fx, fy, cx, cy, cols, rows;
+  explicit Projection(const Intrinsics& k, const PoseSearchImage& image)
+      : fx(static_cast<float>(k.fx)), fy(static_cast<float>(k.fy)),
+        // + 0.5: the truncation then rounds (negative coordinates are rejected before it).
+        cx(static_cast<float>(k.cx) + 0.5f), cy(static_cast<float>(k.cy) + 0.5f),
+        cols(static_cast<float>(image.cols())), rows(static_cast<float>(image.rows())) {}
+};
+
+// The measured cell where camera-frame point p projects (nullptr: none, or outside the image).
+const PoseSearchImage::Cell* measuredAt(const Eigen::Vector3f& p, const Projection& k, const PoseSearchImage& image) {
+  if (!(p.z() > 1.0f)) return nullptr;
+  const float fu = k.fx * p.x() / p.z() + k.cx, fv = k.fy * p.y() / p.z() + k.cy;
+  if (!(fu >= 0.0f && fv >= 0.0f && fu < k.cols && fv < k.rows)) return nullptr;
+  return image.row(static_cast<int>(fv)) + static_cast<int>(fu);
+}
+
+// One surface point's term: -1 when the camera sees through where it should be, its agreement
+// when on the measured surface, 0 when occluded or unmeasured.
+float surfaceTerm(const Eigen::Vector3f& p, const Eigen::Vector3f& chroma, const Projection& k, const PoseSearchImage& image,
+                  float tolerance, float inv_tol2) {
+  const PoseSearchImage::Cell* cell = measuredAt(p, k, image);
+  if (cell == nullptr || !(cell->z > 0.0f)) return 0.0f;
+  const float r = cell->z - p.z();
+  if (r > tolerance) return -1.0f;  // seeing through the object
+  if (!(r >= -tolerance)) return 0.0f;  // an occluder
+  float agreement = 1.0f;
+  if (image.hasColour()) {
+    // Chromaticity distance (L1) 0 -> 1, 0.15 and more -> 0.
+    const float distance = (std::abs(cell->b - chroma.x()) + std::abs(cell->g - chroma.y())) + std::abs(cell->r - chroma.z());
+    agreement = std::max(0.0f, 1.0f - distance / 0.15f);
+  }
+  return (1.0f - r * r * inv_tol2) * (0.2f + 0.8f * agreement);
+}
+
+bool ringHit(const Eigen::Vector3f& p, const Projection& k, const PoseSearchImage& image, float tolerance) {
+  const PoseSearchImage::Cell* cell = measuredAt(p, k, image);
+  return cell != nullptr && cell->z > 0.0f && std::abs(cell->z - p.z()) <= tolerance;
+}
+
+// Eight points' projections and cells: the lanes whose point projects into the image with a
+// measurement (`valid`), the measured z and (with colour) chromaticity, and the point's z.
+struct BlockCells {
+  __m256 valid, z, pz, b, g, r;
+};
+
+__attribute__((target("avx2"))) inline BlockCells blockCells(const Eigen::Vector3f* points, size_t n, const Eigen::Vector3f& centre,
+                                                             const Projection& k, const PoseSearchImage& image, bool colour) {
+  // The points are 3 floats each: gathered with a stride of 3.
+  const float* base = points[0].data();
+  const __m256i stride = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256 present = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(n)), lanes));
+  const __m256i safe = _mm256_and_si256(stride, _mm256_castps_si256(present));  // no read past the points
+  const __m256 px = _mm256_add_ps(_mm256_i32gather_ps(base, safe, 4), _mm256_set1_ps(centre.x()));
+  const __m256 py = _mm256_add_ps(_mm256_i32gather_ps(base + 1, safe, 4), _mm256_set1_ps(centre.y()));
+  const __m256 pz = _mm256_add_ps(_mm256_i32gather_ps(base + 2, safe, 4), _mm256_set1_ps(centre.z()));
+  const __m256 zero = _mm256_setzero_ps();
+  __m256 valid = _mm256_and_ps(present, _mm256_cmp_ps(pz, _mm256_set1_ps(1.0f), _CMP_GT_OQ));
+  // As the scalar path: (fx * x) / z + cx. Lanes with z <= 1 may divide by zero: masked.
+  const __m256 fu = _mm256_add_ps(_mm256_div_ps(_mm256_mul_ps(_mm256_set1_ps(k.fx), px), pz), _mm256_set1_ps(k.cx));
+  const __m256 fv = _mm256_add_ps(_mm256_div_ps(_mm256_mul_ps(_mm256_set1_ps(k.fy), py), pz), _mm256_set1_ps(k.cy));
+  valid = _mm256_and_ps(valid, _mm256_and_ps(_mm256_cmp_ps(fu, zero, _CMP_GE_OQ), _mm256_cmp_ps(fv, zero, _CMP_GE_OQ)));
+  valid = _mm256_and_ps(valid, _mm256_and_ps(_mm256_cmp_ps(fu, _mm256_set1_ps(k.cols), _CMP_LT_OQ),
+                                             _mm256_cmp_ps(fv, _mm256_set1_ps(k.rows), _CMP_LT_OQ)));
+  const __m256i u = _mm256_cvttps_epi32(_mm256_and_ps(valid, fu)), v = _mm256_cvttps_epi32(_mm256_and_ps(valid, fv));
+  // A cell is 4 floats: z, b, g, r.
+  const __m256i cell = _mm256_slli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(v, _mm256_set1_epi32(image.cols())), u), 2);
+  const __m256i index = _mm256_and_si256(cell, _mm256_castps_si256(valid));
+  const float* cells = &image.row(0)->z;
+  BlockCells out;
+  out.z = _mm256_and_ps(valid, _mm256_i32gather_ps(cells, index, 4));
+  out.valid = _mm256_and_ps(valid, _mm256_cmp_ps(out.z, zero, _CMP_GT_OQ));
+  out.pz = pz;
+  if (colour) {
+    out.b = _mm256_i32gather_ps(cells + 1, index, 4);
+    out.g = _mm256_i32gather_ps(cells + 2, index, 4);
+    out.r = _mm256_i32gather_ps(cells + 3, index, 4);
+  }
+  return out;
+}
+
+// surfaceTerm of eight points into `terms`.
+__attribute__((target("avx2"))) void surfaceTermsAvx2(const Eigen::Vector3f* points, const Eigen::Vector3f* chroma, size_t n,
+                                                      const Eigen::Vector3f& centre, const Projection& k,
+                                                      const PoseSearchImage& image, float tolerance, float inv_tol2, float* terms) {
+  const bool colour = image.hasColour();
+  const BlockCells c = blockCells(points, n, centre, k, image, colour);
+  const __m256 r = _mm256_sub_ps(c.z, c.pz);
+  const __m256 tol = _mm256_set1_ps(tolerance);
+  const __m256 behind = _mm256_cmp_ps(r, tol, _CMP_GT_OQ);
+  const __m256 on = _mm256_andnot_ps(behind, _mm256_cmp_ps(r, _mm256_sub_ps(_mm256_setzero_ps(), tol), _CMP_GE_OQ));
+  __m256 agreement = _mm256_set1_ps(1.0f);
+  if (colour) {
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i present = _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(n)), lanes);
+    const __m256i safe = _mm256_and_si256(_mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21), present);
+    const float* base = chroma[0].data();
+    const __m256 sign = _mm256_set1_ps(-0.0f);
+    const __m256 db = _mm256_andnot_ps(sign, _mm256_sub_ps(c.b, _mm256_i32gather_ps(base, safe, 4)));
+    const __m256 dg = _mm256_andnot_ps(sign, _mm256_sub_ps(c.g, _mm256_i32gather_ps(base + 1, safe, 4)));
+    const __m256 dr = _mm256_andnot_ps(sign, _mm256_sub_ps(c.r, _mm256_i32gather_ps(base + 2, safe, 4)));
+    const __m256 distance = _mm256_add_ps(_mm256_add_ps(db, dg), dr);
+    // std::max(0, x) is x when 0 < x, else 0: max_ps(x, 0) returns its second operand on ties and NaN.
+    agreement = _mm256_max_ps(_mm256_sub_ps(_mm256_set1_ps(1.0f), _mm256_div_ps(distance, _mm256_set1_ps(0.15f))),
+                              _mm256_setzero_ps());
+  }
+  const __m256 closeness = _mm256_sub_ps(_mm256_set1_ps(1.0f), _mm256_mul_ps(_mm256_mul_ps(r, r), _mm256_set1_ps(inv_tol2)));
+  const __m256 weight = _mm256_add_ps(_mm256_set1_ps(0.2f), _mm256_mul_ps(_mm256_set1_ps(0.8f), agreement));
+  const __m256 term = _mm256_blendv_ps(_mm256_and_ps(on, _mm256_mul_ps(closeness, weight)), _mm256_set1_ps(-1.0f), behind);
+  _mm256_storeu_ps(terms, _mm256_and_ps(c.valid, term));
+}
+
+// ringHit of eight points, as a lane mask.
+__attribute__((target("avx2"))) int ringHitsAvx2(const Eigen::Vector3f* points, size_t n, const Eigen::Vector3f& centre,
+                                                 const Projection& k, const PoseSearchImage& image, float tolerance) {
+  const BlockCells c = blockCells(points, n, centre, k, image, false);
+  const __m256 diff = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), _mm256_sub_ps(c.z, c.pz));
+  return _mm256_movemask_ps(_mm256_and_ps(c.valid, _mm256_cmp_ps(diff, _mm256_set1_ps(tolerance), _CMP_LE_OQ)));
+}
+
+}  // namespace
+
+double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chroma, size_t count, const Eigen::Vector3f* ring,
+                       size_t ring_count, const Eigen::Vector3f& centre, const PoseSearchImage& image, const Intrinsics& intrinsics,
+                       float tolerance, double beat, bool allow_simd) {
+  if (count == 0) return 0.0;
+  static const bool has_avx2 = __builtin_cpu_supports("avx2");
+  const bool simd = allow_simd && has_avx2;
+  const float needed = static_cast<float>(beat * static_cast<double>(count));
+  const Projection k(intrinsics, image);
+  const float inv_tol2 = 1.0f / (tolerance * tolerance);
+  float sum = 0.0f;
+  float terms[kBlock];
+  for (size_t start = 0; start < count; start += kBlock) {
+    const size_t n = std::min(kBlock, count - start);
+    if (simd) {
+      surfaceTermsAvx2(turned + start, chroma + start, n, centre, k, image, tolerance, inv_tol2, terms);
+    } else {
+      for (size_t j = 0; j < n; ++j) terms[j] = surfaceTerm(turned[start + j] + centre, chroma[start + j], k, image, tolerance, inv_tol2);
+    }
+    for (size_t j = 0; j < n; ++j) {
+      if (sum + static_cast<float>(count - start - j) < needed) return -2.0;
+      if (terms[j] != 0.0f) sum += terms[j];
+    }
+  }
+  // The ring: a surface measured right beside the silhouette, at the object's depth, is
+  // something the pose leaves unexplained (the cup's handle where the pose has none).
+  for (size_t start = 0; start < ring_count; start += kBlock) {
+    const size_t n = std::min(kBlock, ring_count - start);
+    int hits = 0;
+    if (simd) {
+      hits = ringHitsAvx2(ring + start, n, centre, k, image, tolerance);
+    } else {
+      for (size_t j = 0; j < n; ++j) hits |= ringHit(ring[start + j] + centre, k, image, tolerance) ? 1 << j : 0;
+    }
+    for (size_t j = 0; j < n; ++j)
+      if (hits & (1 << j)) sum -= kRingWeight;
+  }
+  return sum / static_cast<float>(count);
+}
+
+}  // namespace lchf::detector::detail
