@@ -35,6 +35,7 @@ add_library(lchf_core STATIC
   lchf/placed_agreement.cpp
   lchf/pose_search.cpp
   lchf/pose_search_cache.cpp
+  lchf/revolution_axis_cache.cpp
   lchf/near_symmetry.cpp
   lchf/votes.cpp
   lchf/vote_peaks.cpp

@@ -53,6 +53,7 @@ add_executable(core_tests
   core/eval_metrics_test.cpp
   core/vsd_test.cpp
   core/placed_agreement_test.cpp
+  core/revolution_axis_cache_test.cpp
   core/pose_search_test.cpp
   core/background_prior_test.cpp
   core/near_symmetry_test.cpp

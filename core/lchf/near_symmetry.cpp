@@ -1,5 +1,8 @@
 #include "lchf/near_symmetry.h"
 
+#include "lchf/pose_search_cache.h"
+#include "lchf/revolution_axis_cache.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -173,10 +176,24 @@ std::optional<RevolutionAxis> revolutionAxisFor(const ObjectModel& model) {
   std::lock_guard<std::mutex> lock(mutex);
   auto found = axes.find(key);
   if (found != axes.end()) return found->second;
+  // Then the disk cache (lchf/revolution_axis_cache.h), then the fit, which is saved; a cache
+  // that cannot be written costs only that.
+  const std::filesystem::path dir = poseSearchCacheDir();
+  const std::filesystem::path file = dir.empty() ? std::filesystem::path() : revolutionAxisCacheFile(dir, key);
+  if (const std::optional<CachedRevolutionAxis> cached = file.empty() ? std::nullopt : loadRevolutionAxis(file, key)) {
+    axes.emplace(key, cached->axis);
+    return cached->axis;
+  }
   std::optional<RevolutionAxis> axis;
   if (!model.faces.empty()) {
     const RevolutionAxis best = bestRevolutionAxis(model);
     if (best.surface_fraction >= kRevolutionMinSurfaceFraction) axis = best;
+  }
+  if (!file.empty()) {
+    try {
+      saveRevolutionAxis(file, axis, key);
+    } catch (const std::exception&) {
+    }
   }
   axes.emplace(key, axis);
   return axis;
