@@ -58,10 +58,18 @@ test-asan: deps
 screenshots: sample
 	bash scripts/take-screenshots.sh $(BUILD_DIR) $(SAMPLE_DIR)
 
-# Speed figures with ratios against a baseline measured in the same run.
+# Speed figures with ratios against a baseline measured in the same run. real_frame_bench (the
+# presets users run, on real-like frames, beside a plain cv::linemod match) needs the real-like
+# set and forests of `make results` (which needs ../shared/data).
+REAL_LIKE   := build/bench-sets/real-like
+REAL_FRAMES ?= 4
 bench: build
 	$(BUILD_DIR)/bin/render_bench
 	$(BUILD_DIR)/bin/detect_bench
+	@if [ -f $(REAL_LIKE)/models/models_info.json ]; then \
+	  $(BUILD_DIR)/bin/real_frame_bench --dataset $(REAL_LIKE) --frames $(REAL_FRAMES) \
+	    $(foreach o,1 5 8 9,--forest $(REAL_LIKE)_obj$(o).v3.lchf); \
+	else echo "real_frame_bench skipped: $(REAL_LIKE) is made by 'make results' (needs ../shared/data)"; fi
 
 # The paper-style tables: LCHF variants, LINEMOD and PPF on generated benchmark sets (slow:
 # trains 18 forests; tens of minutes on 2 cores). Writes docs/results/.

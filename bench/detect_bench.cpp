@@ -135,7 +135,7 @@ int main() {
   std::printf("  training 10 trees, level-2 views (%ld patches):  %7.1f s   target 120 s: %.2fx of target\n",
               full.training_patches, full_train, full_train / 120.0);
   std::printf("  training 2 trees, 1/2 patch:                     %7.1f s\n", fast_train);
-  std::printf("  pose search table (%zu views, built once per object): %.2f s\n", table->views.size(), table_seconds);
+  std::printf("  pose search table (%zu views; built once per object, then read from the disk cache): %.2f s\n", table->views.size(), table_seconds);
   std::printf("  forest file: %.1f MB; peak memory: %.0f MB\n", file_mb, usage.ru_maxrss / 1024.0);
   std::filesystem::remove_all(dir);
   return 0;

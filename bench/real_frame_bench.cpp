@@ -3,14 +3,17 @@
 // cv::linemod match measured in the same run on the same frames.
 //
 //   real_frame_bench --dataset DIR --forest F [--forest F ...] [--frames N] [--presets accurate,fast]
-//                    [--no-linemod] [--repeat K]
+//                    [--no-linemod] [--linemod-in-plane N] [--repeat K]
 //
 // Per preset: the median seconds per object and frame, per frame with every forest (the `lchf
 // detect` figure, modalities included), each stage's median and share of the time, and the
 // ratio to cv::linemod's median match time per object and frame. The plain match is the
 // contrib detector's `match()` alone, with templates rendered from the same icosahedron views
 // as the forests' training (lchf/baselines/linemod_baseline.h): no depth check, no ICP, no
-// suppression. Peak memory (max RSS) at the end. The pose-search tables are built (or read from
+// suppression. Its default templates see each view with one camera roll, as the forests' training
+// does; the accurate preset also searches 8 turns about the viewing ray (in_plane_search), which
+// a LINEMOD covering the same poses needs as templates: --linemod-in-plane 8 renders each view at
+// 8 rolls (8 times the templates, and minutes to build). Peak memory (max RSS) at the end. The pose-search tables are built (or read from
 // the disk cache) before anything is timed, as `lchf detect` has them once they are built.
 #include <sys/resource.h>
 
@@ -45,6 +48,7 @@ struct Args {
   int frames = 0;
   int repeat = 1;
   bool linemod = true;
+  int linemod_in_plane = 1;
 };
 
 bool parse(int argc, char** argv, Args* a) {
@@ -59,6 +63,7 @@ bool parse(int argc, char** argv, Args* a) {
     else if (arg == "--frames") a->frames = std::stoi(value());
     else if (arg == "--repeat") a->repeat = std::stoi(value());
     else if (arg == "--no-linemod") a->linemod = false;
+    else if (arg == "--linemod-in-plane") a->linemod_in_plane = std::stoi(value());
     else if (arg == "--presets") {
       a->presets.clear();
       std::stringstream list(value());
@@ -101,7 +106,7 @@ int main(int argc, char** argv) {
   try {
     if (!parse(argc, argv, &args)) {
       std::fprintf(stderr, "usage: real_frame_bench --dataset DIR --forest F [--forest F ...] [--frames N] "
-                           "[--presets accurate,fast] [--no-linemod] [--repeat K]\n");
+                           "[--presets accurate,fast] [--no-linemod] [--linemod-in-plane N] [--repeat K]\n");
       return 2;
     }
     const auto dataset = Dataset::open(args.dataset);
@@ -130,6 +135,7 @@ int main(int argc, char** argv) {
       for (const auto& [id, model] : models) {
         baselines::LinemodOptions options;
         if (dataset->datasetCamera()) options.camera = dataset->datasetCamera()->intrinsics;
+        options.viewpoints.in_plane_rotations = args.linemod_in_plane;
         const baselines::LinemodBaseline linemod(model, id, options);
         templates += static_cast<size_t>(linemod.templateCount());
         for (int rep = 0; rep < args.repeat; ++rep) {
@@ -141,8 +147,8 @@ int main(int argc, char** argv) {
         }
       }
       linemod_per_object = median(match_times);
-      std::printf("  plain cv::linemod match (%zu templates per object on average): %.3f s per object and frame (median)\n",
-                  templates / models.size(), linemod_per_object);
+      std::printf("  plain cv::linemod match (%zu templates per object on average, %d roll(s) per view): %.3f s per object and frame (median)\n",
+                  templates / models.size(), args.linemod_in_plane, linemod_per_object);
     }
 
     for (const std::string& preset : args.presets) {
