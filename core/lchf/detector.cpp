@@ -235,9 +235,10 @@ class Inference {
 
   // Every (patch, tree, leaf mode) vote's centre, rotation and pixel, computed once. Votes
   // whose centre falls behind the camera or outside the image are dropped here, once. Each
-  // tree's votes are kept grouped by image row, with where each row starts: a round's
-  // accumulation into the vote map then walks the map once (random pixels per vote made it
-  // the slowest part), and gathering the votes near a peak reads only the rows around it.
+  // tree's votes are kept grouped by in-plane turn and image row, with where each group
+  // starts: a round's accumulation into each turn's vote map then walks the map once (random
+  // pixels per vote made it the slowest part), and gathering the votes near a peak reads only
+  // its turn's rows around it (with 8 turns, reading every turn's rows was 8 times the work).
   void cacheVotes() {
     const size_t trees = forest_.trees.size();
     const int cols = image_.depth_mm.cols, rows = image_.depth_mm.rows;  // Intrinsics may not know the size
@@ -245,11 +246,14 @@ class Inference {
     // detection (see Workspace).
     votes_.resize(trees), vote_rows_.resize(trees), weights_.resize(trees);
     tbb::parallel_for(size_t(0), trees, [&](size_t t) {
-      // Two passes over the same votes, both computing them: the first counts each image row's
-      // votes, the second writes each vote into its row's place (a counting sort without a
+      // Two passes over the same votes, both computing them: the first counts each group's
+      // votes, the second writes each vote into its group's place (a counting sort without a
       // second copy of the votes; tens of MB with the in-plane search).
+      // Buckets by (turn, row): a peak's mean shift reads only its own turn's rows.
+      const int buckets = rotations_ * rows;
+      auto bucketOf = [&](size_t v, int pixel) { return turnOf(v) * rows + pixel / cols; };
       std::vector<int>& starts = vote_rows_[t];
-      starts.assign(rows + 1, 0);
+      starts.assign(buckets + 1, 0);
       auto forEachVote = [&](auto&& take) {
         for (size_t v = 0; v < virtualPatches(); ++v) {
           const TestPatch& p = patchOf(v);
@@ -266,16 +270,16 @@ class Inference {
           }
         }
       };
-      forEachVote([&](size_t, int, const VoteMode&, const Eigen::Quaternionf&, const Eigen::Vector3f&, float, float, int pixel) {
-        ++starts[pixel / cols + 1];
+      forEachVote([&](size_t v, int, const VoteMode&, const Eigen::Quaternionf&, const Eigen::Vector3f&, float, float, int pixel) {
+        ++starts[bucketOf(v, pixel) + 1];
       });
-      for (int y = 0; y < rows; ++y) starts[y + 1] += starts[y];
+      for (int b = 0; b < buckets; ++b) starts[b + 1] += starts[b];
       std::vector<int> next(starts.begin(), starts.end() - 1);
       std::vector<Vote>& grouped = votes_[t];
-      grouped.resize(starts[rows]);
+      grouped.resize(starts[buckets]);
       forEachVote([&](size_t v, int l, const VoteMode& m, const Eigen::Quaternionf& frame, const Eigen::Vector3f& centre, float u,
                       float w, int pixel) {
-        Vote& c = grouped[next[pixel / cols]++];
+        Vote& c = grouped[next[bucketOf(v, pixel)]++];
         c.patch = static_cast<int>(v);
         c.centre = centre;
         c.rotation = frame * m.rotation_in_ray;
@@ -392,10 +396,11 @@ class Inference {
     for (int tree : voting) {
       const std::vector<Vote>& votes = votes_[tree];
       const std::vector<float>& weights = weights_[tree];
-      for (int i = vote_rows_[tree][first_row]; i < vote_rows_[tree][last_row + 1]; ++i) {
+      const int turn_rows = p->turn * rows;
+      for (int i = vote_rows_[tree][turn_rows + first_row]; i < vote_rows_[tree][turn_rows + last_row + 1]; ++i) {
         const Vote& v = votes[i];
         const double du = v.u - peak.x, dw = v.v - peak.y;
-        if (weights[i] > 0.0f && du * du + dw * dw <= r2 && turnOf(v.patch) == p->turn)
+        if (weights[i] > 0.0f && du * du + dw * dw <= r2)
           near.push_back({&v, weights[i]});
       }
     }
@@ -847,7 +852,7 @@ class Inference {
   VoteMaps maps_;                          // of the current round
   cv::Mat peak_scratch_;                   // mapPeaks' suppressed copy of a vote map
   std::vector<std::vector<Vote>> votes_;   // [tree], in pixel order
-  std::vector<std::vector<int>> vote_rows_;  // [tree][row]: where the row's votes start (rows + 1)
+  std::vector<std::vector<int>> vote_rows_;  // [tree][turn x rows + row]: where the bucket's votes start (+ 1 end)
   std::vector<std::vector<float>> weights_;  // [tree][vote]: the current round's weights
   double verification_seconds_ = 0.0;      // of the current localise()
   std::vector<std::vector<float>> p_fg_;   // [tree][leaf]
