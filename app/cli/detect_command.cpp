@@ -53,6 +53,7 @@ int runDetect(DetectOptions& o) {
   ProgressBar progress;
   std::vector<double> times;
   try {
+    progress.report("detecting", 0, static_cast<long>(frames.size()));  // at once, not after the first frame
     for (size_t f = 0; f < frames.size(); ++f) {
       const auto [scene_id, im_id] = frames[f];
       const Frame frame = dataset->loadFrame(scene_id, im_id);

@@ -39,6 +39,9 @@ TEST(DetectCommand, CtrlCStopsWithinTheFrameAndWritesTheFramesDone) {
   std::ifstream in(log);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("cancelled after"), std::string::npos) << text;
+  // The log is a file, not a terminal: the progress comes as whole lines, no carriage returns.
+  EXPECT_EQ(text.find('\r'), std::string::npos) << text;
+  EXPECT_NE(text.find("detecting 0/8 (0%)"), std::string::npos) << text;
   // A complete results file (its header at least) for the frames done.
   ASSERT_TRUE(fs::exists(csv));
   std::ifstream results(csv);
