@@ -155,12 +155,14 @@ int main(int argc, char** argv) {
       DetectorOptions options = detectorPreset(preset);
       options.keep_trace = false;  // as lchf detect runs it
       StageSamples stages;
-      std::vector<double> per_frame;
+      std::vector<double> per_frame, outside;
       for (int rep = 0; rep < args.repeat; ++rep) {
         for (const Frame& f : frames) {
           const FrameDetection d = detectInFrame(forests, f, options, lookup);
           per_frame.push_back(d.seconds);
-          for (const ObjectDetection& o : d.objects) stages.add(o.result);
+          double inside = 0.0;
+          for (const ObjectDetection& o : d.objects) stages.add(o.result), inside += o.result.seconds;
+          outside.push_back(d.seconds - inside);
         }
       }
       const double per_object = median(stages.total);
@@ -168,6 +170,8 @@ int main(int argc, char** argv) {
       if (linemod_per_object > 0.0) std::printf(", %.2fx cv::linemod", per_object / linemod_per_object);
       std::printf("; %.2f s per frame with %zu objects (median of %zu)\n", median(per_frame), forests.size(), per_frame.size());
       printStages(stages);
+      std::printf("      outside the stages (the modalities, once per frame, and each object's preparation): %.1f ms per frame\n",
+                  1e3 * median(outside));
     }
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
