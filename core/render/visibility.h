@@ -3,10 +3,12 @@
 // the BOP toolkit does (calc_gt_info.py, visibility.py in 'bop19' mode):
 //   mask      the object rendered alone (amodal, full silhouette);
 //   valid     mask pixels where the measured depth is > 0;
-//   visib     mask pixels where the object's rendered depth is at most `delta` (15 mm) behind the
-//             measured depth, plus mask pixels with no measured depth (bop19: not occluded
-//             as far as anyone can tell);
-//   visib_fract = px_count_visib / px_count_all; bboxes [x, y, w, h] or -1s when empty.
+//   visib     mask pixels where the object's rendered surface is at most `delta` (15 mm) behind
+//             the measured one along the pixel's ray (distances, as the toolkit, not depths),
+//             plus mask pixels with no measured depth (bop19: not occluded as far as anyone
+//             can tell);
+//   visib_fract = px_count_visib / px_count_all; bboxes [x, y, w, h] with w and h the last
+//   minus the first pixel (the toolkit's calc_2d_bbox), both -1s when nothing is visible.
 // Like the toolkit, the object is rendered on a canvas three times the image size (the image in
 // its middle), so px_count_all and bbox_obj include the parts outside the image; the mask
 // images and all other counts are of the image itself.
@@ -31,6 +33,7 @@ std::vector<InstanceVisibility> computeVisibility(const Intrinsics& intrinsics, 
                                                   const std::vector<PosedModel>& instances,
                                                   double delta_mm = kBopVisibilityDeltaMm);
 
+// [x, y, last x - x, last y - y] of the non-zero pixels (the toolkit's convention); -1s when none.
 BBox boundingBoxOf(const cv::Mat& mask);
 
 }  // namespace lchf

@@ -64,10 +64,10 @@ TEST_F(LmoRealData, ProjectedMeshBoundingBoxesMatchBbobObj) {
         u0 = std::min(u0, uv.x()), v0 = std::min(v0, uv.y());
         u1 = std::max(u1, uv.x()), v1 = std::max(v1, uv.y());
       }
-      // BOP's bbox: first and last covered pixel (inclusive), x, y, w, h.
+      // BOP's bbox: the first covered pixel and last minus first (the toolkit's calc_2d_bbox).
       const BBox& b = infos[i].bbox_obj;
-      const double errors[4] = {std::abs(u0 - b.x), std::abs(v0 - b.y), std::abs(u1 - (b.x + b.width - 1)),
-                                std::abs(v1 - (b.y + b.height - 1))};
+      const double errors[4] = {std::abs(u0 - b.x), std::abs(v0 - b.y), std::abs(u1 - (b.x + b.width)),
+                                std::abs(v1 - (b.y + b.height))};
       for (double e : errors) {
         EXPECT_LE(e, 3.0) << "im " << im_id << " gt " << i << " obj " << instances[i].obj_id;
         worst = std::max(worst, e);

@@ -62,3 +62,48 @@ TEST(Visibility, PlateHidingTheLeftHalfGivesHalfVisibility) {
 }
 
 }  // namespace lchf
+
+namespace lchf {
+
+TEST(Visibility, BoxesAreTheToolkitsLastMinusFirstPixelAndMinusOnesWhenHidden) {
+  cv::Mat mask = cv::Mat::zeros(480, 640, CV_8U);
+  EXPECT_EQ(boundingBoxOf(mask), (BBox{-1, -1, -1, -1}));
+  mask.at<uint8_t>(7, 12) = 255;
+  EXPECT_EQ(boundingBoxOf(mask), (BBox{12, 7, 0, 0}));  // one pixel: width and height 0
+  mask(cv::Rect(10, 5, 10, 4)).setTo(255);               // columns 10-19, rows 5-8
+  EXPECT_EQ(boundingBoxOf(mask), (BBox{10, 5, 9, 3}));
+  // A box entirely behind a wall: nothing visible, both boxes -1s.
+  const Intrinsics k{500.0, 500.0, 319.5, 239.5, 640, 480};
+  auto box = std::make_shared<ObjectModel>(test::makeBox(100, 100, 100));
+  const Rigid3d pose(Eigen::Matrix3d::Identity(), {0, 0, 1000});
+  const cv::Mat wall(480, 640, CV_32F, cv::Scalar(500.0f));
+  const auto v = computeVisibility(k, wall, {{box, pose}});
+  EXPECT_EQ(v[0].info.px_count_visib, 0);
+  EXPECT_GT(v[0].info.px_count_all, 0);
+  EXPECT_EQ(v[0].info.bbox_obj, (BBox{-1, -1, -1, -1}));
+  EXPECT_EQ(v[0].info.bbox_visib, (BBox{-1, -1, -1, -1}));
+}
+
+TEST(Visibility, TheToleranceIsAlongTheRayAsInTheToolkit) {
+  // A plate filling the image at 1000 mm, measured 13 mm in front of it everywhere: within the
+  // 15 mm along the optical axis, beyond it along the oblique rays of the corners (x 1.28).
+  const Intrinsics k{500.0, 500.0, 319.5, 239.5, 640, 480};
+  auto plate = std::make_shared<ObjectModel>(test::makeBox(3000, 3000, 2));
+  const Rigid3d pose(Eigen::Matrix3d::Identity(), {0, 0, 1001});
+  const RenderResult alone = render(k, {{plate.get(), pose}});
+  const cv::Mat measured = alone.depth_mm - 13.0f;
+  const auto v = computeVisibility(k, measured, {{plate, pose}});
+  EXPECT_EQ(v[0].mask_visib.at<uint8_t>(240, 320), 255);
+  EXPECT_EQ(v[0].mask_visib.at<uint8_t>(0, 0), 0);
+  EXPECT_EQ(v[0].mask_visib.at<uint8_t>(479, 639), 0);
+  // Exactly the pixels whose ray is at most 15/13 times the depth.
+  long expected = 0;
+  for (int y = 0; y < 480; ++y)
+    for (int x = 0; x < 640; ++x) {
+      const double rx = (x - k.cx) / k.fx, ry = (y - k.cy) / k.fy;
+      expected += 13.0 * std::sqrt(rx * rx + ry * ry + 1.0) <= 15.0;
+    }
+  EXPECT_NEAR(static_cast<double>(v[0].info.px_count_visib), static_cast<double>(expected), 0.002 * expected);
+}
+
+}  // namespace lchf
