@@ -1,5 +1,7 @@
 #include "dataset/bop_json.h"
 
+#include <map>
+
 #include <cmath>
 
 #include "dataset/json_fields.h"
@@ -246,6 +248,27 @@ void writeSceneGtInfo(const fs::path& path, const SceneGtInfo& all) {
     root[std::to_string(im_id)] = list;
   }
   json_fields::writeJsonAtomically(path, root);
+}
+
+std::vector<TestTarget> bop19Targets(int scene_id, const SceneGt& gt, const SceneGtInfo& info) {
+  std::vector<TestTarget> targets;
+  for (const auto& [im_id, instances] : gt) {
+    const auto infos = info.find(im_id);
+    std::map<int, int> counts;  // obj_id -> instances visible enough, in obj_id order
+    for (size_t i = 0; i < instances.size(); ++i) {
+      const bool visible = infos != info.end() && i < infos->second.size() && infos->second[i].visib_fract >= kBop19MinVisibleFraction;
+      if (visible) ++counts[instances[i].obj_id];
+    }
+    for (const auto& [obj_id, count] : counts) targets.push_back({scene_id, im_id, obj_id, count});
+  }
+  return targets;
+}
+
+void writeTestTargets(const fs::path& path, const std::vector<TestTarget>& targets) {
+  json list = json::array();
+  for (const TestTarget& t : targets)
+    list.push_back({{"im_id", t.im_id}, {"inst_count", t.inst_count}, {"obj_id", t.obj_id}, {"scene_id", t.scene_id}});
+  json_fields::writeJsonAtomically(path, list);
 }
 
 void writeDatasetCamera(const fs::path& path, const DatasetCamera& camera) {

@@ -316,6 +316,8 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
     }
   }
   writeModelsFolder((out / "models").string(), chosen);
+  // The toolkit's evaluation reads models_eval/: the same meshes (ours are the evaluation ones).
+  writeModelsFolder((out / "models_eval").string(), chosen);
   // With real backgrounds every frame has its own intrinsics in scene_camera.json (from 421 to
   // 1067 px focal length in our real frames); camera.json keeps the generator's nominal camera
   // at the frames' size, so training views (rendered with it) cost what they do on our own sets.
@@ -334,6 +336,7 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
   const auto distractors = distractorModels();
 
   GenerationSummary summary;
+  std::vector<bop::TestTarget> targets;
   const long total_frames = static_cast<long>(options.scenes) * options.frames_per_scene;
   for (int scene_id = 0; scene_id < options.scenes; ++scene_id) {
     // One generator per scene, seeded from (seed, scene): scenes do not depend on each other.
@@ -386,8 +389,11 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
     bop::writeSceneCameras(layout.sceneCamera(), cameras);
     bop::writeSceneGt(layout.sceneGt(), gt);
     bop::writeSceneGtInfo(layout.sceneGtInfo(), gt_info);
+    const std::vector<bop::TestTarget> scene_targets = bop::bop19Targets(scene_id, gt, gt_info);
+    targets.insert(targets.end(), scene_targets.begin(), scene_targets.end());
     ++summary.scenes;
   }
+  bop::writeTestTargets(out / "test_targets_bop19.json", targets);
   return summary;
 }
 

@@ -8,6 +8,11 @@
 #include "test_support.h"
 #include "util/atomic_file.h"
 
+#include <array>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
 namespace lchf::synth {
 namespace fs = std::filesystem;
 
@@ -61,6 +66,32 @@ TEST(SceneGenerator, WritesALoadableBopDatasetWhoseMasksMatchTheGt) {
     EXPECT_LT((w0.translation - w2.translation).norm(), 1e-6);
     EXPECT_LT((w0.rotation - w2.rotation).norm(), 1e-9);
   }
+}
+
+TEST(SceneGenerator, WritesTheToolkitsTestTargetsAndEvaluationModels) {
+  test::TempDir dir;
+  SceneGeneratorOptions options = smallOptions();
+  options.scenes = 2;
+  generateDataset(dir.path(), options);
+  const auto dataset = Dataset::open(dir.path());
+  // test_targets_bop19.json: per scene, image and object the instances at least 10% visible.
+  const nlohmann::json targets = nlohmann::json::parse(readFile(dir / "test_targets_bop19.json"));
+  ASSERT_TRUE(targets.is_array());
+  std::map<std::array<int, 3>, int> expected;
+  for (int scene_id : dataset->sceneIds()) {
+    for (int im_id : dataset->scene(scene_id)->imageIds()) {
+      const Frame frame = dataset->loadFrame(scene_id, im_id);
+      for (size_t i = 0; i < frame.gt.size(); ++i)
+        if (frame.gt_info[i].visib_fract >= 0.1) ++expected[{scene_id, im_id, frame.gt[i].obj_id}];
+    }
+  }
+  ASSERT_FALSE(expected.empty());
+  std::map<std::array<int, 3>, int> written;
+  for (const auto& t : targets) written[{t.at("scene_id").get<int>(), t.at("im_id").get<int>(), t.at("obj_id").get<int>()}] = t.at("inst_count").get<int>();
+  EXPECT_EQ(written, expected);
+  // models_eval/ holds the same meshes and models_info.json as models/.
+  for (const char* name : {"models_info.json", "obj_000001.ply", "obj_000002.ply"})
+    EXPECT_EQ(readFile(dir / "models_eval" / name), readFile(dir / "models" / name)) << name;
 }
 
 TEST(SceneGenerator, SameSeedSameBytes) {
