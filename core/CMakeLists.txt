@@ -43,6 +43,7 @@ add_library(lchf_core STATIC
   lchf/forest.cpp
   lchf/forest_io.cpp
   lchf/background_prior.cpp
+  lchf/candidate_verification.cpp
   lchf/leaf_colour.cpp
   lchf/detector.cpp
   lchf/detector_options.cpp

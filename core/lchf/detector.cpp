@@ -15,7 +15,7 @@
 #include <random>
 
 #include "geometry/quaternions.h"
-#include "lchf/detection_memo.h"
+#include "lchf/candidate_verification.h"
 #include "lchf/icp_refine.h"
 #include "lchf/packed_tree.h"
 #include "lchf/patch_probe.h"
@@ -55,10 +55,7 @@ class Inference {
       turns_.emplace_back(Eigen::AngleAxisf(static_cast<float>(2.0 * M_PI * r / rotations_), Eigen::Vector3f::UnitZ()));
     Workspace& w = threadWorkspace();
     std::swap(votes_, w.votes), std::swap(vote_rows_, w.vote_rows), std::swap(weights_, w.weights), std::swap(maps_, w.maps);
-    if (model_ != nullptr && options_.verify_rotations > 0 && options_.pose_search > 0) {
-      search_table_ = poseSearchTableFor(*model_);
-      search_image_.emplace(image_);
-    }
+    if (model_ != nullptr && options_.verify_rotations > 0 && options_.pose_search > 0) search_table_ = poseSearchTableFor(*model_);
     if (model_ != nullptr && options_.verify_rotations > 0) {
       // A mesh of at most kCoarseMeshFaces triangles is rendered as it is: it is as coarse as
       // the copy would be (the bundled procedural objects, whose colours change sharply from
@@ -70,6 +67,7 @@ class Inference {
       } else {
         render_mesh_ = model_;
       }
+      verifier_.emplace(*render_mesh_, image_, k_, forest_.modalities, options_.verify_tolerance_mm, forest_.centre_in_model);
       if (options_.axis_turns > 1) {
         if (const std::optional<RevolutionAxis> axis = revolutionAxisFor(*model_)) {
           for (int t = 1; t < options_.axis_turns; ++t) candidate_turns_.push_back(turnAbout(*axis, 2.0 * M_PI * t / options_.axis_turns));
@@ -347,25 +345,14 @@ class Inference {
     return std::max(1.0, M_PI * r_px * r_px / (options_.stride_px * options_.stride_px));
   }
 
-  // One vote peak on its way to a hypothesis.
-  struct Peak {
+  // One vote peak on its way to a hypothesis: where it is, its votes, and (as PeakCandidates,
+  // lchf/candidate_verification.h) its place and the candidate poses.
+  struct Peak : PeakCandidates {
     int turn = 0;                         // of the in-plane search: whose votes it gathers
     float mass = 0.0f;                    // the smoothed vote map at the peak
     cv::Point pixel;
     double radius_px = 0.0;
-    bool found = false;                   // votes converged to a translation
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     std::vector<VoteRef> support;
-    // Rotation modes of the votes (at the mean-shift centre), their half turns, and with the
-    // pose search its poses (each with its own centre).
-    struct Candidate {
-      Eigen::Quaternionf rotation;
-      Eigen::Vector3d centre;
-      bool searched = false;
-    };
-    std::vector<Candidate> candidates;
-    std::vector<double> agreement;        // verification score of each candidate
-    std::vector<long> explained;          // and the rendered pixels the measured depth agrees with
   };
 
   // Stage 1 (lchf/vote_peaks.h) on one turn's map.
@@ -447,107 +434,7 @@ class Inference {
   }
 
   Rigid3d poseOf(const Eigen::Quaternionf& rotation, const Eigen::Vector3d& centre) const {
-    const Eigen::Matrix3d r = rotation.toRotationMatrix().cast<double>();
-    return Rigid3d(r, centre - r * forest_.centre_in_model.cast<double>());
-  }
-
-  // Renders and scores every candidate not scored yet, in two phases. First the depth agreement
-  // of each (in parallel): an upper bound of its score. Then per peak (peaks in parallel), the
-  // new candidates from the highest bound down, the whole score only for those whose bound x
-  // sqrt(explained) can still beat the peak's best choice so far; the others cannot be chosen
-  // and get -1. The choice is the same as with every candidate scored.
-  void verifyCandidates(std::vector<Peak>* peaks) {
-    std::vector<std::pair<size_t, size_t>> jobs;  // (peak, candidate)
-    std::vector<size_t> first_new(peaks->size());
-    for (size_t n = 0; n < peaks->size(); ++n) {
-      Peak& p = (*peaks)[n];
-      first_new[n] = p.agreement.size();
-      p.agreement.resize(p.candidates.size(), -1.0);
-      p.explained.resize(p.candidates.size(), 0);
-      for (size_t c = first_new[n]; c < p.candidates.size(); ++c) jobs.emplace_back(n, c);
-    }
-    // The poses met before in this detection (detection_memo.h) are not rendered again.
-    std::vector<PoseKey> keys(jobs.size());
-    std::vector<VerifiedPose> known(jobs.size());
-    std::vector<char> is_known(jobs.size(), 0);
-    for (size_t j = 0; j < jobs.size(); ++j) {
-      const Peak::Candidate& c = (*peaks)[jobs[j].first].candidates[jobs[j].second];
-      keys[j] = poseKey(c.rotation, c.centre);
-      if (auto it = memo_.verified.find(keys[j]); it != memo_.verified.end()) known[j] = it->second, is_known[j] = 1;
-    }
-    tbb::enumerable_thread_specific<RenderResult> buffers;
-    std::vector<double> bound(jobs.size());
-    tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
-      Peak& p = (*peaks)[jobs[j].first];
-      const Peak::Candidate& c = p.candidates[jobs[j].second];
-      if (!is_known[j]) {
-        known[j].depth = depthAgreement(*render_mesh_, poseOf(c.rotation, c.centre), image_.depth_mm, k_,
-                                        options_.verify_tolerance_mm, &buffers.local());
-      }
-      bound[j] = known[j].depth.fraction * std::sqrt(static_cast<double>(known[j].depth.explained));
-      p.explained[jobs[j].second] = known[j].depth.explained;
-    });
-    tbb::parallel_for(size_t(0), peaks->size(), [&](size_t n) {
-      Peak& p = (*peaks)[n];
-      double best = -1.0;
-      for (size_t c = 0; c < first_new[n]; ++c) best = std::max(best, p.agreement[c] * std::sqrt(static_cast<double>(p.explained[c])));
-      std::vector<std::pair<double, size_t>> order;  // (bound, job)
-      for (size_t j = 0; j < jobs.size(); ++j)
-        if (jobs[j].first == n) order.emplace_back(bound[j], j);
-      std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-      for (const auto& [upper, j] : order) {
-        if (upper < best) break;  // neither this nor any later one can be chosen
-        const size_t c = jobs[j].second;
-        VerifiedPose& v = known[j];  // this job's own slot: no other thread writes it
-        if (v.score < 0.0) {
-          const Peak::Candidate& candidate = p.candidates[c];
-          v.score = verificationScore(*render_mesh_, poseOf(candidate.rotation, candidate.centre), image_, k_, forest_.modalities,
-                                      options_.verify_tolerance_mm, &buffers.local(), &v.score_explained);
-        }
-        p.agreement[c] = v.score;
-        best = std::max(best, v.score * std::sqrt(static_cast<double>(v.score_explained)));
-      }
-    });
-    for (size_t j = 0; j < jobs.size(); ++j) {
-      VerifiedPose& slot = memo_.verified[keys[j]];
-      if (slot.score < 0.0) slot = known[j];
-    }
-  }
-
-  // Beyond the paper: every verified hypothesis, once its pose is chosen, is scored also by how
-  // much it stands out of the measured depth and how much of it the depth confirms
-  // (lchf/verification.h, silhouetteEvidence); a valid one must stand out by
-  // DetectorOptions::min_silhouette_contrast. When the ring cannot be judged (no depth around
-  // it) the contrast counts as just enough.
-  void scoreSilhouettes(std::vector<Hypothesis>* hypotheses) {
-    Stopwatch judging;
-    tbb::enumerable_thread_specific<RenderResult> buffers;
-    tbb::parallel_for(size_t(0), hypotheses->size(), [&](size_t n) {
-      Hypothesis& h = (*hypotheses)[n];
-      const SilhouetteEvidence e = silhouetteEvidence(*render_mesh_, h.cam_from_model, image_.depth_mm, k_,
-                                                      options_.verify_tolerance_mm, &buffers.local());
-      h.silhouette_contrast = e.contrast;
-      h.explained_share = e.explained;
-      const double contrast = e.contrast >= 0.0 ? e.contrast : options_.min_silhouette_contrast;
-      h.score *= contrast * e.explained;
-      if (contrast < options_.min_silhouette_contrast) h.valid = false;
-    });
-    verification_seconds_ += judging.lap();
-  }
-
-  // The candidate that explains the image best and most of it: verification score x
-  // sqrt(pixels it explains); the first of equals. The score alone is a fraction of the
-  // candidate's own pixels, so a cup turned to hide its handle scores as well as the truth,
-  // which also explains the handle's pixels (measured: the true pose chosen for 35 of 75
-  // bin-picking instances by the score alone, 40 with the square root, 39 with the count itself).
-  static size_t chosenCandidate(const Peak& p) {
-    size_t chosen = 0;
-    double best = -1.0;
-    for (size_t c = 0; c < p.candidates.size(); ++c) {
-      const double choice = p.agreement[c] * std::sqrt(static_cast<double>(p.explained[c]));
-      if (choice > best) best = choice, chosen = c;
-    }
-    return chosen;
+    return poseAtCentre(rotation, centre, forest_.centre_in_model);
   }
 
   // The peaks are independent once found: their mean shifts, and then every verification
@@ -656,44 +543,15 @@ class Inference {
     });
     if (verify) {
       Stopwatch verifying;
-      if (search_table_) {
-        // Each peak centre searched once per detection (detection_memo.h): explaining away
-        // finds the first pass's invalid peaks again.
-        PoseSearchOptions search;
-        search.returned = options_.pose_search;
-        std::vector<size_t> to_search;
-        std::map<CentreKey, size_t> in_batch;
-        for (size_t n = 0; n < peaks.size(); ++n) {
-          const CentreKey key = centreKey(peaks[n].centre);
-          if (peaks[n].found && !memo_.searched.count(key) && in_batch.emplace(key, n).second) to_search.push_back(n);
-        }
-        std::vector<std::vector<SearchedPose>> found(to_search.size());
-        tbb::parallel_for(size_t(0), to_search.size(), [&](size_t i) {
-          found[i] = searchPoses(*search_table_, peaks[to_search[i]].centre, *search_image_, k_, search);
-        });
-        for (size_t i = 0; i < to_search.size(); ++i) memo_.searched[centreKey(peaks[to_search[i]].centre)] = std::move(found[i]);
-        for (Peak& p : peaks) {
-          if (!p.found) continue;
-          for (const SearchedPose& s : memo_.searched.at(centreKey(p.centre)))
-            p.candidates.push_back({s.cam_from_model_rotation, s.centre_in_cam, true});
-        }
-      }
-      verifyCandidates(&peaks);
+      std::vector<PeakCandidates*> places;
+      for (Peak& p : peaks) places.push_back(&p);
+      if (search_table_) verifier_->addSearchedPoses(*search_table_, options_.pose_search, places);
+      verifier_->verify(places);
       if (!candidate_turns_.empty()) {
         // The chosen candidate's turns about the model's near-symmetries; ties keep the
         // earlier candidate.
-        for (Peak& p : peaks) {
-          if (!p.found) continue;
-          const Peak::Candidate base = p.candidates[chosenCandidate(p)];
-          const Rigid3d cam_from_model = poseOf(base.rotation, base.centre);
-          for (const Rigid3d& turn : candidate_turns_) {
-            const Rigid3d turned = cam_from_model * turn;
-            const Eigen::Vector3d centre = turned * forest_.centre_in_model.cast<double>();
-            // Marked as searched: the verification, not the votes, judged this rotation.
-            p.candidates.push_back({Eigen::Quaternionf(turned.rotation.cast<float>()).normalized(), centre, true});
-          }
-        }
-        verifyCandidates(&peaks);
+        verifier_->addTurnsOfChosen(candidate_turns_, places);
+        verifier_->verify(places);
       }
       verification_seconds_ += verifying.lap();
     }
@@ -706,7 +564,7 @@ class Inference {
       size_t chosen = 0;
       double agreement = 1.0;
       if (verify) {
-        chosen = chosenCandidate(p);
+        chosen = CandidateVerifier::chosen(p);
         agreement = p.agreement[chosen];
       }
       const Peak::Candidate& pose = p.candidates[chosen];
@@ -732,7 +590,11 @@ class Inference {
       out.push_back(hyp);
       supports->push_back(std::move(agreeing));  // remembered for Eq. 8
     }
-    if (verify && options_.silhouette_scoring) scoreSilhouettes(&out);
+    if (verify && options_.silhouette_scoring) {
+      Stopwatch judging;
+      verifier_->scoreSilhouettes(options_.min_silhouette_contrast, &out);
+      verification_seconds_ += judging.lap();
+    }
     return out;
   }
 
@@ -831,11 +693,10 @@ class Inference {
   // What the verification renders: the mesh, or with DetectorOptions::render_cell its coarse copy.
   const ObjectModel* render_mesh_ = nullptr;
   ObjectModel coarse_mesh_;
+  std::optional<CandidateVerifier> verifier_;  // with the verification
   std::shared_ptr<const PoseSearchTable> search_table_;  // with DetectorOptions::pose_search
-  std::optional<PoseSearchImage> search_image_;          // the frame as the pose search reads it
   std::vector<Rigid3d> candidate_turns_;  // model_from_model: DetectorOptions::axis_turns, quarter_turns
   bool verify_now_ = false;
-  DetectionMemo memo_;                     // pose searches and verifications done so far
   std::mt19937_64 rng_;
   RotationKernel rotation_kernel_;
   TranslationKernel translation_kernel_;

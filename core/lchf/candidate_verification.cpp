@@ -1,0 +1,146 @@
+#include "lchf/candidate_verification.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "lchf/verification.h"
+#include "render/rasterizer.h"
+
+namespace lchf::detector::detail {
+
+CandidateVerifier::CandidateVerifier(const ObjectModel& render_mesh, const Modalities& image, const Intrinsics& k,
+                                     const ModalityOptions& modalities, double tolerance_mm,
+                                     const Eigen::Vector3f& centre_in_model)
+    : mesh_(render_mesh), image_(image), k_(k), modalities_(modalities), tolerance_mm_(tolerance_mm),
+      centre_in_model_(centre_in_model) {}
+
+Rigid3d poseAtCentre(const Eigen::Quaternionf& rotation, const Eigen::Vector3d& centre, const Eigen::Vector3f& centre_in_model) {
+  const Eigen::Matrix3d r = rotation.toRotationMatrix().cast<double>();
+  return Rigid3d(r, centre - r * centre_in_model.cast<double>());
+}
+
+Rigid3d CandidateVerifier::poseOf(const Eigen::Quaternionf& rotation, const Eigen::Vector3d& centre) const {
+  return poseAtCentre(rotation, centre, centre_in_model_);
+}
+
+void CandidateVerifier::addSearchedPoses(const PoseSearchTable& table, int returned, const std::vector<PeakCandidates*>& peaks) {
+  if (!search_image_) search_image_.emplace(image_);
+  PoseSearchOptions search;
+  search.returned = returned;
+  // Each peak centre searched once per detection: explaining away finds the first pass's
+  // invalid peaks again.
+  std::vector<PeakCandidates*> to_search;
+  std::map<CentreKey, size_t> in_batch;
+  for (PeakCandidates* p : peaks) {
+    const CentreKey key = centreKey(p->centre);
+    if (p->found && !memo_.searched.count(key) && in_batch.emplace(key, to_search.size()).second) to_search.push_back(p);
+  }
+  std::vector<std::vector<SearchedPose>> found(to_search.size());
+  tbb::parallel_for(size_t(0), to_search.size(), [&](size_t i) {
+    found[i] = searchPoses(table, to_search[i]->centre, *search_image_, k_, search);
+  });
+  for (size_t i = 0; i < to_search.size(); ++i) memo_.searched[centreKey(to_search[i]->centre)] = std::move(found[i]);
+  for (PeakCandidates* p : peaks) {
+    if (!p->found) continue;
+    for (const SearchedPose& s : memo_.searched.at(centreKey(p->centre)))
+      p->candidates.push_back({s.cam_from_model_rotation, s.centre_in_cam, true});
+  }
+}
+
+void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
+  std::vector<std::pair<size_t, size_t>> jobs;  // (peak, candidate)
+  std::vector<size_t> first_new(peaks.size());
+  for (size_t n = 0; n < peaks.size(); ++n) {
+    PeakCandidates& p = *peaks[n];
+    first_new[n] = p.agreement.size();
+    p.agreement.resize(p.candidates.size(), -1.0);
+    p.explained.resize(p.candidates.size(), 0);
+    for (size_t c = first_new[n]; c < p.candidates.size(); ++c) jobs.emplace_back(n, c);
+  }
+  // The poses met before in this detection are not rendered again.
+  std::vector<PoseKey> keys(jobs.size());
+  std::vector<VerifiedPose> known(jobs.size());
+  std::vector<char> is_known(jobs.size(), 0);
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    const PeakCandidates::Candidate& c = peaks[jobs[j].first]->candidates[jobs[j].second];
+    keys[j] = poseKey(c.rotation, c.centre);
+    if (auto it = memo_.verified.find(keys[j]); it != memo_.verified.end()) known[j] = it->second, is_known[j] = 1;
+  }
+  tbb::enumerable_thread_specific<RenderResult> buffers;
+  std::vector<double> bound(jobs.size());
+  tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
+    PeakCandidates& p = *peaks[jobs[j].first];
+    const PeakCandidates::Candidate& c = p.candidates[jobs[j].second];
+    if (!is_known[j]) known[j].depth = depthAgreement(mesh_, poseOf(c.rotation, c.centre), image_.depth_mm, k_, tolerance_mm_, &buffers.local());
+    bound[j] = known[j].depth.fraction * std::sqrt(static_cast<double>(known[j].depth.explained));
+    p.explained[jobs[j].second] = known[j].depth.explained;
+  });
+  tbb::parallel_for(size_t(0), peaks.size(), [&](size_t n) {
+    PeakCandidates& p = *peaks[n];
+    double best = -1.0;
+    for (size_t c = 0; c < first_new[n]; ++c) best = std::max(best, p.agreement[c] * std::sqrt(static_cast<double>(p.explained[c])));
+    std::vector<std::pair<double, size_t>> order;  // (bound, job)
+    for (size_t j = 0; j < jobs.size(); ++j)
+      if (jobs[j].first == n) order.emplace_back(bound[j], j);
+    std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (const auto& [upper, j] : order) {
+      if (upper < best) break;  // neither this nor any later one can be chosen
+      const size_t c = jobs[j].second;
+      VerifiedPose& v = known[j];  // this job's own slot: no other thread writes it
+      if (v.score < 0.0) {
+        const PeakCandidates::Candidate& candidate = p.candidates[c];
+        v.score = verificationScore(mesh_, poseOf(candidate.rotation, candidate.centre), image_, k_, modalities_, tolerance_mm_,
+                                    &buffers.local(), &v.score_explained);
+      }
+      p.agreement[c] = v.score;
+      best = std::max(best, v.score * std::sqrt(static_cast<double>(v.score_explained)));
+    }
+  });
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    VerifiedPose& slot = memo_.verified[keys[j]];
+    if (slot.score < 0.0) slot = known[j];
+  }
+}
+
+void CandidateVerifier::addTurnsOfChosen(const std::vector<Rigid3d>& turns, const std::vector<PeakCandidates*>& peaks) const {
+  for (PeakCandidates* p : peaks) {
+    if (!p->found) continue;
+    const PeakCandidates::Candidate base = p->candidates[chosen(*p)];
+    const Rigid3d cam_from_model = poseOf(base.rotation, base.centre);
+    for (const Rigid3d& turn : turns) {
+      const Rigid3d turned = cam_from_model * turn;
+      const Eigen::Vector3d centre = turned * centre_in_model_.cast<double>();
+      // Marked as searched: the verification, not the votes, judged this rotation.
+      p->candidates.push_back({Eigen::Quaternionf(turned.rotation.cast<float>()).normalized(), centre, true});
+    }
+  }
+}
+
+size_t CandidateVerifier::chosen(const PeakCandidates& p) {
+  size_t chosen = 0;
+  double best = -1.0;
+  for (size_t c = 0; c < p.candidates.size(); ++c) {
+    const double choice = p.agreement[c] * std::sqrt(static_cast<double>(p.explained[c]));
+    if (choice > best) best = choice, chosen = c;
+  }
+  return chosen;
+}
+
+void CandidateVerifier::scoreSilhouettes(double min_contrast, std::vector<Hypothesis>* hypotheses) const {
+  tbb::enumerable_thread_specific<RenderResult> buffers;
+  tbb::parallel_for(size_t(0), hypotheses->size(), [&](size_t n) {
+    Hypothesis& h = (*hypotheses)[n];
+    const SilhouetteEvidence e = silhouetteEvidence(mesh_, h.cam_from_model, image_.depth_mm, k_, tolerance_mm_, &buffers.local());
+    h.silhouette_contrast = e.contrast;
+    h.explained_share = e.explained;
+    const double contrast = e.contrast >= 0.0 ? e.contrast : min_contrast;
+    h.score *= contrast * e.explained;
+    if (contrast < min_contrast) h.valid = false;
+  });
+}
+
+}  // namespace lchf::detector::detail
