@@ -11,6 +11,7 @@
 #include "lchf/forest_io.h"
 #include "lchf/trace_io.h"
 #include "progress_bar.h"
+#include "util/error.h"
 
 namespace lchf::cli {
 namespace {
@@ -23,6 +24,7 @@ struct DetectOptions {
   int max_frames = 0;           // per scene; 0: all
   int frame_step = 1;
   bool all_hypotheses = false;  // write invalid hypotheses too
+  bool keep_going = false;      // a frame that cannot be read is reported and skipped
   detector::DetectorOptions detector;
 };
 
@@ -52,11 +54,27 @@ int runDetect(DetectOptions& o) {
   std::vector<ResultRow> rows;
   ProgressBar progress;
   std::vector<double> times;
+  size_t skipped = 0;
   try {
     progress.report("detecting", 0, static_cast<long>(frames.size()));  // at once, not after the first frame
     for (size_t f = 0; f < frames.size(); ++f) {
       const auto [scene_id, im_id] = frames[f];
-      const Frame frame = dataset->loadFrame(scene_id, im_id);
+      Frame frame;
+      try {
+        frame = dataset->loadFrame(scene_id, im_id);
+      } catch (const DataError& e) {
+        // One bad frame does not throw away the work before it: with --keep-going it is
+        // skipped; without, the run stops here and the frames done are written.
+        if (!o.keep_going) {
+          std::fprintf(stderr, "\nerror: %s\nstopped at scene %d image %d; writing the results of the %zu frames done "
+                               "(--keep-going skips such frames)\n", e.what(), scene_id, im_id, times.size());
+          writeResultsCsv(o.out, rows);
+          return 2;
+        }
+        std::fprintf(stderr, "\nskipping scene %d image %d: %s\n", scene_id, im_id, e.what());
+        ++skipped;
+        continue;
+      }
       if (!frame.hasDepth()) {
         std::fprintf(stderr, "\nskipping scene %d image %d: no depth\n", scene_id, im_id);
         continue;
@@ -85,6 +103,7 @@ int runDetect(DetectOptions& o) {
   std::sort(times.begin(), times.end());
   std::printf("\n%zu frames, %zu detections written to %s; median %.3f s per frame\n", times.size(), rows.size(),
               o.out.c_str(), times.empty() ? 0.0 : times[times.size() / 2]);
+  if (skipped > 0) std::printf("%zu frame(s) skipped: they could not be read (see above)\n", skipped);
   return 0;
 }
 
@@ -149,6 +168,9 @@ std::function<int()> addDetectCommand(CLI::App& app) {
                 "start every leaf at p_fg = 1 and ignore colour (the paper) instead of the forest's background and colour priors");
   cmd->add_flag("--icp", o->detector.icp_refine, "refine final hypotheses with ICP on their masked scene points");
   cmd->add_flag("--all-hypotheses", o->all_hypotheses, "also write hypotheses below --min-score");
+  cmd->add_flag("--keep-going", o->keep_going,
+                "report and skip a frame that cannot be read (missing, corrupt or of another size) instead of stopping "
+                "there (the results of the frames done are written either way)");
   cmd->add_option("--trace", o->trace_dir, "write the per-iteration trace (images + JSON) here");
   cmd->add_option("--seed", o->detector.seed, "random seed (bagging)")->capture_default_str();
   return [cmd, o]() { return cmd->parsed() ? runDetect(*o) : -1; };

@@ -1,5 +1,6 @@
-// Ctrl+C stops `lchf detect` inside a frame (between its objects and rounds), and the results of
-// the frames done are written as a complete file.
+// `lchf detect` on a run that does not end well: Ctrl+C stops it inside a frame (between its
+// objects and rounds), a frame that cannot be read stops it or is skipped (--keep-going); the
+// results of the frames done are written as a complete file either way.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -7,8 +8,10 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 
 #include "dataset/dataset.h"
+#include "dataset/images.h"
 #include "lchf/forest_io.h"
 #include "synth/scene_generator.h"
 #include "test_support.h"
@@ -50,6 +53,54 @@ TEST(DetectCommand, CtrlCStopsWithinTheFrameAndWritesTheFramesDone) {
   EXPECT_EQ(header.rfind("scene_id,im_id,obj_id", 0), 0u) << header;
   // Stopped inside the first frames, not after all eight (generous for sanitizer builds).
   EXPECT_LT(seconds, 60.0);
+}
+
+// One frame whose depth image is of another size: without --keep-going the run stops there with
+// an error naming the file and writes the frames done; with it, the frame is reported and
+// skipped and every other frame is detected.
+TEST(DetectCommand, AFrameOfAnotherSizeStopsTheRunOrIsSkippedWithKeepGoing) {
+  test::TempDir dir;
+  synth::SceneGeneratorOptions scenes;
+  scenes.object_ids = {4};
+  scenes.frames_per_scene = 3;
+  scenes.instances_per_object = 1;
+  scenes.seed = 5;
+  synth::generateDataset(dir / "set", scenes);
+  const auto dataset = Dataset::open(dir / "set");
+  detector::saveForest(dir / "joystick.lchf", test::smallForest(*dataset->model(4), 4));
+  const fs::path bad_depth = dataset->scene(0)->layout.depth(1);
+  writeDepthImage(bad_depth, cv::Mat(240, 320, CV_32F, cv::Scalar(800.0f)), 0.1);
+  auto run = [&](const std::string& extra, const fs::path& csv, std::string* log_text) {
+    const fs::path log = dir / (csv.stem().string() + ".log");
+    const std::string command = std::string(LCHF_LCHF_BINARY) + " detect --preset fast --dataset " + (dir / "set").string() +
+                                " --forest " + (dir / "joystick.lchf").string() + " --out " + csv.string() + " " + extra +
+                                " > " + log.string() + " 2>&1";
+    const int status = std::system(command.c_str());
+    std::ifstream in(log);
+    log_text->assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  auto imagesIn = [](const fs::path& csv) {
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    std::set<int> ids;
+    while (std::getline(in, line)) ids.insert(std::stoi(line.substr(line.find(',') + 1)));
+    return ids;
+  };
+  std::string text;
+  EXPECT_EQ(run("", dir / "stopped.csv", &text), 2);
+  EXPECT_NE(text.find(bad_depth.string()), std::string::npos) << text;
+  EXPECT_NE(text.find("stopped at scene 0 image 1"), std::string::npos) << text;
+  ASSERT_TRUE(fs::exists(dir / "stopped.csv"));  // frame 0's results, complete
+  EXPECT_EQ(imagesIn(dir / "stopped.csv").count(1), 0u);
+  EXPECT_EQ(imagesIn(dir / "stopped.csv").count(2), 0u);
+  EXPECT_EQ(run("--keep-going", dir / "kept.csv", &text), 0);
+  EXPECT_NE(text.find("skipping scene 0 image 1"), std::string::npos) << text;
+  EXPECT_NE(text.find("1 frame(s) skipped"), std::string::npos) << text;
+  const std::set<int> kept = imagesIn(dir / "kept.csv");
+  EXPECT_EQ(kept.count(1), 0u);
+  EXPECT_EQ(kept.count(2), 1u) << "the frame after the bad one was detected";
 }
 
 }  // namespace lchf
