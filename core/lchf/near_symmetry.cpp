@@ -176,25 +176,22 @@ std::optional<RevolutionAxis> revolutionAxisFor(const ObjectModel& model) {
   std::lock_guard<std::mutex> lock(mutex);
   auto found = axes.find(key);
   if (found != axes.end()) return found->second;
-  // Then the disk cache (lchf/revolution_axis_cache.h), then the fit, which is saved; a cache
-  // that cannot be written costs only that.
+  // Then the disk cache (lchf/revolution_axis_cache.h), then the fit, which is saved.
   const std::filesystem::path dir = poseSearchCacheDir();
-  const std::filesystem::path file = dir.empty() ? std::filesystem::path() : revolutionAxisCacheFile(dir, key);
-  if (const std::optional<CachedRevolutionAxis> cached = file.empty() ? std::nullopt : loadRevolutionAxis(file, key)) {
-    axes.emplace(key, cached->axis);
-    return cached->axis;
-  }
-  std::optional<RevolutionAxis> axis;
-  if (!model.faces.empty()) {
-    const RevolutionAxis best = bestRevolutionAxis(model);
-    if (best.surface_fraction >= kRevolutionMinSurfaceFraction) axis = best;
-  }
-  if (!file.empty()) {
-    try {
-      saveRevolutionAxis(file, axis, key);
-    } catch (const std::exception&) {
-    }
-  }
+  const std::optional<RevolutionAxis> axis = loadOrBuildOnDisk<std::optional<RevolutionAxis>>(
+      dir.empty() ? std::filesystem::path() : revolutionAxisCacheFile(dir, key),
+      [&](const std::filesystem::path& file) -> std::optional<std::optional<RevolutionAxis>> {
+        const std::optional<CachedRevolutionAxis> cached = loadRevolutionAxis(file, key);
+        if (!cached) return std::nullopt;
+        return std::optional<std::optional<RevolutionAxis>>(std::in_place, cached->axis);  // "no axis" is an answer too
+      },
+      [&]() -> std::optional<RevolutionAxis> {
+        if (model.faces.empty()) return std::nullopt;
+        const RevolutionAxis best = bestRevolutionAxis(model);
+        if (best.surface_fraction < kRevolutionMinSurfaceFraction) return std::nullopt;
+        return best;
+      },
+      [&](const std::filesystem::path& file, const std::optional<RevolutionAxis>& fitted) { saveRevolutionAxis(file, fitted, key); });
   axes.emplace(key, axis);
   return axis;
 }

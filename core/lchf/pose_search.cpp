@@ -223,21 +223,13 @@ std::shared_ptr<const PoseSearchTable> poseSearchTableFor(const ObjectModel& mod
   std::lock_guard<std::mutex> lock(mutex);  // built under the lock: two detections of one object wait for one build
   auto& slot = tables[key];
   if (slot) return slot;
-  // Then the disk cache (lchf/pose_search_cache.h), then a build, which is saved for the next
-  // process; a cache that cannot be written costs only that.
+  // Then the disk cache (lchf/pose_search_cache.h), then a build, which is saved for the next process.
   const std::filesystem::path dir = poseSearchCacheDir();
-  const std::filesystem::path file = dir.empty() ? std::filesystem::path() : poseSearchCacheFile(dir, key);
-  std::optional<PoseSearchTable> cached = file.empty() ? std::nullopt : loadPoseSearchTable(file, key);
-  if (!cached) {
-    cached = buildPoseSearchTable(model);
-    if (!file.empty()) {
-      try {
-        savePoseSearchTable(file, *cached, key);
-      } catch (const std::exception&) {
-      }
-    }
-  }
-  slot = std::make_shared<const PoseSearchTable>(std::move(*cached));
+  slot = std::make_shared<const PoseSearchTable>(loadOrBuildOnDisk<PoseSearchTable>(
+      dir.empty() ? std::filesystem::path() : poseSearchCacheFile(dir, key),
+      [&](const std::filesystem::path& file) { return loadPoseSearchTable(file, key); },
+      [&] { return buildPoseSearchTable(model); },
+      [&](const std::filesystem::path& file, const PoseSearchTable& table) { savePoseSearchTable(file, table, key); }));
   return slot;
 }
 

@@ -6,6 +6,7 @@
 // is set: no disk cache). A file that is missing, truncated, corrupt or of another version or
 // mesh is ignored and the table built again; a folder that cannot be written costs only that.
 #include <filesystem>
+#include <exception>
 #include <optional>
 
 #include "lchf/pose_search.h"
@@ -13,6 +14,25 @@
 namespace lchf::detector {
 
 std::filesystem::path poseSearchCacheDir();
+
+// The disk step of the per-mesh caches (the pose-search tables, lchf/revolution_axis_cache.h):
+// what `load` reads from `file` when it is valid, else what `build` makes, saved by `save` for
+// the next process (an empty `file`: no disk cache; a cache that cannot be written costs only
+// that).
+template <class T, class Load, class Build, class Save>
+T loadOrBuildOnDisk(const std::filesystem::path& file, Load&& load, Build&& build, Save&& save) {
+  if (!file.empty()) {
+    if (std::optional<T> cached = load(file)) return std::move(*cached);
+  }
+  T built = build();
+  if (!file.empty()) {
+    try {
+      save(file, built);
+    } catch (const std::exception&) {
+    }
+  }
+  return built;
+}
 
 // The file of a mesh's table in `dir`.
 std::filesystem::path poseSearchCacheFile(const std::filesystem::path& dir, uint64_t mesh_fingerprint);
