@@ -1,29 +1,15 @@
 # Benchmarks: programs that print figures and ratios against a baseline measured in the same
 # run. Not tests: run them by hand or through `make bench`.
-add_executable(render_bench render_bench.cpp)
-target_link_libraries(render_bench PRIVATE lchf_core lchf_warnings TBB::tbb)
-set_target_properties(render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+function(lchf_bench name)  # name.cpp, linked with the core and the extra libraries given
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE lchf_core lchf_warnings ${ARGN})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endfunction()
 
-add_executable(detect_bench detect_bench.cpp)
-target_link_libraries(detect_bench PRIVATE lchf_core lchf_warnings)
-set_target_properties(detect_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-
-add_executable(parameter_study parameter_study.cpp)
-target_link_libraries(parameter_study PRIVATE lchf_core lchf_warnings opencv_imgcodecs)
-set_target_properties(parameter_study PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-
-add_executable(vote_diagnosis vote_diagnosis.cpp)
-target_link_libraries(vote_diagnosis PRIVATE lchf_core lchf_warnings opencv_imgproc)
-set_target_properties(vote_diagnosis PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-
-add_executable(verification_diagnosis verification_diagnosis.cpp)
-target_link_libraries(verification_diagnosis PRIVATE lchf_core lchf_warnings opencv_imgproc)
-set_target_properties(verification_diagnosis PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-
-add_executable(colour_gap colour_gap.cpp)
-target_link_libraries(colour_gap PRIVATE lchf_core lchf_warnings)
-set_target_properties(colour_gap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-
-add_executable(real_frame_bench real_frame_bench.cpp)
-target_link_libraries(real_frame_bench PRIVATE lchf_core lchf_warnings opencv_rgbd)
-set_target_properties(real_frame_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+lchf_bench(render_bench TBB::tbb)
+lchf_bench(detect_bench)
+lchf_bench(parameter_study opencv_imgcodecs)
+lchf_bench(vote_diagnosis opencv_imgproc)
+lchf_bench(verification_diagnosis opencv_imgproc)
+lchf_bench(colour_gap)
+lchf_bench(real_frame_bench opencv_rgbd)

@@ -19,28 +19,48 @@
 namespace lchf {
 namespace fs = std::filesystem;
 
-TEST(DetectCommand, CtrlCStopsWithinTheFrameAndWritesTheFramesDone) {
-  test::TempDir dir;
+namespace {
+
+// A generated set of joysticks (object 4) in `dir`/set and a small forest for them in
+// `dir`/joystick.lchf.
+std::shared_ptr<const Dataset> joystickSet(const fs::path& dir, int frames, int instances, uint64_t seed) {
   synth::SceneGeneratorOptions scenes;
   scenes.object_ids = {4};
-  scenes.frames_per_scene = 8;
-  scenes.instances_per_object = 2;
-  scenes.seed = 3;
+  scenes.frames_per_scene = frames;
+  scenes.instances_per_object = instances;
+  scenes.seed = seed;
   synth::generateDataset(dir / "set", scenes);
-  const auto dataset = Dataset::open(dir / "set");
+  auto dataset = Dataset::open(dir / "set");
   detector::saveForest(dir / "joystick.lchf", test::smallForest(*dataset->model(4), 4));
+  return dataset;
+}
+
+// `prefix lchf detect` on that set and forest with `extra` options, writing `csv`; stdout and
+// stderr go to `log`, whose text is returned in `text`. Returns std::system's status.
+int runDetect(const fs::path& dir, const std::string& prefix, const std::string& extra, const fs::path& csv, const fs::path& log,
+              std::string* text) {
+  const std::string command = prefix + std::string(LCHF_LCHF_BINARY) + " detect --dataset " + (dir / "set").string() +
+                              " --forest " + (dir / "joystick.lchf").string() + " --out " + csv.string() + " " + extra + " > " +
+                              log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  std::ifstream in(log);
+  text->assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return status;
+}
+
+}  // namespace
+
+TEST(DetectCommand, CtrlCStopsWithinTheFrameAndWritesTheFramesDone) {
+  test::TempDir dir;
+  joystickSet(dir.path(), 8, 2, 3);
   // The default (accurate) detector takes seconds per frame; SIGINT after three seconds, by
   // `timeout`, as a terminal's Ctrl+C would send it.
-  const fs::path csv = dir / "out.csv", log = dir / "log.txt";
-  const std::string command = "timeout -s INT 3 " + std::string(LCHF_LCHF_BINARY) + " detect --dataset " +
-                              (dir / "set").string() + " --forest " + (dir / "joystick.lchf").string() + " --out " +
-                              csv.string() + " > " + log.string() + " 2>&1";
+  const fs::path csv = dir / "out.csv";
+  std::string text;
   const auto start = std::chrono::steady_clock::now();
-  const int status = std::system(command.c_str());
+  const int status = runDetect(dir.path(), "timeout -s INT 3 ", "", csv, dir / "log.txt", &text);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(WIFEXITED(status));
-  std::ifstream in(log);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("cancelled after"), std::string::npos) << text;
   // The log is a file, not a terminal: the progress comes as whole lines, no carriage returns.
   EXPECT_EQ(text.find('\r'), std::string::npos) << text;
@@ -60,24 +80,11 @@ TEST(DetectCommand, CtrlCStopsWithinTheFrameAndWritesTheFramesDone) {
 // skipped and every other frame is detected.
 TEST(DetectCommand, AFrameOfAnotherSizeStopsTheRunOrIsSkippedWithKeepGoing) {
   test::TempDir dir;
-  synth::SceneGeneratorOptions scenes;
-  scenes.object_ids = {4};
-  scenes.frames_per_scene = 3;
-  scenes.instances_per_object = 1;
-  scenes.seed = 5;
-  synth::generateDataset(dir / "set", scenes);
-  const auto dataset = Dataset::open(dir / "set");
-  detector::saveForest(dir / "joystick.lchf", test::smallForest(*dataset->model(4), 4));
+  const auto dataset = joystickSet(dir.path(), 3, 1, 5);
   const fs::path bad_depth = dataset->scene(0)->layout.depth(1);
   writeDepthImage(bad_depth, cv::Mat(240, 320, CV_32F, cv::Scalar(800.0f)), 0.1);
   auto run = [&](const std::string& extra, const fs::path& csv, std::string* log_text) {
-    const fs::path log = dir / (csv.stem().string() + ".log");
-    const std::string command = std::string(LCHF_LCHF_BINARY) + " detect --preset fast --dataset " + (dir / "set").string() +
-                                " --forest " + (dir / "joystick.lchf").string() + " --out " + csv.string() + " " + extra +
-                                " > " + log.string() + " 2>&1";
-    const int status = std::system(command.c_str());
-    std::ifstream in(log);
-    log_text->assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const int status = runDetect(dir.path(), "", "--preset fast " + extra, csv, dir / (csv.stem().string() + ".log"), log_text);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
   auto imagesIn = [](const fs::path& csv) {
