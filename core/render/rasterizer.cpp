@@ -43,26 +43,54 @@ class Rasterizer {
     const ObjectModel& model = *instance.model;
     const Eigen::Matrix3f r = instance.cam_from_model.rotation.cast<float>();
     const Eigen::Vector3f t = instance.cam_from_model.translation.cast<float>();
+    const float fx = static_cast<float>(k_.fx), fy = static_cast<float>(k_.fy);
+    const float cx = static_cast<float>(k_.cx), cy = static_cast<float>(k_.cy);
+    // Each vertex is projected once, not once per face that uses it (about six): the meshes
+    // are fine enough that most faces cover no pixel centre, and for those the projection and
+    // the bounding-box test are all the work. The figures are the ones drawTriangle computed
+    // per face, so the image is the same bit for bit.
     cam_points_.resize(model.vertices.size());
-    for (size_t i = 0; i < model.vertices.size(); ++i) cam_points_[i] = r * model.vertices[i] + t;
+    screen_.resize(model.vertices.size());
+    for (size_t i = 0; i < model.vertices.size(); ++i) {
+      const Eigen::Vector3f p = r * model.vertices[i] + t;
+      cam_points_[i] = p;
+      const float inv_z = 1.0f / p.z();
+      screen_[i] = {fx * p.x() * inv_z + cx, fy * p.y() * inv_z + cy, inv_z};
+    }
     const float near = static_cast<float>(options_.near_mm);
     const float far = static_cast<float>(options_.far_mm);
+    const float right = static_cast<float>(k_.width - 1), bottom = static_cast<float>(k_.height - 1);
     for (size_t f = 0; f < model.faces.size(); ++f) {
       const auto& face = model.faces[f];
-      std::array<ClipVertex, 3> tri;
-      for (int k = 0; k < 3; ++k) {
-        tri[k].p = cam_points_[face[k]];
-        tri[k].face = static_cast<int>(f);
-        tri[k].bary = Eigen::Vector3f::Unit(k);
-      }
-      const float zmin = std::min({tri[0].p.z(), tri[1].p.z(), tri[2].p.z()});
-      const float zmax = std::max({tri[0].p.z(), tri[1].p.z(), tri[2].p.z()});
+      const Eigen::Vector3f& p0 = cam_points_[face[0]];
+      const Eigen::Vector3f& p1 = cam_points_[face[1]];
+      const Eigen::Vector3f& p2 = cam_points_[face[2]];
+      const float zmin = std::min({p0.z(), p1.z(), p2.z()});
+      const float zmax = std::max({p0.z(), p1.z(), p2.z()});
       if (zmax < near || zmin > far) continue;
-      if (zmin >= near) {
-        drawTriangle(tri[0], tri[1], tri[2], id);
-      } else {
+      if (zmin < near) {
+        std::array<ClipVertex, 3> tri;
+        for (int k = 0; k < 3; ++k) tri[k] = {cam_points_[face[k]], static_cast<int>(f), Eigen::Vector3f::Unit(k)};
         drawNearClipped(tri, near, id);
+        continue;
       }
+      const Screen& s0 = screen_[face[0]];
+      const Screen& s1 = screen_[face[1]];
+      const Screen& s2 = screen_[face[2]];
+      // The face's box holds no pixel centre (ceil(min) > floor(max), or off the image):
+      // drawTriangle would draw nothing.
+      const float xmin = std::min({s0.x, s1.x, s2.x}), xmax = std::max({s0.x, s1.x, s2.x});
+      const float ymin = std::min({s0.y, s1.y, s2.y}), ymax = std::max({s0.y, s1.y, s2.y});
+      if (std::ceil(xmin) > std::floor(xmax) || std::ceil(ymin) > std::floor(ymax) || xmax < 0.0f || ymax < 0.0f ||
+          xmin > right || ymin > bottom) {
+        continue;
+      }
+      const ClipVertex v0{p0, static_cast<int>(f), Eigen::Vector3f::UnitX()};
+      const ClipVertex v1{p1, static_cast<int>(f), Eigen::Vector3f::UnitY()};
+      const ClipVertex v2{p2, static_cast<int>(f), Eigen::Vector3f::UnitZ()};
+      const ClipVertex* v[3] = {&v0, &v1, &v2};
+      float sx[3] = {s0.x, s1.x, s2.x}, sy[3] = {s0.y, s1.y, s2.y}, inv_z[3] = {s0.inv_z, s1.inv_z, s2.inv_z};
+      drawProjected(v, sx, sy, inv_z, id);
     }
   }
 
@@ -103,6 +131,11 @@ class Rasterizer {
       sx[i] = fx * v[i]->p.x() * inv_z[i] + cx;
       sy[i] = fy * v[i]->p.y() * inv_z[i] + cy;
     }
+    drawProjected(v, sx, sy, inv_z, id);
+  }
+
+  // Draws a face whose vertices are already projected: sx, sy in pixels, inv_z = 1 / z.
+  void drawProjected(const ClipVertex* v[3], float sx[3], float sy[3], float inv_z[3], uint16_t id) {
     // Signed double area; make the triangle counter-clockwise in image coordinates.
     double area = (double(sx[1]) - sx[0]) * (double(sy[2]) - sy[0]) -
                   (double(sx[2]) - sx[0]) * (double(sy[1]) - sy[0]);
@@ -177,7 +210,11 @@ class Rasterizer {
   const RenderOptions& options_;
   RenderResult* out_;
   SurfaceBuffer* surface_;
+  struct Screen {
+    float x, y, inv_z;
+  };
   std::vector<Eigen::Vector3f> cam_points_;
+  std::vector<Screen> screen_;
   int x_min_ = std::numeric_limits<int>::max(), x_max_ = -1;
   int y_min_ = std::numeric_limits<int>::max(), y_max_ = -1;
 };
