@@ -46,7 +46,7 @@ add_library(lchf_core STATIC
   lchf/candidate_verification.cpp
   lchf/leaf_colour.cpp
   lchf/detector.cpp
-  lchf/detector_options.cpp
+  lchf/detector_option_table.cpp
   lchf/detector_presets.cpp
   lchf/trace_io.cpp
   lchf/icp_refine.cpp

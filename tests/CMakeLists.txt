@@ -61,8 +61,9 @@ add_executable(core_tests
   core/silhouette_evidence_test.cpp
   core/mesh_decimation_test.cpp
   core/pose_search_cache_test.cpp
+  cli/detector_flags_test.cpp
 )
-target_link_libraries(core_tests PRIVATE lchf_core lchf_test_support lchf_warnings GTest::gtest GTest::gmock
+target_link_libraries(core_tests PRIVATE lchf_core lchf_cli_flags lchf_test_support lchf_warnings GTest::gtest GTest::gmock
                       opencv_imgproc opencv_imgcodecs opencv_videoio)
 target_compile_definitions(core_tests PRIVATE LCHF_SHARED_DATA="${LCHF_SHARED_DATA}" LCHF_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            LCHF_LCHF_BINARY="$<TARGET_FILE:lchf>")

@@ -1,15 +1,16 @@
 #pragma once
-// The detector's parameters as a form: one field per DetectorOptions member a user tunes, with
-// its meaning as tooltip; validated by the core's own DetectorOptions::validate().
+// The detector's parameters as a form made from the core's option table
+// (lchf/detector_option_table.h): one field per option, its limits the table's, its help (with
+// the default and the presets' values) as tooltip, its object name the member's; the rarely
+// changed ones under "More options". Validated by the core's own DetectorOptions::validate().
 #include <QWidget>
 #include <string>
+#include <vector>
 
 #include "lchf/detector.h"
 
-class QCheckBox;
-class QDoubleSpinBox;
-class QSpinBox;
 class QComboBox;
+class QSpinBox;
 
 namespace lchf::widgets {
 
@@ -19,7 +20,8 @@ class DetectorForm : public QWidget {
   explicit DetectorForm(QWidget* parent = nullptr);
   detector::DetectorOptions options() const;
   void setOptions(const detector::DetectorOptions& options);
-  // Trees of each forest that vote (the first n; 0: all).
+  // Trees of each forest that vote (the first n; 0: all). A choice of the studio, not an option
+  // of the detector.
   int maxTrees() const;
   void setIterations(int iterations);
   // Sets every field to the named preset (lchf/detector_presets.h) and shows it in the menu.
@@ -29,27 +31,10 @@ class DetectorForm : public QWidget {
   void changed();
 
  private:
-  detector::DetectorOptions base_;  // the last options set, for the members without a field
+  detector::DetectorOptions base_;  // the last options set, for the members without a field (keep_trace)
   QComboBox* preset_ = nullptr;
-  QSpinBox* iterations_ = nullptr;
   QSpinBox* trees_ = nullptr;
-  QSpinBox* trees_per_iteration_ = nullptr;
-  QDoubleSpinBox* update_rate_ = nullptr;
-  QSpinBox* hypotheses_ = nullptr;
-  QSpinBox* stride_ = nullptr;
-  QDoubleSpinBox* min_score_ = nullptr;
-  QSpinBox* verify_ = nullptr;
-  QSpinBox* pose_search_ = nullptr;
-  QSpinBox* axis_turns_ = nullptr;
-  QSpinBox* explain_away_ = nullptr;
-  QCheckBox* verify_iterations_ = nullptr;
-  QComboBox* in_plane_search_ = nullptr;
-  QDoubleSpinBox* min_verification_ = nullptr;
-  QCheckBox* silhouette_scoring_ = nullptr;
-  QDoubleSpinBox* min_contrast_ = nullptr;
-  QCheckBox* background_prior_ = nullptr;
-  QCheckBox* icp_ = nullptr;
-  QSpinBox* seed_ = nullptr;
+  std::vector<QWidget*> fields_;  // one per row of the option table, in its order
 };
 
 }  // namespace lchf::widgets
