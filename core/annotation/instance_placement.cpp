@@ -64,7 +64,7 @@ PlacementResult placeFromImagePoints(const std::vector<Eigen::Vector3d>& model_p
     if (object.size() < 6) {
       // Too few points for RANSAC to mean anything: with 4 OpenCV falls back to P3P on three of
       // them and a fourth to choose among its solutions, which a pixel of click noise sends to
-      // the wrong one (43 mm ADD measured in the studio test). SQPnP is the global least-squares
+      // the wrong one, centimetres off (docs/annotation.md). SQPnP is the global least-squares
       // optimum over all of them.
       solved = cv::solvePnP(object, image, camera_matrix, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_SQPNP);
       inliers.resize(object.size());

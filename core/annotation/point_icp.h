@@ -32,8 +32,8 @@ struct PointIcpResult {
 // Aligns `source` (moved by `initial_target_from_source`) to `target`. Needs 10 points in each.
 // With `target_normals` (one per target point) the error is point-to-plane: a surface can then
 // slide along itself, so a nearly symmetric object (a cup, whose small handle alone fixes the
-// rotation about its axis) is not held back by its body; point-to-point stopped 4 degrees short
-// on such a cup in the scripted annotation test.
+// rotation about its axis) is not held back by its body, which holds point-to-point short of
+// the true turn (docs/annotation.md).
 PointIcpResult alignPoints(const std::vector<Eigen::Vector3f>& source, const std::vector<Eigen::Vector3f>& target,
                            const Rigid3d& initial_target_from_source, const PointIcpOptions& options = {},
                            const std::vector<Eigen::Vector3f>* target_normals = nullptr);

@@ -9,10 +9,11 @@
 //
 // Point-to-plane ICP with projective association (as in KinectFusion): a point of frame i is
 // matched to the pixel of frame j it projects to, the residual is its distance to the plane of
-// j's surface there. This is written here rather than with PCL's pairwise ICP because one
-// frame is aligned to nineteen others: PCL needs a kd-tree over their fused cloud for every
-// frame and round (35 s for 20 frames, measured), while the depth images are their own
-// spatial index (about a second). Point-to-plane also has no bias from the point spacing.
+// j's surface there. This is written here rather than with PCL's pairwise ICP because each
+// frame is aligned to all the others: PCL needs a kd-tree over their fused cloud for every
+// frame and round, which made the refinement of a sequence a wait of tens of seconds, while
+// the depth images are their own spatial index and cost nothing to build
+// (docs/annotation.md has the times). Point-to-plane also has no bias from the point spacing.
 #include <map>
 #include <string>
 #include <vector>

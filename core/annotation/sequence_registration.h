@@ -12,10 +12,10 @@
 //   3. a bundle adjustment that minimises the pixel reprojection error plus the depth error of
 //      every observation, each weighted by its own noise. A click a pixel off lands on another
 //      point of the surface, so on a slanted surface the lifted depth is off by the depth
-//      gradient times the click error (2 mm rms on the table of the scripted test, more than the
-//      sensor noise); step 2 takes that as 3D noise. Step 3 compares the predicted depth with
-//      the measured depth moved along the gradient to where the keypoint projects, which leaves
-//      only the sensor's noise in the depth term, and the click's in the pixel term.
+//      gradient times the click error (on a slanted table more than the sensor noise:
+//      docs/annotation.md); step 2 takes that as 3D noise. Step 3 compares the predicted
+//      depth with the measured depth moved along the gradient to where the keypoint projects,
+//      which leaves only the sensor's noise in the depth term, and the click's in the pixel term.
 #include <Eigen/Core>
 #include <map>
 #include <optional>
@@ -46,9 +46,8 @@ struct RegistrationOptions {
   double pixel_sigma_px = 1.0;  // noise of a click
   // Noise of a lifted depth once the gradient is accounted for: sqrt(depth_sigma_mm^2 +
   // (plane_rmse_weight * plane_rmse_mm)^2). A plane fitted to a 7x7 window on a flat patch is
-  // good to a fraction of a millimetre (0.25 mm rms on the table of the scripted test); on a
-  // corner or a curved patch the plane is the wrong model and its residual says so (3.7 mm rms
-  // on the object vertices of that test).
+  // good to a fraction of a millimetre; on a corner or a curved patch the plane is the wrong
+  // model and its residual says so, far larger (docs/annotation.md has the figures).
   double depth_sigma_mm = 0.3;
   double plane_rmse_weight = 1.0;
   int bundle_iterations = 50;

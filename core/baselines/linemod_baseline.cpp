@@ -51,7 +51,8 @@ LinemodBaseline::LinemodBaseline(std::shared_ptr<const ObjectModel> model, int o
     renderInto(options.camera, {{model_.get(), poses[i]}}, look, &r);
     if (r.drawn.empty()) continue;
     // Templates from a crop around the object (with the border cv::linemod's spreading needs,
-    // sides multiples of 16 for its pyramid): ten times faster than whole images.
+    // sides multiples of 16 for its pyramid): far faster than whole images, with the same
+    // templates (docs/performance.md).
     const int border = 8 * detector_->getT(detector_->pyramidLevels() - 1);
     cv::Rect crop(r.drawn.x - border, r.drawn.y - border, r.drawn.width + 2 * border, r.drawn.height + 2 * border);
     crop.width = (crop.width + 15) / 16 * 16;

@@ -23,8 +23,8 @@ namespace lchf::baselines {
 
 struct PpfOptions {
   int model_points = 4000;              // sampled on the mesh surface, area-weighted
-  // Of the model diameter: the feature grid. 0.05 took minutes to train here, 0.1 a second
-  // (docs/platform-notes: 0.27 s for 3,000 points); ICP recovers the accuracy.
+  // Of the model diameter: the feature grid. A finer grid takes OpenCV's PPF far longer to
+  // train (docs/platform-notes has the times); ICP recovers the accuracy.
   double relative_sampling_step = 0.1;
   double scene_reference_step = 0.2;    // fraction of the sampled scene points used as references
   double max_scene_depth_mm = 3000.0;   // farther points are dropped before matching

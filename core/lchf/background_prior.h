@@ -23,10 +23,10 @@
 // it did not train on (their own leaf's colours are theirs by construction) and
 // P(mismatch | background) its rate over the background patches. The factor is applied to the
 // vote, not folded into a posterior: a leaf the background frames happened to miss would
-// otherwise be deaf to colour. Colour then counts as much as the data says: measured on the
-// bin-picking forests, for the orange carton, whose colour no bin, table or distractor has, the
-// factor is 0.007-0.012 (a mismatch cuts a vote about 100 times); for the white and red cup,
-// which grey bins resemble, 0.12-0.31.
+// otherwise be deaf to colour. Colour then counts as much as the data says: for an object whose
+// colour no bin, table or distractor has (the orange carton) the factor is small and a mismatch
+// all but cancels a vote; for one the background resembles (the white and red cup, like the grey
+// bins) a mismatch costs far less (docs/detector.md, "Tried and measured").
 #include <vector>
 
 #include "lchf/forest.h"

@@ -65,8 +65,8 @@ class CandidateVerifier {
   // The candidate that explains the image best and most of it: verification score x
   // sqrt(pixels it explains); the first of equals. The score alone is a fraction of the
   // candidate's own pixels, so a cup turned to hide its handle scores as well as the truth,
-  // which also explains the handle's pixels (measured: the true pose chosen for 35 of 75
-  // bin-picking instances by the score alone, 40 with the square root, 39 with the count itself).
+  // which also explains the handle's pixels (the square root chose the true pose more often
+  // than the score alone or the count itself: docs/detector.md, "Tried and measured").
   static size_t chosen(const PeakCandidates& p);
 
   // Silhouette scoring (DetectorOptions::silhouette_scoring): each hypothesis' score times its

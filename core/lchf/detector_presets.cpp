@@ -28,7 +28,7 @@ DetectorOptions detectorPreset(const std::string& name) {
   if (name == "accurate") return {};  // the defaults are the best measured configuration
   if (name == "fast") {
     // The rotation verification and the pose search stay: without the pose search, objects at
-    // any rotation on real backgrounds were found at mean F1 0.095, with it 0.541 (docs/results/real-like).
+    // any rotation on real backgrounds are hardly found at all (docs/detector.md, pose_search).
     DetectorOptions o = withoutSearches();
     o.pose_search = DetectorOptions{}.pose_search;
     return o;

@@ -55,7 +55,7 @@ int normalBin(const cv::Vec3f& unit_normal);
 // response[modality][bin][spread byte]: the best similarity between `bin` and any label set in
 // the byte, in [0, 1]. Not the plain cosine of Eq. 3: with 8 bins the cosine gives a label
 // 0.92 for its neighbour and 0.64 on average for a random one, so every patch looks like
-// every other (measured: a cup template scored 0.99 on a carton). LINEMOD's own table
+// every other (a cup template scores nearly 1 on a carton). LINEMOD's own table
 // (Hinterstoisser et al., 4 for the same bin, 1 for a neighbour, 0 otherwise) keeps the
 // tolerance to one bin of error and makes random labels score 0.19; normals use the same
 // table around their cone.

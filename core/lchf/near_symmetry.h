@@ -6,12 +6,11 @@
 //
 // Turns about a revolution axis. A cup is a lathe body plus a handle: everything but the
 // handle looks the same at any turn about the axis, so the votes and the pose search get its
-// place and tilt right far more often than its turn (measured on the bin-picking set: of the 33
-// cups the in-plane row put a hypothesis within 30 mm of, the turn was right for 12, while a
-// turn about the axis within ADD's limit existed for all 33). Every normal line of a surface of
-// revolution meets its axis. For a direction d the axis point c minimising the area-weighted
-// sum of ((n x d) . (c - p))^2 over surface samples (p the point, n its face's normal) is
-// linear least squares, iterated with robust weights so a handle does not pull it. The
+// place and tilt right far more often than its turn, while a turn about the axis would have put
+// the pose within ADD's limit (docs/detector.md, "Tried and measured"). Every normal line of a
+// surface of revolution meets its axis. For a direction d the axis point c minimising the
+// area-weighted sum of ((n x d) . (c - p))^2 over surface samples (p the point, n its face's
+// normal) is linear least squares, iterated with robust weights so a handle does not pull it. The
 // direction is the one that lets the largest share of the surface lie on such lines (tried
 // over 642 directions and the mesh's principal axes, then refined locally).
 //

@@ -276,9 +276,9 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
   // best few hundred can be refined, so a pose is dropped as soon as it cannot beat the worst
   // of the best `keep` so far (a min-heap of their scores).
   const size_t keep = 6 * static_cast<size_t>(options.refined);
-  // (Tried: placing every view and roll at the peak itself first and trying the grid of centres
-  // only for the best 400 or 1,500 of the 3,888: fast preset's mean F1 on the real-like tuning
-  // set 0.467 -> 0.334 / 0.368. The centre matters too much to be screened.)
+  // Every view and roll is tried at every centre of the grid: screening them at the peak itself
+  // and trying the grid only for the best few lost accuracy (docs/detector.md, "Tried and
+  // measured"). The centre matters too much to be screened.
   std::vector<Eigen::Vector3f> points;
   std::vector<double> worst_kept;  // min-heap
   std::vector<Candidate> coarse;  // most poses are dropped: no reserve for all of them (fresh pages are dear)
@@ -310,10 +310,9 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
   }
   const float distinct_angle = static_cast<float>(20.0 * M_PI / 180.0);
   std::vector<Candidate> refined = distinct(table, std::move(coarse), options.refined, distinct_angle, step);
-  // (Tried: only the best 6, 12 or 20 distinct of them on to the two fine scales, which score
-  // three times the points: the real-like tuning set kept its mean F1 (0.740) at 0.8 of the
-  // time, but the bin-picking set's cartons lost 0.064 / 0.027 / 0 and the awkward cup of
-  // PoseSearch.FindsAnAwkwardPoseFromAPeakOffItsCentre was lost at every one of them.)
+  // Every refined candidate goes on to the two fine scales, which score three times the points:
+  // sending only the best few saved little time and lost poses, among them the awkward cup of
+  // PoseSearch.FindsAnAwkwardPoseFromAPeakOffItsCentre (docs/detector.md, "Tried and measured").
   for (Candidate& c : refined) refine(table, image, k, options, &c);
   std::vector<SearchedPose> out;
   for (const Candidate& c : distinct(table, std::move(refined), options.returned, 0.5f * distinct_angle, 0.5f * step))

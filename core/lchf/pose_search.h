@@ -1,8 +1,8 @@
 #pragma once
 // Beyond the paper: a rotation search around a vote peak, for objects whose rotation votes
-// are too few or too spread to find their pose (a pile of cups in a bin: the peaks land
-// within 10-25 mm of the cups, but their rotation modes were 43-172 degrees off, and the true
-// pose verified at 0.82-0.97 where the modes verified at 0.23-0.44).
+// are too few or too spread to find their pose (a pile of cups in a bin: the peaks land near
+// the cups, but their rotation modes are far off, and the true pose verifies well above where
+// the modes do; docs/detector.md, "Tried and measured").
 //
 // The table holds, for every direction of a subdivided icosahedron, the object's surface
 // visible from there (points back-projected from one render, so self-occlusion is right),
@@ -14,7 +14,7 @@
 // Why a hand-written score and not ICP (PCL): the score reasons about visibility (a measured
 // point in front of the model is an occluder and counts neither way; one behind it means the
 // camera sees through where the object should be, and counts against), which is what a pile
-// needs; ICP is pulled onto the occluders, and from 40+ degrees off it does not converge.
+// needs; ICP is pulled onto the occluders, and from a rotation far off it does not converge.
 #include <memory>
 #include <vector>
 
@@ -100,15 +100,15 @@ int nearestView(const PoseSearchTable& table, const Eigen::Matrix3f& cam_from_mo
 // `centre` (camera frame), agree with the image (its depth and colour; colour may be empty):
 // each point within `tolerance` of the measured depth adds (1 - (r / tolerance)^2) x
 // (0.2 + 0.8 colour), where colour in [0, 1] says how close the measured chromaticity is to
-// the rendered one (1 without colour; measured on the bin-picking set: the search's best pose
-// was right for 28 of 75 instances with depth alone, 33 with colour at this weight, 29 with
-// the normals' response as a further factor, which was dropped); each point
+// the rendered one (1 without colour; colour at this weight makes the search's best pose right
+// more often than depth alone, and the normals' response as a further factor did not, so it
+// was dropped; docs/detector.md, "Tried and measured"); each point
 // where the measurement lies behind it by more subtracts 1 (the camera sees through where
 // the object should be); occluded points and points without a measurement add nothing; each
 // of the view's ring points (the same share of them as of its points) where a surface is
 // measured within `tolerance` subtracts 0.5 (a surface beside the outline the pose leaves
-// unexplained; measured with points not within 2 px of the outline: the search's best pose
-// right for 31 of 75 without the ring, 34 with 0.5, 34 with 1). Divided by the point count.
+// unexplained; with the ring the search's best pose is right more often than without, and a
+// heavier weight gained nothing more). Divided by the point count.
 double poseAgreement(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation,
                      const Eigen::Vector3f& centre, const PoseSearchImage& image, const Intrinsics& k, float tolerance);
 

@@ -1,7 +1,8 @@
 #pragma once
 // The pose search's tables on disk: built once per mesh (keyed by its content), not once per
-// process. Building one renders 642 views of the mesh (1-2 s for a scanned LINEMOD mesh), and
-// every `lchf detect` run and every studio session did it again for every object.
+// process. Building one renders 642 views of the mesh, which takes seconds for a scanned LINEMOD
+// mesh, and every `lchf detect` run and every studio session did it again for every object
+// (docs/performance.md).
 // Folder: $LCHF_CACHE_DIR, else $XDG_CACHE_HOME/lchf, else $HOME/.cache/lchf (empty when none
 // is set: no disk cache). A file that is missing, truncated, corrupt or of another version or
 // mesh is ignored and the table built again; a folder that cannot be written costs only that.

@@ -1,9 +1,10 @@
 #pragma once
 // The revolution axis of a mesh (lchf/near_symmetry.h, revolutionAxisFor) on disk, beside the
 // pose-search tables (lchf/pose_search_cache.h: the same folder rules): finding it fits axes
-// over 642 directions, 1-2 s for a scanned mesh, which every `lchf detect` run paid again for
-// every object. Keyed by the mesh's content; a file that is missing, corrupt, of another
-// version or another mesh is ignored (the axis is found again and saved).
+// over 642 directions, which takes seconds for a scanned mesh, and every `lchf detect` run paid
+// it again for every object (docs/performance.md). Keyed by the mesh's content; a file that is
+// missing, corrupt, of another version or another mesh is ignored (the axis is found again and
+// saved).
 #include <filesystem>
 #include <optional>
 

@@ -113,11 +113,10 @@ double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Mo
   // Gradients are orientation-only (mod 180 degrees), so a box turned half a turn looks the
   // same to them; a red button on the wrong side does not look the same to this.
   // The tolerance against real cameras (bench/colour_gap, the meshes rendered at the true
-  // pose): on the 24 real Linemod-Occluded frames the median share of an instance's pixels
-  // within 0.08 is 0.10-0.79 per object (0.46 for the real cat of ../shared/data/real_rgbd),
-  // within 0.16 0.64-0.97 (0.89); our own composites match at 0.89-1.00 within 0.08. Yet 0.16
-  // lowered the real-like tuning set's mean F1 0.745 -> 0.698 and raised the valid detections on
-  // the real clutter frames from 2 to 10: colour still separates more than it loses, so 0.08.
+  // pose): real frames match the renders' chromaticity far less closely than our own
+  // composites do, and a wider tolerance would forgive that; yet a wider one lowered the
+  // detector's accuracy and let more false detections on real clutter through: colour still
+  // separates more than it loses, so 0.08 (docs/detector.md, "Tried and measured").
   const double matching = image.colour.empty() ? -1.0 : colourAgreement(render, image.colour, image.depth_mm, tolerance_mm);
   const double colour = matching >= 0.0 ? matching : appearance;
   return depth * (0.5 * appearance + 0.5 * colour);

@@ -34,9 +34,9 @@ double verificationScore(const ObjectModel& model, const Rigid3d& cam_from_model
 // by more than three tolerances are an occluder's and count for neither, nor do pixels without
 // depth. -1 when fewer than `min_pixels` ring pixels can be judged (nothing to say).
 // explained: of all rendered pixels, the share whose measured depth is within the tolerance.
-// Measured (bench/verification_diagnosis, the accurate preset's valid detections): contrast of
-// true poses on real-like frames 0.44-0.56 (10th percentile) to 0.99, of the real LINEMOD cat
-// 0.61; of false detections on real clutter frames 0.0 (median) to 0.27 (90th percentile).
+// True poses stand out clearly and false detections on real clutter hardly at all, so a
+// threshold between them (DetectorOptions::min_silhouette_contrast) separates them
+// (bench/verification_diagnosis; docs/detector.md, "Tried and measured").
 struct SilhouetteEvidence {
   double contrast = -1.0;
   double explained = 0.0;

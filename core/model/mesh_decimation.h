@@ -1,7 +1,8 @@
 #pragma once
 // A coarser copy of a mesh for the detector's many verification renders. Scanned meshes hold
 // 12k-46k triangles (the LINEMOD ones), most smaller than a pixel at 0.5-2 m, and rasterising
-// them was half of the accurate preset's time; the depth tests have a 15 mm tolerance.
+// them was a large share of the accurate preset's time (docs/detector.md, render_cell); the
+// depth tests have a 15 mm tolerance.
 #include "model/object_model.h"
 
 namespace lchf {
