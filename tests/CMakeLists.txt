@@ -72,3 +72,8 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 if(LCHF_BUILD_GUI)
   add_subdirectory(widgets)
 endif()
+
+# The build's layer and file-length checks (cmake/CheckSources.cmake) on made-up trees.
+add_test(NAME SourceChecks.CatchUpwardIncludesUndeclaredFoldersAndLongFiles
+         COMMAND ${CMAKE_COMMAND} -DCHECK=${CMAKE_SOURCE_DIR}/cmake/CheckSources.cmake
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/source_checks_work -P ${CMAKE_CURRENT_SOURCE_DIR}/source_checks_test.cmake)

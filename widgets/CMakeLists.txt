@@ -17,6 +17,7 @@ add_library(lchf_widgets STATIC
   annotation_panel.cpp
   annotation_panel_instances.cpp
   annotation_panel_views.cpp
+  annotation_panel_keypoints.cpp
   instance_gizmo.cpp
   magnifier.cpp
 )

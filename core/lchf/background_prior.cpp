@@ -45,7 +45,7 @@ std::vector<double> objectMismatchRates(const Forest& forest, const TrainingData
 
 }  // namespace
 
-void learnLeafPriors(Forest* forest, const TrainingData& data, const std::vector<synth::BackgroundFrame>& frames,
+void learnLeafPriors(Forest* forest, const TrainingData& data, const std::vector<RgbdFrame>& frames,
                      const BackgroundPriorOptions& options, ProgressSink* progress) {
   if (options.stride_px < 1) throw std::invalid_argument("background prior stride_px must be >= 1");
   if (options.turns_per_frame < 1 || options.turns_per_frame > 8) throw std::invalid_argument("background prior turns_per_frame must be 1 to 8");
@@ -56,7 +56,7 @@ void learnLeafPriors(Forest* forest, const TrainingData& data, const std::vector
   for (size_t t = 0; t < trees; ++t) hits[t].assign(forest->trees[t].leaves.size(), 0);
   std::vector<long> background_patches(trees, 0), background_mismatches(trees, 0);
   for (size_t f = 0; f < frames.size(); ++f) {
-    const synth::BackgroundFrame& frame = frames[f];
+    const RgbdFrame& frame = frames[f];
     const Modalities image = computeModalities(frame.colour, frame.depth_mm, frame.intrinsics, forest->modalities);
     std::vector<cv::Point> centres;
     std::vector<int> cells;

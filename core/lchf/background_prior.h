@@ -29,9 +29,9 @@
 // bins) a mismatch costs far less (docs/detector.md, "Tried and measured").
 #include <vector>
 
+#include "geometry/rgbd_frame.h"
 #include "lchf/forest.h"
 #include "lchf/training_data.h"
-#include "synth/scene_generator.h"
 #include "util/progress.h"
 
 namespace lchf::detector {
@@ -48,7 +48,7 @@ struct BackgroundPriorOptions {
 // priors and forest->background_frames from `frames` (colour and depth through the forest's own
 // modalities). With no background patch at all the priors stay 1. Throws Cancelled when
 // `progress` asks to stop.
-void learnLeafPriors(Forest* forest, const TrainingData& data, const std::vector<synth::BackgroundFrame>& frames,
+void learnLeafPriors(Forest* forest, const TrainingData& data, const std::vector<RgbdFrame>& frames,
                      const BackgroundPriorOptions& options = {}, ProgressSink* progress = nullptr);
 
 }  // namespace lchf::detector

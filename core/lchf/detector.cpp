@@ -14,7 +14,7 @@
 
 #include "geometry/quaternions.h"
 #include "lchf/candidate_verification.h"
-#include "lchf/icp_refine.h"
+#include "lchf/hypothesis_finishing.h"
 #include "lchf/packed_tree.h"
 #include "lchf/patch_probe.h"
 #include "lchf/pose_search.h"
@@ -23,6 +23,7 @@
 #include "lchf/verification.h"
 #include "lchf/vote_kernels.h"
 #include "lchf/vote_peaks.h"
+#include "lchf/vote_cache.h"
 #include "lchf/votes.h"
 #include "model/mesh_decimation.h"
 #include "render/rasterizer.h"
@@ -33,13 +34,6 @@ namespace lchf::detector {
 namespace {
 
 using namespace detail;
-
-struct TestPatch {
-  cv::Point pixel;
-  Eigen::Vector3f point;     // camera frame
-  Eigen::Quaternionf ray;    // ray frame
-  int chroma_cell = -1;      // of the centre pixel (lchf/leaf_colour.h), -1 when too dark
-};
 
 class Inference {
  public:
@@ -52,7 +46,7 @@ class Inference {
     for (int r = 0; r < rotations_; ++r)
       turns_.emplace_back(Eigen::AngleAxisf(static_cast<float>(2.0 * M_PI * r / rotations_), Eigen::Vector3f::UnitZ()));
     Workspace& w = threadWorkspace();
-    std::swap(votes_, w.votes), std::swap(vote_rows_, w.vote_rows), std::swap(weights_, w.weights), std::swap(maps_, w.maps);
+    std::swap(cache_, w.cache), std::swap(maps_, w.maps);
     if (model_ != nullptr && options_.verify_rotations > 0 && options_.pose_search > 0) search_table_ = poseSearchTableFor(*model_);
     if (model_ != nullptr && options_.verify_rotations > 0) {
       // A mesh of at most kCoarseMeshFaces triangles is rendered as it is: it is as coarse as
@@ -78,7 +72,7 @@ class Inference {
   }
   ~Inference() {
     Workspace& w = threadWorkspace();
-    std::swap(votes_, w.votes), std::swap(vote_rows_, w.vote_rows), std::swap(weights_, w.weights), std::swap(maps_, w.maps);
+    std::swap(cache_, w.cache), std::swap(maps_, w.maps);
   }
   Inference(const Inference&) = delete;
   Inference& operator=(const Inference&) = delete;
@@ -92,7 +86,7 @@ class Inference {
     samplePatches();
     descendOnce();
     times.descent += clock.lap();
-    cacheVotes();
+    cacheVotes(VoteSources{forest_, patches_, leaves_, turns_, k_, image_.depth_mm.size(), options_.background_prior}, &cache_);
     initialiseLeafProbabilities();
     times.voting += clock.lap();
     result.patches = static_cast<int>(patches_.size());
@@ -104,7 +98,7 @@ class Inference {
       const bool final_round = it == options_.iterations;
       const std::vector<int> voting = final_round ? allTrees() : treesForIteration(it);
       VoteMaps& maps = maps_;
-      castVotes(voting, &maps);
+      castVotes(p_fg_, voting, voteLayout(), &cache_, &maps);
       cv::Mat vote_map;  // the trace's: the workspace's maps are overwritten next round
       if (options_.keep_trace) vote_map = maps.total().clone();
       times.voting += clock.lap();
@@ -137,8 +131,8 @@ class Inference {
       }
       times.labelling += clock.lap();
       if (final_round) {
-        segment(&hypotheses, foreground_map);
-        if (options_.icp_refine && model_ != nullptr) refine(&hypotheses);
+        segmentHypotheses(forest_, k_, foreground_map, &hypotheses);
+        if (options_.icp_refine && model_ != nullptr) refineValidWithIcp(*model_, forest_, image_.depth_mm, k_, &hypotheses);
         times.refinement += clock.lap();
       }
       if (options_.keep_trace) {
@@ -213,13 +207,6 @@ class Inference {
     }
   }
 
-  // The vote weight of a patch whose centre's colour is not among its leaf's: the leaf's
-  // colour-mismatch prior relative to the prior p_fg starts from (lchf/background_prior.h).
-  float colourAgreement(const TestPatch& p, const Leaf& leaf) const {
-    if (!options_.background_prior || !chromaMismatch(leaf.chroma_cells, p.chroma_cell)) return 1.0f;
-    return leaf.background_prior > 0.0f ? std::min(1.0f, leaf.colour_mismatch_prior / leaf.background_prior) : 0.0f;
-  }
-
   void initialiseLeafProbabilities() {
     p_fg_.resize(forest_.trees.size());
     for (size_t t = 0; t < forest_.trees.size(); ++t) {
@@ -229,112 +216,8 @@ class Inference {
     }
   }
 
-  // Every (patch, tree, leaf mode) vote's centre, rotation and pixel, computed once. Votes
-  // whose centre falls behind the camera or outside the image are dropped here, once. Each
-  // tree's votes are kept grouped by in-plane turn and image row, with where each group
-  // starts: a round's accumulation into each turn's vote map then walks the map once (random
-  // pixels per vote made it the slowest part), and gathering the votes near a peak reads only
-  // its turn's rows around it (with 8 turns, reading every turn's rows was 8 times the work).
-  void cacheVotes() {
-    const size_t trees = forest_.trees.size();
-    const int cols = image_.depth_mm.cols, rows = image_.depth_mm.rows;  // Intrinsics may not know the size
-    // Resized, not reassigned: the inner vectors keep the capacity of the thread's previous
-    // detection (see Workspace).
-    votes_.resize(trees), vote_rows_.resize(trees), weights_.resize(trees);
-    tbb::parallel_for(size_t(0), trees, [&](size_t t) {
-      // Two passes over the same votes, both computing them: the first counts each group's
-      // votes, the second writes each vote into its group's place (a counting sort without a
-      // second copy of the votes; tens of MB with the in-plane search).
-      // Buckets by (turn, row): a peak's mean shift reads only its own turn's rows.
-      const int buckets = rotations_ * rows;
-      auto bucketOf = [&](size_t v, int pixel) { return turnOf(v) * rows + pixel / cols; };
-      std::vector<int>& starts = vote_rows_[t];
-      starts.assign(buckets + 1, 0);
-      auto forEachVote = [&](auto&& take) {
-        for (size_t v = 0; v < virtualPatches(); ++v) {
-          const TestPatch& p = patchOf(v);
-          const Eigen::Quaternionf frame = p.ray * turns_[turnOf(v)];  // the ray frame, turned
-          const int l = leaves_[v * trees + t];
-          for (const VoteMode& m : forest_.trees[t].leaves[l].modes) {
-            const Eigen::Vector3f centre = p.point + frame * m.offset_in_ray;
-            if (!(centre.z() > 0.0f)) continue;
-            const float u = static_cast<float>(k_.fx * centre.x() / centre.z() + k_.cx);
-            const float w = static_cast<float>(k_.fy * centre.y() / centre.z() + k_.cy);
-            const int x = static_cast<int>(std::lround(u)), y = static_cast<int>(std::lround(w));
-            if (x < 0 || y < 0 || x >= cols || y >= rows) continue;
-            take(v, l, m, frame, centre, u, w, y * cols + x);
-          }
-        }
-      };
-      forEachVote([&](size_t v, int, const VoteMode&, const Eigen::Quaternionf&, const Eigen::Vector3f&, float, float, int pixel) {
-        ++starts[bucketOf(v, pixel) + 1];
-      });
-      for (int b = 0; b < buckets; ++b) starts[b + 1] += starts[b];
-      std::vector<int> next(starts.begin(), starts.end() - 1);
-      std::vector<Vote>& grouped = votes_[t];
-      grouped.resize(starts[buckets]);
-      forEachVote([&](size_t v, int l, const VoteMode& m, const Eigen::Quaternionf& frame, const Eigen::Vector3f& centre, float u,
-                      float w, int pixel) {
-        Vote& c = grouped[next[bucketOf(v, pixel)]++];
-        c.patch = static_cast<int>(v);
-        c.centre = centre;
-        c.rotation = frame * m.rotation_in_ray;
-        c.u = u, c.v = w;
-        c.pixel = pixel;
-        c.leaf = l;
-        c.mode_weight = m.weight * colourAgreement(patchOf(v), forest_.trees[t].leaves[l]);
-      });
-      weights_[t].assign(grouped.size(), 0.0f);
-    });
-  }
-
-
-  // The round's weights of the voting trees' votes and the 2D vote maps, one per turn of the
-  // in-plane search: each turn is its own Hough space (pooled, the object's own patches voting
-  // under wrong turns bias the peak of the right one; measured on the joystick scene).
-
-  void castVotes(const std::vector<int>& voting, VoteMaps* maps) {
-    const float per_tree = 1.0f / static_cast<float>(voting.size());
-    for (int t : voting) {
-      const std::vector<float>& p_fg = p_fg_[t];
-      const std::vector<Vote>& votes = votes_[t];
-      std::vector<float>& weights = weights_[t];
-      for (size_t i = 0; i < votes.size(); ++i)
-        weights[i] = p_fg[votes[i].leaf] * votes[i].mode_weight * per_tree;  // Eq. 6-7: p(E | fg) p(fg), averaged over trees
-    }
-    accumulateVotes(voting, maps);
-  }
-
-  // The maps from the voting trees' current weights.
-  void accumulateVotes(const std::vector<int>& voting, VoteMaps* maps) {
-    std::vector<float*> mass(rotations_), depth(rotations_);
-    maps->raw.resize(rotations_), maps->depth.resize(rotations_), maps->mass.resize(rotations_);
-    for (int r = 0; r < rotations_; ++r) {
-      // create() keeps the buffers of the last round (and detection) when the size matches.
-      maps->raw[r].create(image_.depth_mm.size(), CV_32F);
-      maps->depth[r].create(image_.depth_mm.size(), CV_32F);
-      maps->raw[r].setTo(0), maps->depth[r].setTo(0);
-      mass[r] = maps->raw[r].ptr<float>();
-      depth[r] = maps->depth[r].ptr<float>();
-    }
-    for (int t : voting) {
-      const std::vector<Vote>& votes = votes_[t];
-      const std::vector<float>& weights = weights_[t];
-      for (size_t i = 0; i < votes.size(); ++i) {
-        const Vote& c = votes[i];
-        const int turn = turnOf(c.patch);
-        mass[turn][c.pixel] += weights[i];
-        depth[turn][c.pixel] += weights[i] * c.centre.z();
-      }
-    }
-    // Only the mass is smoothed: the depth of a peak is read from the raw sums around it
-    // (peakDepth), which needs no second image-wide blur per round.
-    for (int r = 0; r < rotations_; ++r) {
-      cv::Mat& smoothed = maps->mass[r];
-      if (smoothed.data == maps->raw[r].data) smoothed.release();  // was shared when unsmoothed
-      if (options_.vote_sigma_px > 0.0) cv::GaussianBlur(maps->raw[r], smoothed, cv::Size(), options_.vote_sigma_px);
-      else smoothed = maps->raw[r];
-    }
+  VoteLayout voteLayout() const {
+    return {patches_.size(), rotations_, image_.depth_mm.size(), options_.vote_sigma_px};
   }
 
   // Number of stride cells the object's silhouette covers at depth z (a disc of 0.6 x diameter).
@@ -379,10 +262,11 @@ class Inference {
     const int first_row = std::clamp(static_cast<int>(std::floor(peak.y - p->radius_px)), 0, rows - 1);
     const int last_row = std::clamp(static_cast<int>(std::ceil(peak.y + p->radius_px)), 0, rows - 1);
     for (int tree : voting) {
-      const std::vector<Vote>& votes = votes_[tree];
-      const std::vector<float>& weights = weights_[tree];
+      const std::vector<Vote>& votes = cache_.votes[tree];
+      const std::vector<float>& weights = cache_.weights[tree];
+      const std::vector<int>& starts = cache_.row_starts[tree];
       const int turn_rows = p->turn * rows;
-      for (int i = vote_rows_[tree][turn_rows + first_row]; i < vote_rows_[tree][turn_rows + last_row + 1]; ++i) {
+      for (int i = starts[turn_rows + first_row]; i < starts[turn_rows + last_row + 1]; ++i) {
         const Vote& v = votes[i];
         const double du = v.u - peak.x, dw = v.v - peak.y;
         if (weights[i] > 0.0f && du * du + dw * dw <= r2)
@@ -456,7 +340,7 @@ class Inference {
       verification_seconds_ += marking.lap();
       for (int pass = 1; pass <= options_.explain_away_passes; ++pass) {
         if (!silenceExplainedPatches(voting, explained)) break;
-        accumulateVotes(voting, maps);  // the round's maps are not read again
+        accumulateVotes(cache_, voting, voteLayout(), maps);  // the round's maps are not read again
         std::vector<std::vector<int>> more_supports;
         std::vector<Hypothesis> more = hypothesesAt(voting, round, pass, verify, *maps, &more_supports);
         bool added = false;
@@ -490,8 +374,8 @@ class Inference {
   bool silenceExplainedPatches(const std::vector<int>& voting, const cv::Mat& explained) {
     bool any = false;
     for (int t : voting) {
-      const std::vector<Vote>& votes = votes_[t];
-      std::vector<float>& weights = weights_[t];
+      const std::vector<Vote>& votes = cache_.votes[t];
+      std::vector<float>& weights = cache_.weights[t];
       for (size_t i = 0; i < votes.size(); ++i) {
         if (weights[i] == 0.0f || !explained.at<uint8_t>(patchOf(votes[i].patch).pixel)) continue;
         weights[i] = 0.0f;
@@ -645,44 +529,6 @@ class Inference {
     return map;
   }
 
-  // Final segmentation M = B(theta) n Z: the projected 3D bounding box of the model at the
-  // hypothesis, intersected with the pixels whose foreground probability exceeds 0.5.
-  void segment(std::vector<Hypothesis>* hypotheses, const cv::Mat& foreground) const {
-    const cv::Mat z = foreground > 0.5f;
-    for (Hypothesis& h : *hypotheses) {
-      std::vector<cv::Point2f> corners;
-      for (int c = 0; c < 8; ++c) {
-        const Eigen::Vector3f corner = forest_.bbox_min + Eigen::Vector3f((c & 1) ? forest_.bbox_size.x() : 0.0f,
-                                                                          (c & 2) ? forest_.bbox_size.y() : 0.0f,
-                                                                          (c & 4) ? forest_.bbox_size.z() : 0.0f);
-        const Eigen::Vector3d p = h.cam_from_model * corner.cast<double>();
-        if (p.z() <= 0.0) continue;
-        const Eigen::Vector2d uv = k_.project(p);
-        corners.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
-      }
-      h.segmentation = cv::Mat::zeros(foreground.size(), CV_8U);
-      if (corners.size() < 3) continue;
-      std::vector<cv::Point2f> hull;
-      cv::convexHull(corners, hull);
-      std::vector<cv::Point> polygon(hull.begin(), hull.end());
-      cv::fillConvexPoly(h.segmentation, polygon, cv::Scalar(255));
-      h.segmentation &= z;
-    }
-  }
-
-  void refine(std::vector<Hypothesis>* hypotheses) const {
-    for (Hypothesis& h : *hypotheses) {
-      if (!h.valid) continue;  // ICP is the slow part: only what will be reported
-      IcpOptions icp;
-      icp.stride_px = 3;
-      const IcpResult r = refineWithIcp(*model_, h.cam_from_model, image_.depth_mm, k_, h.segmentation, icp);
-      if (!r.converged) continue;
-      h.cam_from_model = r.cam_from_model;
-      h.centre_in_cam = r.cam_from_model * forest_.centre_in_model.cast<double>();
-      h.icp_rmse_mm = r.rmse_mm;
-    }
-  }
-
   const Forest& forest_;
   const Modalities& image_;
   const Intrinsics& k_;
@@ -710,9 +556,7 @@ class Inference {
   std::vector<int> leaves_;                // [virtual patch * trees + tree]
   VoteMaps maps_;                          // of the current round
   cv::Mat peak_scratch_;                   // mapPeaks' suppressed copy of a vote map
-  std::vector<std::vector<Vote>> votes_;   // [tree], in pixel order
-  std::vector<std::vector<int>> vote_rows_;  // [tree][turn x rows + row]: where the bucket's votes start (+ 1 end)
-  std::vector<std::vector<float>> weights_;  // [tree][vote]: the current round's weights
+  VoteCache cache_;                        // the frame's votes and the round's weights
   double verification_seconds_ = 0.0;      // of the current localise()
   std::vector<std::vector<float>> p_fg_;   // [tree][leaf]
   std::vector<std::vector<int>> hypothesis_support_;  // of the last localise()

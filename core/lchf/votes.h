@@ -40,17 +40,22 @@ struct VoteMaps {
   }
 };
 
+// Every vote of a detection, per tree grouped by (in-plane turn, image row) with where each
+// group starts, and the current round's weights (lchf/vote_cache.h fills them).
+struct VoteCache {
+  std::vector<std::vector<Vote>> votes;      // [tree]
+  std::vector<std::vector<int>> row_starts;  // [tree][turn x rows + row]: where the group starts (+ 1: the end)
+  std::vector<std::vector<float>> weights;   // [tree][vote]
+};
+
 // The vote buffers and maps of a detection, kept per thread between detections: a 640x480
-// frame's votes are 15 MB (120 MB with the in-plane search) and its maps 2.4 MB per turn, and on
-// this machine fresh pages cost more than computing the votes (measured: a round of the in-plane
-// search 100 ms with fresh maps, about 20 with reused ones). The next detection on the thread
-// takes them over (an Inference swaps them in and back out, so nested or concurrent detections
-// stay independent).
+// frame's votes are 15 MB (120 MB with the in-plane search) and its maps 2.4 MB per turn, and
+// fresh pages cost more than computing the votes (docs/performance.md). The next detection on
+// the thread takes them over (an Inference swaps them in and back out, so nested or concurrent
+// detections stay independent).
 struct Workspace {
   VoteMaps maps;
-  std::vector<std::vector<Vote>> votes;
-  std::vector<std::vector<int>> vote_rows;
-  std::vector<std::vector<float>> weights;
+  VoteCache cache;
 };
 
 Workspace& threadWorkspace();

@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "geometry/camera.h"
+#include "geometry/rgbd_frame.h"
 #include "synth/sensor_model.h"
 #include "util/progress.h"
 
@@ -75,11 +76,7 @@ struct BackgroundFrameOptions {
   Intrinsics intrinsics{575.0, 575.0, 319.5, 239.5, 640, 480};
 };
 
-struct BackgroundFrame {
-  Intrinsics intrinsics;
-  cv::Mat colour;    // CV_8UC3
-  cv::Mat depth_mm;  // CV_32F, 0 = no depth
-};
+using BackgroundFrame = RgbdFrame;
 
 // Throws std::invalid_argument for frames outside 0..1000, Cancelled when `progress` asks to stop.
 std::vector<BackgroundFrame> generateBackgroundFrames(const BackgroundFrameOptions& options,

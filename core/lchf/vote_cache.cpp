@@ -1,0 +1,117 @@
+#include "lchf/vote_cache.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "lchf/leaf_colour.h"
+
+namespace lchf::detector::detail {
+namespace {
+
+// The vote weight of a patch whose centre's colour is not among its leaf's: the leaf's
+// colour-mismatch prior relative to the prior p_fg starts from (lchf/background_prior.h).
+float colourAgreement(bool background_prior, const TestPatch& p, const Leaf& leaf) {
+  if (!background_prior || !chromaMismatch(leaf.chroma_cells, p.chroma_cell)) return 1.0f;
+  return leaf.background_prior > 0.0f ? std::min(1.0f, leaf.colour_mismatch_prior / leaf.background_prior) : 0.0f;
+}
+
+}  // namespace
+
+void cacheVotes(const VoteSources& s, VoteCache* cache) {
+  const size_t trees = s.forest.trees.size();
+  const size_t count = s.patches.size();
+  const int turns = static_cast<int>(s.turns.size());
+  const int cols = s.image.width, rows = s.image.height;  // Intrinsics may not know the size
+  cache->votes.resize(trees), cache->row_starts.resize(trees), cache->weights.resize(trees);
+  tbb::parallel_for(size_t(0), trees, [&](size_t t) {
+    // Two passes over the same votes, both computing them: the first counts each group's
+    // votes, the second writes each vote into its group's place (a counting sort without a
+    // second copy of the votes, which are tens of MB with the in-plane search).
+    const int buckets = turns * rows;
+    auto bucketOf = [&](size_t v, int pixel) { return static_cast<int>(v / count) * rows + pixel / cols; };
+    std::vector<int>& starts = cache->row_starts[t];
+    starts.assign(buckets + 1, 0);
+    auto forEachVote = [&](auto&& take) {
+      for (size_t v = 0; v < count * turns; ++v) {
+        const TestPatch& p = s.patches[v % count];
+        const Eigen::Quaternionf frame = p.ray * s.turns[v / count];  // the ray frame, turned
+        const int l = s.leaves[v * trees + t];
+        for (const VoteMode& m : s.forest.trees[t].leaves[l].modes) {
+          const Eigen::Vector3f centre = p.point + frame * m.offset_in_ray;
+          if (!(centre.z() > 0.0f)) continue;
+          const float u = static_cast<float>(s.k.fx * centre.x() / centre.z() + s.k.cx);
+          const float w = static_cast<float>(s.k.fy * centre.y() / centre.z() + s.k.cy);
+          const int x = static_cast<int>(std::lround(u)), y = static_cast<int>(std::lround(w));
+          if (x < 0 || y < 0 || x >= cols || y >= rows) continue;
+          take(v, l, m, frame, centre, u, w, y * cols + x);
+        }
+      }
+    };
+    forEachVote([&](size_t v, int, const VoteMode&, const Eigen::Quaternionf&, const Eigen::Vector3f&, float, float, int pixel) {
+      ++starts[bucketOf(v, pixel) + 1];
+    });
+    for (int b = 0; b < buckets; ++b) starts[b + 1] += starts[b];
+    std::vector<int> next(starts.begin(), starts.end() - 1);
+    std::vector<Vote>& grouped = cache->votes[t];
+    grouped.resize(starts[buckets]);
+    forEachVote([&](size_t v, int l, const VoteMode& m, const Eigen::Quaternionf& frame, const Eigen::Vector3f& centre, float u,
+                    float w, int pixel) {
+      Vote& c = grouped[next[bucketOf(v, pixel)]++];
+      c.patch = static_cast<int>(v);
+      c.centre = centre;
+      c.rotation = frame * m.rotation_in_ray;
+      c.u = u, c.v = w;
+      c.pixel = pixel;
+      c.leaf = l;
+      c.mode_weight = m.weight * colourAgreement(s.background_prior, s.patches[v % count], s.forest.trees[t].leaves[l]);
+    });
+    cache->weights[t].assign(grouped.size(), 0.0f);
+  });
+}
+
+void castVotes(const std::vector<std::vector<float>>& p_fg, const std::vector<int>& voting, const VoteLayout& layout,
+               VoteCache* cache, VoteMaps* maps) {
+  const float per_tree = 1.0f / static_cast<float>(voting.size());
+  for (int t : voting) {
+    const std::vector<float>& leaf_p_fg = p_fg[t];
+    const std::vector<Vote>& votes = cache->votes[t];
+    std::vector<float>& weights = cache->weights[t];
+    for (size_t i = 0; i < votes.size(); ++i) weights[i] = leaf_p_fg[votes[i].leaf] * votes[i].mode_weight * per_tree;
+  }
+  accumulateVotes(*cache, voting, layout, maps);
+}
+
+void accumulateVotes(const VoteCache& cache, const std::vector<int>& voting, const VoteLayout& layout, VoteMaps* maps) {
+  const int turns = layout.turns;
+  std::vector<float*> mass(turns), depth(turns);
+  maps->raw.resize(turns), maps->depth.resize(turns), maps->mass.resize(turns);
+  for (int r = 0; r < turns; ++r) {
+    // create() keeps the buffers of the last round (and detection) when the size matches.
+    maps->raw[r].create(layout.image, CV_32F);
+    maps->depth[r].create(layout.image, CV_32F);
+    maps->raw[r].setTo(0), maps->depth[r].setTo(0);
+    mass[r] = maps->raw[r].ptr<float>();
+    depth[r] = maps->depth[r].ptr<float>();
+  }
+  for (int t : voting) {
+    const std::vector<Vote>& votes = cache.votes[t];
+    const std::vector<float>& weights = cache.weights[t];
+    for (size_t i = 0; i < votes.size(); ++i) {
+      const Vote& c = votes[i];
+      const int turn = static_cast<int>(static_cast<size_t>(c.patch) / layout.patches);
+      mass[turn][c.pixel] += weights[i];
+      depth[turn][c.pixel] += weights[i] * c.centre.z();
+    }
+  }
+  for (int r = 0; r < turns; ++r) {
+    cv::Mat& smoothed = maps->mass[r];
+    if (smoothed.data == maps->raw[r].data) smoothed.release();  // was shared when unsmoothed
+    if (layout.vote_sigma_px > 0.0) cv::GaussianBlur(maps->raw[r], smoothed, cv::Size(), layout.vote_sigma_px);
+    else smoothed = maps->raw[r];
+  }
+}
+
+}  // namespace lchf::detector::detail

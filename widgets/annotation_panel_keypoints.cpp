@@ -1,0 +1,244 @@
+// The Keypoints tool of the Annotate tab: clicking keypoints, their and the frames' residual
+// tables, and registering the frames from them (then refining on the depth).
+#include "annotation_panel.h"
+
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include "annotation/keypoint_lift.h"
+#include "annotation/project_registration.h"
+#include "annotation/registration_icp.h"
+#include "annotation_session.h"
+
+namespace lchf::widgets {
+namespace {
+
+QString mm(double value) { return QString::number(value, 'f', 2); }
+
+QTableWidget* makeTable(const QStringList& headers, const QString& tooltip) {
+  auto* table = new QTableWidget(0, static_cast<int>(headers.size()));
+  table->setHorizontalHeaderLabels(headers);
+  table->verticalHeader()->setVisible(false);
+  table->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table->setSelectionMode(QAbstractItemView::SingleSelection);
+  table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table->horizontalHeader()->setStretchLastSection(true);
+  table->setToolTip(tooltip);
+  return table;
+}
+
+}  // namespace
+
+QWidget* AnnotationPanel::buildKeypointTab() {
+  auto* tab = new QWidget;
+  auto* layout = new QVBoxLayout(tab);
+  active_label_ = new QLabel;
+  auto* buttons = new QHBoxLayout;
+  auto* new_button = new QPushButton("New Keypoint (N)");
+  new_button->setToolTip("The next click starts a new keypoint");
+  auto* remove_button = new QPushButton("Remove From Frame");
+  remove_button->setToolTip("Removes the selected keypoint's click in this frame (or shift+click it)");
+  auto* reference_button = new QPushButton("Reference = This Frame");
+  reference_button->setToolTip("This frame's camera defines the world; register again afterwards");
+  buttons->addWidget(new_button);
+  buttons->addWidget(remove_button);
+  buttons->addWidget(reference_button);
+  keypoint_table_ = makeTable({"Keypoint", "Frames", "Used", "RMSE mm", "RMSE px"},
+                              "Residuals of every keypoint in the joint registration; click one to make it active");
+  frame_table_ = makeTable({"Image", "Camera", "Keypoints", "Shared", "RMSE mm", "RMSE px", "Warnings"},
+                           "Per frame: its keypoints and the residuals of the joint registration; red: badly "
+                           "constrained. Double-click to go to the frame");
+  auto* solve = new QHBoxLayout;
+  auto* register_button = new QPushButton("Register Frames");
+  register_button->setToolTip("Writes the joint keypoint registration shown above as the frames' cameras");
+  auto* refine_button = new QPushButton("Refine With Depth (ICP)");
+  refine_button->setToolTip("Aligns every registered frame's depth to all the others at once (point-to-plane)");
+  solve->addWidget(register_button);
+  solve->addWidget(refine_button);
+  layout->addWidget(active_label_);
+  layout->addLayout(buttons);
+  layout->addWidget(new QLabel("Keypoints"));
+  layout->addWidget(keypoint_table_, 1);
+  layout->addWidget(new QLabel("Frames"));
+  layout->addWidget(frame_table_, 2);
+  layout->addLayout(solve);
+
+  connect(new_button, &QPushButton::clicked, this, [this] { setActiveKeypoint(0); });
+  connect(remove_button, &QPushButton::clicked, this, [this] {
+    if (active_keypoint_ > 0) session_->removeKeypointObservation(active_keypoint_, im_id_);
+  });
+  connect(reference_button, &QPushButton::clicked, this, &AnnotationPanel::setReferenceToCurrentFrame);
+  connect(register_button, &QPushButton::clicked, this, &AnnotationPanel::registerFrames);
+  connect(refine_button, &QPushButton::clicked, this, &AnnotationPanel::refineRegistration);
+  connect(keypoint_table_, &QTableWidget::cellClicked, this,
+          [this](int row, int) { setActiveKeypoint(keypoint_table_->item(row, 0)->data(Qt::UserRole).toInt()); });
+  connect(frame_table_, &QTableWidget::cellDoubleClicked, this,
+          [this](int row, int) { emit frameRequested(frame_table_->item(row, 0)->data(Qt::UserRole).toInt()); });
+  return tab;
+}
+
+// --- keypoints and registration -------------------------------------------------------------
+
+void AnnotationPanel::setActiveKeypoint(int keypoint_id) {
+  active_keypoint_ = session_->project().keypoints.contains(keypoint_id) ? keypoint_id : 0;
+  refreshTables();
+  refreshImage();
+}
+
+int AnnotationPanel::clickKeypoint(QPointF position) {
+  const Frame* f = frame(im_id_);
+  if (f == nullptr) return 0;
+  annotation::KeypointObservation observation;
+  observation.pixel = {position.x(), position.y()};
+  if (f->hasDepth()) {
+    const annotation::LiftResult lift = annotation::liftKeypoint(f->depth_mm, f->camera.intrinsics, observation.pixel);
+    if (lift.ok()) {
+      observation.lifted = annotation::LiftedPoint{*lift.point_in_cam, lift.depth_gradient, lift.plane_rmse_mm};
+    } else {
+      showStatus(QString("No depth at (%1, %2): %3; the click is kept but cannot be used to register")
+                     .arg(position.x(), 0, 'f', 1).arg(position.y(), 0, 'f', 1).arg(QString::fromStdString(lift.failure)));
+    }
+  }
+  const int id = session_->addKeypointObservation(active_keypoint_, im_id_, observation);
+  // Next: the following keypoint not yet clicked in this frame, else a new one.
+  int next = 0;
+  for (const auto& [other, keypoint] : session_->project().keypoints) {
+    if (other > id && !keypoint.observations.contains(im_id_)) {
+      next = other;
+      break;
+    }
+  }
+  setActiveKeypoint(next);
+  return id;
+}
+
+bool AnnotationPanel::removeNearestKeypoint(QPointF position, double max_distance_px) {
+  int nearest = 0;
+  double best = max_distance_px;
+  for (const auto& [id, keypoint] : session_->project().keypoints) {
+    const auto it = keypoint.observations.find(im_id_);
+    if (it == keypoint.observations.end()) continue;
+    const double d = (it->second.pixel - Eigen::Vector2d(position.x(), position.y())).norm();
+    if (d <= best) {
+      best = d;
+      nearest = id;
+    }
+  }
+  if (nearest == 0) return false;
+  session_->removeKeypointObservation(nearest, im_id_);
+  return true;
+}
+
+bool AnnotationPanel::registerFrames() {
+  if (!preview_.ok()) {
+    showError("Cannot register: " + QString::fromStdString(preview_.failure));
+    return false;
+  }
+  if (preview_.world_from_cam.size() < 2) {
+    showError("Cannot register: no frame shares 3 or more keypoints with the reference frame's group yet");
+    return false;
+  }
+  const annotation::RegistrationResult result = preview_;
+  session_->apply(QString("Register %1 frames from keypoints").arg(result.world_from_cam.size()),
+                  [&](annotation::AnnotationProject& p) { annotation::applyRegistration(&p, result, annotation::timestampNow()); });
+  showStatus(QString("Registered %1 frames").arg(result.world_from_cam.size()));
+  return true;
+}
+
+bool AnnotationPanel::refineRegistration() {
+  auto depths = registeredDepths();
+  if (depths.size() < 2) {
+    showError("Refine With Depth needs two or more registered frames with depth");
+    return false;
+  }
+  const int reference = session_->project().reference_im_id;
+  auto result = std::make_shared<annotation::RegistrationIcpResult>();
+  return startTask("Refining the registration on the depth images",
+                   [depths, reference, result](ProgressSink* progress) {
+                     progress->report("Depth ICP of all frames", 0, 1);
+                     *result = annotation::refineRegistrationWithIcp(depths, reference);
+                     progress->report("Depth ICP of all frames", 1, 1);
+                   },
+                   [this, result] {
+                     int refined = 0;
+                     for (const auto& [im_id, f] : result->frames) refined += f.failure.empty() && im_id != session_->project().reference_im_id;
+                     session_->apply("Refine the registration with depth", [&](annotation::AnnotationProject& p) {
+                       const std::string now = annotation::timestampNow();
+                       for (const auto& [im_id, pose] : result->world_from_cam) {
+                         const auto f = result->frames.find(im_id);
+                         auto camera = p.cameras.find(im_id);
+                         if (camera == p.cameras.end() || im_id == p.reference_im_id) continue;
+                         if (f == result->frames.end() || !f->second.failure.empty()) continue;
+                         camera->second = {pose, annotation::Provenance::kIcp, now};
+                       }
+                     });
+                     showStatus(QString("Depth refinement moved %1 frames").arg(refined));
+                   });
+}
+
+void AnnotationPanel::setReferenceToCurrentFrame() {
+  const int im_id = im_id_;
+  session_->apply(QString("Reference frame = image %1").arg(im_id), [&](annotation::AnnotationProject& p) {
+    p.reference_im_id = im_id;
+    // Without a camera yet, the new reference defines the world; with one, the world stays.
+    if (!p.cameras.contains(im_id)) {
+      p.cameras.clear();
+      p.cameras[im_id] = {Rigid3d(), annotation::Provenance::kReference, annotation::timestampNow()};
+    }
+  });
+}
+
+// --- tables ---------------------------------------------------------------------------------
+
+void AnnotationPanel::refreshTables() {
+  const auto& project = session_->project();
+  active_label_->setText(active_keypoint_ == 0 ? "Next click: a new keypoint"
+                                               : QString("Next click: keypoint %1").arg(active_keypoint_));
+  keypoint_table_->setRowCount(0);
+  for (const auto& [id, keypoint] : project.keypoints) {
+    const int row = keypoint_table_->rowCount();
+    keypoint_table_->insertRow(row);
+    const auto report = preview_.keypoints.find(id);
+    const bool have = report != preview_.keypoints.end();
+    auto* name = cell(QString::number(id) + (keypoint.label.empty() ? "" : " " + QString::fromStdString(keypoint.label)));
+    name->setData(Qt::UserRole, id);
+    keypoint_table_->setItem(row, 0, name);
+    keypoint_table_->setItem(row, 1, cell(QString::number(keypoint.observations.size())));
+    keypoint_table_->setItem(row, 2, cell(have ? QString::number(report->second.inliers) : "-"));
+    keypoint_table_->setItem(row, 3, cell(have && report->second.inliers > 1 ? mm(report->second.rmse_mm) : "-"));
+    keypoint_table_->setItem(row, 4, cell(have && report->second.inliers > 1 ? mm(report->second.rmse_px) : "-"));
+    if (id == active_keypoint_) keypoint_table_->selectRow(row);
+  }
+  frame_table_->setRowCount(0);
+  for (const auto& [im_id, k] : intrinsics_) {
+    const int row = frame_table_->rowCount();
+    frame_table_->insertRow(row);
+    const auto report = preview_.frames.find(im_id);
+    const auto camera = project.cameras.find(im_id);
+    auto* image = cell(QString::number(im_id) + (im_id == im_id_ ? " (shown)" : ""));
+    image->setData(Qt::UserRole, im_id);
+    frame_table_->setItem(row, 0, image);
+    QString state = camera == project.cameras.end() ? "-" : annotation::provenanceName(camera->second.provenance);
+    if (im_id == project.reference_im_id) state = "reference";
+    const bool solved = report != preview_.frames.end() && report->second.registered;
+    if (camera == project.cameras.end() && solved) state = "solvable";
+    frame_table_->setItem(row, 1, cell(state));
+    if (report == preview_.frames.end()) continue;
+    const auto& r = report->second;
+    const bool warn = r.keypoints > 0 && r.badlyConstrained();
+    frame_table_->setItem(row, 2, cell(QString::number(r.keypoints)));
+    frame_table_->setItem(row, 3, cell(QString::number(r.shared), warn));
+    frame_table_->setItem(row, 4, cell(r.registered && r.inliers > 0 ? mm(r.rmse_mm) : "-", warn));
+    frame_table_->setItem(row, 5, cell(r.registered && r.inliers > 0 ? mm(r.rmse_px) : "-", warn));
+    QStringList warnings;
+    for (const auto& w : r.warnings) warnings << QString::fromStdString(w);
+    frame_table_->setItem(row, 6, cell(r.keypoints > 0 ? warnings.join("; ") : "", warn));
+  }
+  refreshInstanceTable();
+}
+
+}  // namespace lchf::widgets
