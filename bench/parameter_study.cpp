@@ -18,6 +18,8 @@
 #include <vector>
 
 #include "dataset/dataset.h"
+#include "dataset/frame_job.h"
+#include <stdexcept>
 #include "dataset/results_csv.h"
 #include "eval/evaluate.h"
 #include "eval/plots.h"
@@ -68,9 +70,7 @@ class Runner {
   Runner(fs::path work) : work_(std::move(work)) {
     if (!fs::exists(work_ / "set" / "models" / "models_info.json")) synth::generateDataset(work_ / "set", setOptions());
     dataset_ = Dataset::open(work_ / "set");
-    for (int scene_id : dataset_->sceneIds()) {
-      for (int im_id : dataset_->scene(scene_id)->imageIds()) frames_.push_back(dataset_->loadFrame(scene_id, im_id));
-    }
+    frames_ = selectFrames(*dataset_, {});
   }
 
   // A 10-tree forest of an object at a patch fraction, trained once and kept in WORK.
@@ -96,7 +96,7 @@ class Runner {
     const detector::ModelLookup models = [&](int obj_id) { return dataset_->model(obj_id); };
     std::vector<ResultRow> rows;
     std::vector<double> times;
-    for (const Frame& frame : frames_) {
+    const FrameJobSummary summary = runFrameJob(*dataset_, frames_, {}, nullptr, [&](const Frame& frame, ProgressSink*) {
       const auto detection = detector::detectInFrame(forests, frame, options, models);
       times.push_back(detection.seconds);
       for (const auto& object : detection.objects) {
@@ -104,7 +104,11 @@ class Runner {
           if (h.valid) rows.push_back({frame.scene_id, frame.im_id, h.obj_id, h.score, h.cam_from_model, detection.seconds});
         }
       }
-    }
+    });
+    // Our own generated set: a frame that cannot be read is a broken work folder, not data.
+    if (!summary.complete() || !summary.skipped.empty())
+      throw std::runtime_error("the study's frames in " + (work_ / "set").string() + " are incomplete: " +
+                               (summary.stopped.empty() ? summary.skipped.front() : summary.stopped));
     const eval::EvaluationReport report = eval::evaluate(*dataset_, rows, eval::MatchOptions{}, true);
     Point p{x, label, {}, report.meanF1(), 0.0};
     int tps = 0;
@@ -145,7 +149,7 @@ class Runner {
  private:
   fs::path work_;
   std::shared_ptr<Dataset> dataset_;
-  std::vector<Frame> frames_;
+  std::vector<FrameRef> frames_;  // every frame of the study set
 };
 
 void write(const Study& study, const fs::path& out, std::ostream& markdown, std::ostream& csv) {

@@ -1,5 +1,7 @@
 #include "background_task.h"
 
+#include <stdexcept>
+
 #include <QElapsedTimer>
 #include <QMetaObject>
 #include <QPointer>
@@ -99,6 +101,11 @@ void BackgroundTask::onWorkerDone(bool ok, bool cancelled, const QString& error)
     }
   }
   emit finished(ok, cancelled, error);
+}
+
+void throwUnlessComplete(const FrameJobSummary& summary) {
+  if (summary.cancelled) throw Cancelled{};
+  if (!summary.stopped.empty()) throw std::runtime_error(summary.stopped);
 }
 
 }  // namespace lchf::widgets

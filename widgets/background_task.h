@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 
+#include "dataset/frame_job.h"
 #include "util/progress.h"
 
 namespace lchf::widgets {
@@ -46,5 +47,10 @@ class BackgroundTask : public QObject {
   std::function<void()> done_;
   QString name_;
 };
+
+// For a task's work over a dataset's frames (dataset/frame_job.h): throws Cancelled when the
+// job was cancelled and std::runtime_error with its reason when a bad frame stopped it, so the
+// task reports "cancelled" or "failed: scene S image I: ..." (the frames done stay done).
+void throwUnlessComplete(const FrameJobSummary& summary);
 
 }  // namespace lchf::widgets

@@ -122,6 +122,8 @@ class MainWindow : public QMainWindow {
   bool startTask(const QString& name, std::function<void(ProgressSink*)> work, std::function<void()> done);
   void onTaskFinished(bool ok, bool cancelled, const QString& error);
   PresentationOptions presentationOptions() const;
+  // The frames a job over the scene left out (no depth, unreadable), in the status bar.
+  void showSkippedFrames(const std::vector<std::string>& skipped);
   struct SceneJob;
   std::optional<SceneJob> sceneJob(const QString& purpose);
 

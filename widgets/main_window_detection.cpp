@@ -27,6 +27,7 @@
 #include <QVBoxLayout>
 
 #include "background_task.h"
+#include "dataset/frame_job.h"
 #include "detector_form.h"
 #include "frame_view_3d.h"
 #include "geometry/depth_cloud.h"
@@ -350,14 +351,13 @@ bool MainWindow::detectFrames(int first_index, int last_index) {
   const int generation = cache_generation_;
   return startTask(im_ids.size() == 1 ? QString("Detecting image %1").arg(im_ids[0]) : QString("Detecting %1 frames").arg(im_ids.size()),
                    [=](ProgressSink* sink) {
-    for (size_t i = 0; i < im_ids.size(); ++i) {
-      reportProgress(sink, "frame " + std::to_string(i + 1) + " of " + std::to_string(im_ids.size()), static_cast<long>(i),
-                     static_cast<long>(im_ids.size()));
-      const Frame frame = dataset->loadFrame(scene_id, im_ids[i]);
-      if (!frame.hasDepth()) continue;
-      auto detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(forests, frame, options, models, sink));
+    std::vector<FrameRef> frames;
+    for (int im_id : im_ids) frames.push_back({scene_id, im_id});
+    // A frame that cannot be read ends the run with its error; the frames before it stay.
+    const FrameJobSummary summary = runFrameJob(*dataset, frames, {.label = "frames"}, sink, [&](const Frame& frame, ProgressSink* inner) {
+      auto detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(forests, frame, options, models, inner));
       // Each frame appears as soon as it is done, not when the whole range is.
-      QMetaObject::invokeMethod(self, [self, scene_id, im_id = im_ids[i], detection, clock, generation] {
+      QMetaObject::invokeMethod(self, [self, scene_id, im_id = frame.im_id, detection, clock, generation] {
         if (!self || self->cache_generation_ != generation) return;  // parameters or data changed meanwhile
         self->detections_[{scene_id, im_id}] = detection;
         if (self->frame_ && self->frame_->scene_id == scene_id && self->frame_->im_id == im_id) {
@@ -366,7 +366,8 @@ bool MainWindow::detectFrames(int first_index, int last_index) {
           clock->invalidate();
         }
       }, Qt::QueuedConnection);
-    }
+    });
+    throwUnlessComplete(summary);
   }, {});
 }
 
@@ -489,24 +490,25 @@ struct MainWindow::SceneJob {
   int generation = 0;
 
   // Calls use(frame, detection) for every frame with depth; new detections go to the window's
-  // cache too.
+  // cache too. A frame that cannot be read is skipped (the summary lists it); Cancel throws.
   template <typename Use>
-  void forEachFrame(ProgressSink* sink, Use&& use) const {
-    for (size_t i = 0; i < im_ids.size(); ++i) {
-      reportProgress(sink, "frame " + std::to_string(i + 1) + " of " + std::to_string(im_ids.size()), static_cast<long>(i),
-                     static_cast<long>(im_ids.size()));
-      Frame frame = dataset->loadFrame(scene_id, im_ids[i]);
-      if (!frame.hasDepth()) continue;
-      const auto it = cached.find({scene_id, im_ids[i]});
-      std::shared_ptr<const detector::FrameDetection> detection = it != cached.end() ? it->second : nullptr;
-      if (!detection) {
-        detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(forests, frame, options, models, sink));
-        QMetaObject::invokeMethod(window, [w = window, key = std::make_pair(scene_id, im_ids[i]), detection, g = generation] {
-          if (w && w->cache_generation_ == g) w->detections_[key] = detection;
-        }, Qt::QueuedConnection);
-      }
-      use(std::move(frame), detection);
-    }
+  FrameJobSummary forEachFrame(ProgressSink* sink, Use&& use) const {
+    std::vector<FrameRef> frames;
+    for (int im_id : im_ids) frames.push_back({scene_id, im_id});
+    const FrameJobSummary summary =
+        runFrameJob(*dataset, frames, {.label = "frames", .keep_going = true}, sink, [&](const Frame& frame, ProgressSink* inner) {
+          const auto it = cached.find({scene_id, frame.im_id});
+          std::shared_ptr<const detector::FrameDetection> detection = it != cached.end() ? it->second : nullptr;
+          if (!detection) {
+            detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(forests, frame, options, models, inner));
+            QMetaObject::invokeMethod(window, [w = window, key = std::make_pair(scene_id, frame.im_id), detection, g = generation] {
+              if (w && w->cache_generation_ == g) w->detections_[key] = detection;
+            }, Qt::QueuedConnection);
+          }
+          use(frame, detection);
+        });
+    throwUnlessComplete(summary);
+    return summary;
   }
 };
 
@@ -523,11 +525,13 @@ bool MainWindow::startPresentation() {
   const auto job = sceneJob("Presentation");
   if (!job) return false;
   auto items = std::make_shared<std::vector<PresentationItem>>();
-  return startTask("Preparing presentation", [job = *job, items](ProgressSink* sink) {
-    job.forEachFrame(sink, [&](Frame frame, std::shared_ptr<const detector::FrameDetection> detection) {
+  auto skipped = std::make_shared<std::vector<std::string>>();
+  return startTask("Preparing presentation", [job = *job, items, skipped](ProgressSink* sink) {
+    *skipped = job.forEachFrame(sink, [&](Frame frame, std::shared_ptr<const detector::FrameDetection> detection) {
       items->push_back({std::move(frame), std::move(detection)});
-    });
-  }, [this, items, models = job->models, ids = job->dataset->objectIds()] {
+    }).skipped;
+  }, [this, items, skipped, models = job->models, ids = job->dataset->objectIds()] {
+    showSkippedFrames(*skipped);
     if (presentation_) presentation_->close();
     presentation_ = new PresentationWindow(std::move(*items), models, ids, presentationOptions(), present_fps_->value());
     presentation_->showFullScreen();
@@ -542,13 +546,28 @@ bool MainWindow::exportPresentation(const QString& path) {
   const PresentationOptions look = presentationOptions();
   const double fps = present_fps_->value();
   const std::string out = path.toStdString();
-  return startTask("Exporting " + QFileInfo(path).fileName(), [job = *job, ids, look, fps, out](ProgressSink* sink) {
+  auto skipped = std::make_shared<std::vector<std::string>>();
+  return startTask("Exporting " + QFileInfo(path).fileName(), [job = *job, ids, look, fps, out, skipped](ProgressSink* sink) {
     SequenceWriter writer(out, fps);  // removes its temporary unless finished
-    job.forEachFrame(sink, [&](const Frame& frame, const std::shared_ptr<const detector::FrameDetection>& detection) {
+    *skipped = job.forEachFrame(sink, [&](const Frame& frame, const std::shared_ptr<const detector::FrameDetection>& detection) {
       writer.write(composePresentationFrame(frame, *detection, job.models, ids, look));
-    });
+    }).skipped;
     writer.finish();
-  }, [this, path] { statusBar()->showMessage("Wrote " + path); });
+  }, [this, path, skipped] {
+    statusBar()->showMessage("Wrote " + path);
+    showSkippedFrames(*skipped);
+  });
+}
+
+void MainWindow::showSkippedFrames(const std::vector<std::string>& skipped) {
+  if (skipped.empty()) return;
+  QString all;
+  for (const std::string& why : skipped) all += (all.isEmpty() ? "" : "\n") + QString::fromStdString(why);
+  statusBar()->showMessage(QString("%1 frame(s) left out (%2%3)")
+                               .arg(skipped.size())
+                               .arg(QString::fromStdString(skipped.front()))
+                               .arg(skipped.size() > 1 ? "; more in the tooltip" : ""));
+  statusBar()->setToolTip(all);
 }
 
 bool MainWindow::exportTrace(const QString& dir) {

@@ -8,7 +8,9 @@
 #include "baselines/ppf_baseline.h"
 #include "commands.h"
 #include "dataset/dataset.h"
+#include "dataset/frame_job.h"
 #include "dataset/results_csv.h"
+#include "frame_job_cli.h"
 #include "progress_bar.h"
 
 namespace lchf::cli {
@@ -16,8 +18,9 @@ namespace {
 
 struct BaselineCommandOptions {
   std::string dataset, out, method = "linemod";
-  std::vector<int> obj_ids, scenes;
-  int max_frames = 0;
+  std::vector<int> obj_ids;
+  FrameSelection frames;
+  FrameJobOptions job;
   bool no_icp = false;
   baselines::BaselineOptions baseline;
   baselines::LinemodOptions linemod;
@@ -43,39 +46,31 @@ int runBaseline(BaselineCommandOptions& o) {
         ppfs.push_back(std::make_unique<baselines::PpfBaseline>(dataset->model(id), id, o.ppf));
       }
     }
-    std::vector<std::pair<int, int>> frames;
-    for (int scene_id : o.scenes.empty() ? dataset->sceneIds() : o.scenes) {
-      const auto ids = dataset->scene(scene_id)->imageIds();
-      for (size_t i = 0; i < ids.size() && (o.max_frames <= 0 || static_cast<int>(i) < o.max_frames); ++i) frames.emplace_back(scene_id, ids[i]);
-    }
     std::vector<ResultRow> rows;
-    std::vector<double> times;
-    for (size_t f = 0; f < frames.size(); ++f) {
-      const Frame frame = dataset->loadFrame(frames[f].first, frames[f].second);
-      if (!frame.hasDepth()) continue;
-      const auto start = std::chrono::steady_clock::now();
-      std::vector<baselines::BaselineDetection> found;
-      for (const auto& m : linemods) {
-        const auto d = m->detect(frame.colour, frame.depth_mm, frame.camera.intrinsics, o.baseline);
-        found.insert(found.end(), d.begin(), d.end());
-      }
-      for (const auto& m : ppfs) {
-        const auto d = m->detect(frame.depth_mm, frame.camera.intrinsics, o.baseline);
-        found.insert(found.end(), d.begin(), d.end());
-      }
-      times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-      for (const auto& d : found) rows.push_back({frame.scene_id, frame.im_id, d.obj_id, d.score, d.cam_from_model, times.back()});
-      progress.report(o.method, static_cast<long>(f + 1), static_cast<long>(frames.size()));
-    }
-    writeResultsCsv(o.out, rows);
-    std::sort(times.begin(), times.end());
-    std::printf("\n%zu frames, %zu detections written to %s; median %.3f s per frame\n", times.size(), rows.size(), o.out.c_str(),
-                times.empty() ? 0.0 : times[times.size() / 2]);
+    o.job.label = o.method;
+    const FrameJobSummary summary =
+        runFrameJob(*dataset, selectFrames(*dataset, o.frames), o.job, &progress, [&](const Frame& frame, ProgressSink*) {
+          const auto start = std::chrono::steady_clock::now();
+          std::vector<baselines::BaselineDetection> found;
+          for (const auto& m : linemods) {
+            const auto d = m->detect(frame.colour, frame.depth_mm, frame.camera.intrinsics, o.baseline);
+            found.insert(found.end(), d.begin(), d.end());
+          }
+          for (const auto& m : ppfs) {
+            const auto d = m->detect(frame.depth_mm, frame.camera.intrinsics, o.baseline);
+            found.insert(found.end(), d.begin(), d.end());
+          }
+          // The BOP convention: the time column is the whole image's time for all objects.
+          const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          for (const auto& d : found) rows.push_back({frame.scene_id, frame.im_id, d.obj_id, d.score, d.cam_from_model, seconds});
+        });
+    writeResultsCsv(o.out, rows);  // atomic: complete for the frames done, however the run ended
+    return reportFrameJob(summary, o.out, rows.size());
   } catch (const Cancelled&) {
-    std::fprintf(stderr, "\ncancelled: no results written\n");
+    // Cancelled while the templates or models were being built: no frame was done yet.
+    std::fprintf(stderr, "\ncancelled before any frame: no results written\n");
     return 130;
   }
-  return 0;
 }
 
 }  // namespace
@@ -88,8 +83,7 @@ std::function<int()> addBaselineCommand(CLI::App& app) {
   cmd->add_option("--dataset", o->dataset, "BOP dataset")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--obj-id", o->obj_ids, "object id(s) to detect")->required();
   cmd->add_option("--out", o->out, "results CSV (scene_id,im_id,obj_id,score,R,t,time)")->required();
-  cmd->add_option("--scenes", o->scenes, "scene ids to run (default: all)");
-  cmd->add_option("--frames", o->max_frames, "at most this many frames per scene (0: all)")->capture_default_str();
+  addFrameJobFlags(cmd, &o->frames, &o->job);
   cmd->add_option("--detections", o->baseline.max_detections, "detections per frame and object")->capture_default_str();
   cmd->add_option("--min-consistency", o->baseline.min_consistency, "depth-consistency a pose needs to be kept")->capture_default_str();
   cmd->add_flag("--no-icp", o->no_icp, "skip the ICP refinement");

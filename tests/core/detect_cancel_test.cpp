@@ -98,12 +98,12 @@ TEST(DetectCommand, AFrameOfAnotherSizeStopsTheRunOrIsSkippedWithKeepGoing) {
   std::string text;
   EXPECT_EQ(run("", dir / "stopped.csv", &text), 2);
   EXPECT_NE(text.find(bad_depth.string()), std::string::npos) << text;
-  EXPECT_NE(text.find("stopped at scene 0 image 1"), std::string::npos) << text;
+  EXPECT_NE(text.find("error: scene 0 image 1"), std::string::npos) << text;
   ASSERT_TRUE(fs::exists(dir / "stopped.csv"));  // frame 0's results, complete
   EXPECT_EQ(imagesIn(dir / "stopped.csv").count(1), 0u);
   EXPECT_EQ(imagesIn(dir / "stopped.csv").count(2), 0u);
   EXPECT_EQ(run("--keep-going", dir / "kept.csv", &text), 0);
-  EXPECT_NE(text.find("skipping scene 0 image 1"), std::string::npos) << text;
+  EXPECT_NE(text.find("skipped scene 0 image 1"), std::string::npos) << text;
   EXPECT_NE(text.find("1 frame(s) skipped"), std::string::npos) << text;
   const std::set<int> kept = imagesIn(dir / "kept.csv");
   EXPECT_EQ(kept.count(1), 0u);

@@ -1,0 +1,21 @@
+#pragma once
+// The command-line side of a dataset frame job (dataset/frame_job.h), shared by `lchf detect`
+// and `lchf baseline`: the frame-selection flags and the report at the end.
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+#include "dataset/frame_job.h"
+
+namespace lchf::cli {
+
+// --scenes, --image-ids, --frames, --frame-step and --keep-going.
+void addFrameJobFlags(CLI::App* cmd, FrameSelection* selection, FrameJobOptions* options);
+
+// Prints what was skipped, why the run ended early if it did, and "N frames, R detections
+// written to OUT; median ... s per frame". The results of the frames done are in `out` either
+// way (the caller has written them). Returns the exit code: 0 when every frame was done or
+// skipped, 2 when a bad frame stopped the run, 130 when it was cancelled (Ctrl+C).
+int reportFrameJob(const FrameJobSummary& summary, const std::string& out, size_t rows);
+
+}  // namespace lchf::cli
