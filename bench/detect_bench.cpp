@@ -14,6 +14,7 @@
 #include "bench_support.h"
 #include "dataset/dataset.h"
 #include "lchf/detector.h"
+#include "lchf/detector_model.h"
 #include "lchf/pose_search.h"
 #include "lchf/forest_io.h"
 #include "lchf/train_object.h"
@@ -84,10 +85,13 @@ int main() {
     options.pose_search = pose_search;
     options.keep_trace = false;
     std::vector<double> times, descent, voting, localisation, verification, labelling, refinement;
+    const auto shared_forest = std::shared_ptr<const Forest>(std::shared_ptr<const Forest>(), &forest);  // not owned
+    const auto shared_cup = std::shared_ptr<const ObjectModel>(std::shared_ptr<const ObjectModel>(), &cup);
+    const DetectorModel prepared = prepareDetectorModel(shared_forest, verify > 0 ? shared_cup : nullptr, options);
     for (int rep = 0; rep < 2; ++rep) {
       for (size_t i = 0; i < frames.size(); ++i) {
         const auto start = std::chrono::steady_clock::now();
-        const DetectionResult r = detect(forest, modalities[i], frames[i].camera.intrinsics, options, verify > 0 ? &cup : nullptr);
+        const DetectionResult r = detect(prepared, modalities[i], frames[i].camera.intrinsics, options);
         times.push_back(seconds(start));
         descent.push_back(r.stages.descent), voting.push_back(r.stages.voting);
         localisation.push_back(r.stages.localisation), verification.push_back(r.stages.verification);
@@ -105,10 +109,10 @@ int main() {
                 1e3 * t.stages.labelling, 1e3 * t.stages.refinement);
   };
   const double features = median(feature_times);
-  // The pose search's table is built once per object and process (the first detection that
-  // needs it): timed apart, so it does not sit in the medians.
+  // The pose search's table is loaded (or built, the first time) once per object and run, when
+  // the object is prepared: timed apart, so it does not sit in the medians.
   const auto table_start = std::chrono::steady_clock::now();
-  const auto table = poseSearchTableFor(cup);
+  const auto table = loadOrBuildPoseSearchTable(cup);
   const double table_seconds = seconds(table_start);
   const Timing full_run = run(full, 10, 0), verified_run = run(full, 10, 5), fast_run = run(fast, 0, 0);
   const Timing pose_searched_run = run(full, 10, 5, 1, 4);

@@ -96,8 +96,9 @@ class Runner {
     const detector::ModelLookup models = [&](int obj_id) { return dataset_->model(obj_id); };
     std::vector<ResultRow> rows;
     std::vector<double> times;
+    const std::vector<detector::DetectorModel> objects = detector::prepareDetectorModels(forests, models, options);
     const FrameJobSummary summary = runFrameJob(*dataset_, frames_, {}, nullptr, [&](const Frame& frame, ProgressSink*) {
-      const auto detection = detector::detectInFrame(forests, frame, options, models);
+      const auto detection = detector::detectInFrame(objects, frame, options);
       times.push_back(detection.seconds);
       for (const auto& object : detection.objects) {
         for (const auto& h : object.result.hypotheses) {

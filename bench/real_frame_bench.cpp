@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
     std::map<int, std::shared_ptr<const ObjectModel>> models;
     for (const auto& f : forests) models[f->obj_id] = dataset->model(f->obj_id);
     const ModelLookup lookup = [&](int id) { return models.at(id); };
-    for (const auto& [id, model] : models) poseSearchTableFor(*model);  // built once, outside the timings
+    // (The objects are prepared per preset below, outside the timings: the tables are built into
+    // the disk cache the first time, then loaded.)
 
     std::vector<Frame> frames;
     bench::forEachFrame(*dataset, args.frames, [&](const Frame& f) {
@@ -156,9 +157,11 @@ int main(int argc, char** argv) {
       options.keep_trace = false;  // as lchf detect runs it
       StageSamples stages;
       std::vector<double> per_frame, outside;
+      // Prepared once per run, as lchf detect does (tables from the disk cache).
+      const std::vector<DetectorModel> objects = prepareDetectorModels(forests, lookup, options);
       for (int rep = 0; rep < args.repeat; ++rep) {
         for (const Frame& f : frames) {
-          const FrameDetection d = detectInFrame(forests, f, options, lookup);
+          const FrameDetection d = detectInFrame(objects, f, options);
           per_frame.push_back(d.seconds);
           double inside = 0.0;
           for (const ObjectDetection& o : d.objects) stages.add(o.result), inside += o.result.seconds;
@@ -170,7 +173,7 @@ int main(int argc, char** argv) {
       if (linemod_per_object > 0.0) std::printf(", %.2fx cv::linemod", per_object / linemod_per_object);
       std::printf("; %.2f s per frame with %zu objects (median of %zu)\n", median(per_frame), forests.size(), per_frame.size());
       printStages(stages);
-      std::printf("      outside the stages (the modalities, once per frame, and each object's preparation): %.1f ms per frame\n",
+      std::printf("      outside the stages (the modalities, once per frame): %.1f ms per frame\n",
                   1e3 * median(outside));
     }
     rusage usage{};

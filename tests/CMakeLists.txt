@@ -62,6 +62,7 @@ add_executable(core_tests
   core/mesh_decimation_test.cpp
   core/pose_search_cache_test.cpp
   core/frame_job_test.cpp
+  core/detector_model_test.cpp
   cli/detector_flags_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_cli_flags lchf_test_support lchf_warnings GTest::gtest GTest::gmock

@@ -7,6 +7,7 @@ add_library(lchf_widgets STATIC
   image_view.cpp
   main_window.cpp
   main_window_detection.cpp
+  main_window_presentation.cpp
   background_task.cpp
   detector_form.cpp
   train_dialog.cpp

@@ -163,6 +163,15 @@ class MainWindow : public QMainWindow {
   std::map<std::pair<int, int>, std::shared_ptr<const detector::FrameDetection>> detections_;  // (scene, im)
   // Bumped whenever detections_ is cleared: results of runs started before are dropped.
   int cache_generation_ = 0;
+  // The forests' objects prepared for the current options (lchf/detector_model.h) by the first
+  // detection of a generation and kept for the next ones: a detection per frame change then
+  // loads no pose-search table.
+  std::shared_ptr<const std::vector<detector::DetectorModel>> prepared_;
+  int prepared_generation_ = -1;
+  // prepared_ when it is of the current generation, else null (the task prepares them).
+  std::shared_ptr<const std::vector<detector::DetectorModel>> currentPrepared() const;
+  // Called on the GUI thread with what a task of `generation` prepared.
+  void keepPrepared(std::shared_ptr<const std::vector<detector::DetectorModel>> objects, int generation);
   void clearDetections();
   BackgroundTask* task_ = nullptr;
   InspectorView* inspector_ = nullptr;

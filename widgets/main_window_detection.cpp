@@ -228,6 +228,7 @@ void MainWindow::updateForestList() {
 
 void MainWindow::clearDetections() {
   detections_.clear();
+  prepared_.reset();
   ++cache_generation_;
 }
 
@@ -349,13 +350,20 @@ bool MainWindow::detectFrames(int first_index, int last_index) {
   clock->start();
   QPointer<MainWindow> self = this;
   const int generation = cache_generation_;
+  const auto prepared = currentPrepared();
   return startTask(im_ids.size() == 1 ? QString("Detecting image %1").arg(im_ids[0]) : QString("Detecting %1 frames").arg(im_ids.size()),
                    [=](ProgressSink* sink) {
     std::vector<FrameRef> frames;
     for (int im_id : im_ids) frames.push_back({scene_id, im_id});
+    auto objects = prepared;
+    if (!objects) {
+      objects = std::make_shared<const std::vector<detector::DetectorModel>>(detector::prepareDetectorModels(forests, models, options));
+      QMetaObject::invokeMethod(self, [self, objects, generation] { if (self) self->keepPrepared(objects, generation); },
+                                Qt::QueuedConnection);
+    }
     // A frame that cannot be read ends the run with its error; the frames before it stay.
     const FrameJobSummary summary = runFrameJob(*dataset, frames, {.label = "frames"}, sink, [&](const Frame& frame, ProgressSink* inner) {
-      auto detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(forests, frame, options, models, inner));
+      auto detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(*objects, frame, options, inner));
       // Each frame appears as soon as it is done, not when the whole range is.
       QMetaObject::invokeMethod(self, [self, scene_id, im_id = frame.im_id, detection, clock, generation] {
         if (!self || self->cache_generation_ != generation) return;  // parameters or data changed meanwhile
@@ -369,6 +377,16 @@ bool MainWindow::detectFrames(int first_index, int last_index) {
     });
     throwUnlessComplete(summary);
   }, {});
+}
+
+std::shared_ptr<const std::vector<detector::DetectorModel>> MainWindow::currentPrepared() const {
+  return prepared_generation_ == cache_generation_ ? prepared_ : nullptr;
+}
+
+void MainWindow::keepPrepared(std::shared_ptr<const std::vector<detector::DetectorModel>> objects, int generation) {
+  if (generation != cache_generation_) return;  // the forests or the options changed meanwhile
+  prepared_ = std::move(objects);
+  prepared_generation_ = generation;
 }
 
 std::shared_ptr<const detector::FrameDetection> MainWindow::cachedDetection(int im_id) const {
@@ -466,108 +484,6 @@ void MainWindow::onTaskFinished(bool ok, bool cancelled, const QString& error) {
     showError(task_->name() + " failed: " + error);
   }
   emit taskFinished(ok, cancelled);
-}
-
-PresentationWindow* MainWindow::presentation() const { return presentation_.data(); }
-
-PresentationOptions MainWindow::presentationOptions() const {
-  PresentationOptions o;
-  o.layout = parseLayout(present_layout_->currentData().toString().toStdString());
-  return o;
-}
-
-// The frames of the current scene with their detections, taken from the cache or computed,
-// for the presentation and its export. A snapshot: it runs on the worker thread.
-struct MainWindow::SceneJob {
-  std::shared_ptr<Dataset> dataset;
-  int scene_id = 0;
-  std::vector<int> im_ids;
-  std::map<std::pair<int, int>, std::shared_ptr<const detector::FrameDetection>> cached;
-  std::vector<std::shared_ptr<const detector::Forest>> forests;
-  detector::ModelLookup models;
-  detector::DetectorOptions options;
-  QPointer<MainWindow> window;
-  int generation = 0;
-
-  // Calls use(frame, detection) for every frame with depth; new detections go to the window's
-  // cache too. A frame that cannot be read is skipped (the summary lists it); Cancel throws.
-  template <typename Use>
-  FrameJobSummary forEachFrame(ProgressSink* sink, Use&& use) const {
-    std::vector<FrameRef> frames;
-    for (int im_id : im_ids) frames.push_back({scene_id, im_id});
-    const FrameJobSummary summary =
-        runFrameJob(*dataset, frames, {.label = "frames", .keep_going = true}, sink, [&](const Frame& frame, ProgressSink* inner) {
-          const auto it = cached.find({scene_id, frame.im_id});
-          std::shared_ptr<const detector::FrameDetection> detection = it != cached.end() ? it->second : nullptr;
-          if (!detection) {
-            detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(forests, frame, options, models, inner));
-            QMetaObject::invokeMethod(window, [w = window, key = std::make_pair(scene_id, frame.im_id), detection, g = generation] {
-              if (w && w->cache_generation_ == g) w->detections_[key] = detection;
-            }, Qt::QueuedConnection);
-          }
-          use(frame, detection);
-        });
-    throwUnlessComplete(summary);
-    return summary;
-  }
-};
-
-std::optional<MainWindow::SceneJob> MainWindow::sceneJob(const QString& purpose) {
-  if (!dataset_ || image_ids_.empty() || forests_.empty()) {
-    showError(purpose + " needs a dataset and at least one forest");
-    return std::nullopt;
-  }
-  return SceneJob{dataset_, scene_id_, image_ids_, detections_, votingForests(), modelLookup(), detector_form_->options(), this,
-                  cache_generation_};
-}
-
-bool MainWindow::startPresentation() {
-  const auto job = sceneJob("Presentation");
-  if (!job) return false;
-  auto items = std::make_shared<std::vector<PresentationItem>>();
-  auto skipped = std::make_shared<std::vector<std::string>>();
-  return startTask("Preparing presentation", [job = *job, items, skipped](ProgressSink* sink) {
-    *skipped = job.forEachFrame(sink, [&](Frame frame, std::shared_ptr<const detector::FrameDetection> detection) {
-      items->push_back({std::move(frame), std::move(detection)});
-    }).skipped;
-  }, [this, items, skipped, models = job->models, ids = job->dataset->objectIds()] {
-    showSkippedFrames(*skipped);
-    if (presentation_) presentation_->close();
-    presentation_ = new PresentationWindow(std::move(*items), models, ids, presentationOptions(), present_fps_->value());
-    presentation_->showFullScreen();
-    presentation_->setPlaying(true);
-  });
-}
-
-bool MainWindow::exportPresentation(const QString& path) {
-  const auto job = sceneJob("Export");
-  if (!job) return false;
-  const auto ids = dataset_->objectIds();
-  const PresentationOptions look = presentationOptions();
-  const double fps = present_fps_->value();
-  const std::string out = path.toStdString();
-  auto skipped = std::make_shared<std::vector<std::string>>();
-  return startTask("Exporting " + QFileInfo(path).fileName(), [job = *job, ids, look, fps, out, skipped](ProgressSink* sink) {
-    SequenceWriter writer(out, fps);  // removes its temporary unless finished
-    *skipped = job.forEachFrame(sink, [&](const Frame& frame, const std::shared_ptr<const detector::FrameDetection>& detection) {
-      writer.write(composePresentationFrame(frame, *detection, job.models, ids, look));
-    }).skipped;
-    writer.finish();
-  }, [this, path, skipped] {
-    statusBar()->showMessage("Wrote " + path);
-    showSkippedFrames(*skipped);
-  });
-}
-
-void MainWindow::showSkippedFrames(const std::vector<std::string>& skipped) {
-  if (skipped.empty()) return;
-  QString all;
-  for (const std::string& why : skipped) all += (all.isEmpty() ? "" : "\n") + QString::fromStdString(why);
-  statusBar()->showMessage(QString("%1 frame(s) left out (%2%3)")
-                               .arg(skipped.size())
-                               .arg(QString::fromStdString(skipped.front()))
-                               .arg(skipped.size() > 1 ? "; more in the tooltip" : ""));
-  statusBar()->setToolTip(all);
 }
 
 bool MainWindow::exportTrace(const QString& dir) {

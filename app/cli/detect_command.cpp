@@ -40,6 +40,8 @@ int runDetect(DetectOptions& o) {
   const detector::ModelLookup models = [&](int obj_id) {
     return dataset->modelsInfo().count(obj_id) ? dataset->model(obj_id) : nullptr;
   };
+  // Each object prepared once for the run (its pose-search table from the disk cache).
+  const std::vector<detector::DetectorModel> objects = detector::prepareDetectorModels(forests, models, o.detector);
   std::vector<ResultRow> rows;
   ProgressBar progress;
   const FrameJobSummary summary =
@@ -47,7 +49,7 @@ int runDetect(DetectOptions& o) {
         // Ctrl+C stops within the frame, between its objects and rounds, not only between
         // frames; the detector's own stages stay off the frame bar.
         CancellationOf cancellation(sink);
-        const detector::FrameDetection detection = detector::detectInFrame(forests, frame, o.detector, models, &cancellation);
+        const detector::FrameDetection detection = detector::detectInFrame(objects, frame, o.detector, &cancellation);
         for (const detector::ObjectDetection& object : detection.objects) {
           for (const auto& h : object.result.hypotheses) {
             // The BOP convention: the time column is the whole image's time for all objects.

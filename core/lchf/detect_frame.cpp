@@ -12,8 +12,15 @@ bool sameModalities(const ModalityOptions& a, const ModalityOptions& b) {
          a.normal_max_jump_mm == b.normal_max_jump_mm && a.spread_t == b.spread_t;
 }
 
-FrameDetection detectInFrame(const std::vector<std::shared_ptr<const Forest>>& forests, const Frame& frame,
-                             const DetectorOptions& options, const ModelLookup& models, ProgressSink* progress) {
+std::vector<DetectorModel> prepareDetectorModels(const std::vector<std::shared_ptr<const Forest>>& forests,
+                                                 const ModelLookup& models, const DetectorOptions& options) {
+  std::vector<DetectorModel> prepared;
+  for (const auto& forest : forests) prepared.push_back(prepareDetectorModel(forest, models ? models(forest->obj_id) : nullptr, options));
+  return prepared;
+}
+
+FrameDetection detectInFrame(const std::vector<DetectorModel>& objects, const Frame& frame, const DetectorOptions& options,
+                             ProgressSink* progress) {
   if (!frame.hasDepth()) {
     throw std::invalid_argument("scene " + std::to_string(frame.scene_id) + " image " + std::to_string(frame.im_id) +
                                 " has no depth image; the detector needs RGB-D");
@@ -21,9 +28,9 @@ FrameDetection detectInFrame(const std::vector<std::shared_ptr<const Forest>>& f
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::pair<ModalityOptions, Modalities>> computed;
   FrameDetection out;
-  for (size_t k = 0; k < forests.size(); ++k) {
-    reportProgress(progress, "detecting objects", static_cast<long>(k), static_cast<long>(forests.size()));
-    const Forest& forest = *forests[k];
+  for (size_t k = 0; k < objects.size(); ++k) {
+    reportProgress(progress, "detecting objects", static_cast<long>(k), static_cast<long>(objects.size()));
+    const Forest& forest = *objects[k].forest;
     const Modalities* modalities = nullptr;
     for (const auto& [settings, m] : computed) {
       if (sameModalities(settings, forest.modalities)) modalities = &m;
@@ -32,9 +39,18 @@ FrameDetection detectInFrame(const std::vector<std::shared_ptr<const Forest>>& f
       computed.emplace_back(forest.modalities, computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, forest.modalities));
       modalities = &computed.back().second;
     }
-    const auto model = models ? models(forest.obj_id) : nullptr;
-    out.objects.push_back({forest.obj_id, detect(forest, *modalities, frame.camera.intrinsics, options, model.get(), progress)});
+    out.objects.push_back({forest.obj_id, detect(objects[k], *modalities, frame.camera.intrinsics, options, progress)});
   }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+FrameDetection detectInFrame(const std::vector<std::shared_ptr<const Forest>>& forests, const Frame& frame,
+                             const DetectorOptions& options, const ModelLookup& models, ProgressSink* progress) {
+  if (!frame.hasDepth()) return detectInFrame(std::vector<DetectorModel>{}, frame, options, progress);  // its error
+  const auto start = std::chrono::steady_clock::now();
+  FrameDetection out = detectInFrame(prepareDetectorModels(forests, models, options), frame, options, progress);
+  // The preparation is part of this frame's time.
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

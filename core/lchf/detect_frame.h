@@ -9,6 +9,7 @@
 
 #include "dataset/dataset.h"
 #include "lchf/detector.h"
+#include "lchf/detector_model.h"
 
 namespace lchf::detector {
 
@@ -25,7 +26,16 @@ struct FrameDetection {
 // Returns the mesh of an object, or nullptr when it is unknown (then no verification).
 using ModelLookup = std::function<std::shared_ptr<const ObjectModel>(int obj_id)>;
 
-// `frame` must have depth (std::invalid_argument otherwise). Checks `progress` between forests.
+// Each forest with its object's mesh (from `models`; none: no verification), prepared for
+// `options` once: what a run over many frames passes to detectInFrame.
+std::vector<DetectorModel> prepareDetectorModels(const std::vector<std::shared_ptr<const Forest>>& forests,
+                                                 const ModelLookup& models, const DetectorOptions& options);
+
+// `frame` must have depth (std::invalid_argument otherwise). Checks `progress` between objects.
+FrameDetection detectInFrame(const std::vector<DetectorModel>& objects, const Frame& frame, const DetectorOptions& options,
+                             ProgressSink* progress = nullptr);
+
+// The same, preparing the objects for this one frame.
 FrameDetection detectInFrame(const std::vector<std::shared_ptr<const Forest>>& forests, const Frame& frame,
                              const DetectorOptions& options, const ModelLookup& models,
                              ProgressSink* progress = nullptr);

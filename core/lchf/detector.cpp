@@ -14,18 +14,17 @@
 
 #include "geometry/quaternions.h"
 #include "lchf/candidate_verification.h"
+#include "lchf/detector_model.h"
 #include "lchf/hypothesis_finishing.h"
 #include "lchf/packed_tree.h"
 #include "lchf/patch_probe.h"
 #include "lchf/pose_search.h"
-#include "lchf/near_symmetry.h"
 #include "lchf/training_data.h"
 #include "lchf/verification.h"
 #include "lchf/vote_kernels.h"
 #include "lchf/vote_peaks.h"
 #include "lchf/vote_cache.h"
 #include "lchf/votes.h"
-#include "model/mesh_decimation.h"
 #include "render/rasterizer.h"
 #include "util/stopwatch.h"
 
@@ -37,9 +36,10 @@ using namespace detail;
 
 class Inference {
  public:
-  Inference(const Forest& forest, const Modalities& image, const Intrinsics& k, const DetectorOptions& options,
-            const ObjectModel* model)
-      : forest_(forest), image_(image), k_(k), options_(options), model_(model), rng_(options.seed),
+  Inference(const DetectorModel& prepared, const Modalities& image, const Intrinsics& k, const DetectorOptions& options)
+      : forest_(*prepared.forest), image_(image), k_(k), options_(options), model_(prepared.mesh.get()),
+        render_mesh_(prepared.render_mesh.get()), search_table_(prepared.search_table),
+        candidate_turns_(prepared.candidate_turns), rng_(options.seed),
         rotation_kernel_(options.rotation_bandwidth_deg * M_PI / 180.0), rotations_(options.in_plane_search) {
     // The ray frame's x and y are the image's (x right, y down, z along the ray): the turn by
     // +angle about z is the image turn PackedTemplate applies.
@@ -47,27 +47,8 @@ class Inference {
       turns_.emplace_back(Eigen::AngleAxisf(static_cast<float>(2.0 * M_PI * r / rotations_), Eigen::Vector3f::UnitZ()));
     Workspace& w = threadWorkspace();
     std::swap(cache_, w.cache), std::swap(maps_, w.maps);
-    if (model_ != nullptr && options_.verify_rotations > 0 && options_.pose_search > 0) search_table_ = poseSearchTableFor(*model_);
-    if (model_ != nullptr && options_.verify_rotations > 0) {
-      // A mesh of at most kCoarseMeshFaces triangles is rendered as it is: it is as coarse as
-      // the copy would be (the bundled procedural objects, whose colours change sharply from
-      // face to face, would lose them to the clustering).
-      constexpr size_t kCoarseMeshFaces = 5000;
-      if (options_.render_cell > 0.0 && model_->faces.size() > kCoarseMeshFaces) {
-        coarse_mesh_ = clusterVertices(*model_, options_.render_cell * forest_.diameter_mm);
-        render_mesh_ = &coarse_mesh_;
-      } else {
-        render_mesh_ = model_;
-      }
+    if (prepared.verification) {
       verifier_.emplace(*render_mesh_, image_, k_, forest_.modalities, options_.verify_tolerance_mm, forest_.centre_in_model);
-      if (options_.axis_turns > 1) {
-        if (const std::optional<RevolutionAxis> axis = revolutionAxisFor(*model_)) {
-          for (int t = 1; t < options_.axis_turns; ++t) candidate_turns_.push_back(turnAbout(*axis, 2.0 * M_PI * t / options_.axis_turns));
-        }
-      }
-      if (options_.quarter_turns) {
-        for (const Rigid3d& turn : principalQuarterTurns(*model_)) candidate_turns_.push_back(turn);
-      }
     }
   }
   ~Inference() {
@@ -536,10 +517,9 @@ class Inference {
   const ObjectModel* model_;
   // What the verification renders: the mesh, or with DetectorOptions::render_cell its coarse copy.
   const ObjectModel* render_mesh_ = nullptr;
-  ObjectModel coarse_mesh_;
-  std::optional<CandidateVerifier> verifier_;  // with the verification
   std::shared_ptr<const PoseSearchTable> search_table_;  // with DetectorOptions::pose_search
-  std::vector<Rigid3d> candidate_turns_;  // model_from_model: DetectorOptions::axis_turns, quarter_turns
+  const std::vector<Rigid3d>& candidate_turns_;  // model_from_model: DetectorOptions::axis_turns, quarter_turns
+  std::optional<CandidateVerifier> verifier_;  // with the verification
   bool verify_now_ = false;
   std::mt19937_64 rng_;
   RotationKernel rotation_kernel_;
@@ -576,13 +556,26 @@ void updateLeafForegroundProbabilities(const std::vector<int>& leaf_of_patch, co
   }
 }
 
+DetectionResult detect(const DetectorModel& model, const Modalities& image, const Intrinsics& intrinsics,
+                       const DetectorOptions& options, ProgressSink* progress) {
+  if (std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
+  if (model.forest == nullptr) throw std::invalid_argument("detection needs a forest");
+  if (std::string e = model.mismatch(options); !e.empty())
+    throw std::invalid_argument("the detector model was prepared for other options (" + e + "): prepare it again");
+  if (image.depth_mm.empty()) throw std::invalid_argument("detection needs a depth image");
+  Inference inference(model, image, intrinsics, options);
+  inference.progress_ = progress;
+  return inference.run();
+}
+
 DetectionResult detect(const Forest& forest, const Modalities& image, const Intrinsics& intrinsics,
                        const DetectorOptions& options, const ObjectModel* model, ProgressSink* progress) {
   if (std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
-  if (image.depth_mm.empty()) throw std::invalid_argument("detection needs a depth image");
-  Inference inference(forest, image, intrinsics, options, model);
-  inference.progress_ = progress;
-  return inference.run();
+  // Non-owning: the caller keeps the forest and the mesh alive for the call.
+  const DetectorModel prepared = prepareDetectorModel(std::shared_ptr<const Forest>(std::shared_ptr<const Forest>(), &forest),
+                                                      model == nullptr ? nullptr : std::shared_ptr<const ObjectModel>(std::shared_ptr<const ObjectModel>(), model),
+                                                      options);
+  return detect(prepared, image, intrinsics, options, progress);
 }
 
 }  // namespace lchf::detector

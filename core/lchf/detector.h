@@ -170,6 +170,8 @@ void updateLeafForegroundProbabilities(const std::vector<int>& leaf_of_patch, co
 
 // `image` holds the frame's modalities (computeModalities with the forest's options) and depth.
 // `model` (optional) enables the rotation verification of DetectorOptions::verify_rotations.
+// Prepares the object for each call (lchf/detector_model.h); to detect in many frames, prepare
+// it once and call the DetectorModel overload.
 // `progress` (optional) is told of each round and can cancel between rounds (throws Cancelled).
 DetectionResult detect(const Forest& forest, const Modalities& image, const Intrinsics& intrinsics,
                        const DetectorOptions& options, const ObjectModel* model = nullptr, ProgressSink* progress = nullptr);

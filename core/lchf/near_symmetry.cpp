@@ -5,8 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
 #include <random>
 #include <stdexcept>
 
@@ -170,13 +168,8 @@ RevolutionAxis bestRevolutionAxis(const ObjectModel& model) {
 }
 
 std::optional<RevolutionAxis> revolutionAxisFor(const ObjectModel& model) {
-  static std::mutex mutex;
-  static std::map<uint64_t, std::optional<RevolutionAxis>> axes;
   const uint64_t key = meshFingerprint(model);
-  std::lock_guard<std::mutex> lock(mutex);
-  auto found = axes.find(key);
-  if (found != axes.end()) return found->second;
-  // Then the disk cache (lchf/revolution_axis_cache.h), then the fit, which is saved.
+  // The disk cache (lchf/revolution_axis_cache.h), else the fit, which is saved there.
   const std::filesystem::path dir = poseSearchCacheDir();
   const std::optional<RevolutionAxis> axis = loadOrBuildOnDisk<std::optional<RevolutionAxis>>(
       dir.empty() ? std::filesystem::path() : revolutionAxisCacheFile(dir, key),
@@ -192,7 +185,6 @@ std::optional<RevolutionAxis> revolutionAxisFor(const ObjectModel& model) {
         return best;
       },
       [&](const std::filesystem::path& file, const std::optional<RevolutionAxis>& fitted) { saveRevolutionAxis(file, fitted, key); });
-  axes.emplace(key, axis);
   return axis;
 }
 

@@ -39,7 +39,8 @@ struct RevolutionAxis {
 RevolutionAxis bestRevolutionAxis(const ObjectModel& model);
 
 // The axis when at least kRevolutionMinSurfaceFraction of the surface turns about it; else none.
-// Built on first use per mesh content and kept for the process. Thread-safe.
+// From the disk cache (keyed by the mesh's content), else fitted and saved there; nothing is kept
+// in memory (the caller keeps it: lchf/detector_model.h).
 inline constexpr double kRevolutionMinSurfaceFraction = 0.7;
 std::optional<RevolutionAxis> revolutionAxisFor(const ObjectModel& model);
 

@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -216,21 +214,15 @@ int nearestView(const PoseSearchTable& table, const Eigen::Matrix3f& cam_from_mo
   return best;
 }
 
-std::shared_ptr<const PoseSearchTable> poseSearchTableFor(const ObjectModel& model) {
-  static std::mutex mutex;
-  static std::map<uint64_t, std::shared_ptr<const PoseSearchTable>> tables;
+std::shared_ptr<const PoseSearchTable> loadOrBuildPoseSearchTable(const ObjectModel& model) {
   const uint64_t key = meshFingerprint(model);
-  std::lock_guard<std::mutex> lock(mutex);  // built under the lock: two detections of one object wait for one build
-  auto& slot = tables[key];
-  if (slot) return slot;
-  // Then the disk cache (lchf/pose_search_cache.h), then a build, which is saved for the next process.
+  // The disk cache (lchf/pose_search_cache.h), else a build, which is saved for the next time.
   const std::filesystem::path dir = poseSearchCacheDir();
-  slot = std::make_shared<const PoseSearchTable>(loadOrBuildOnDisk<PoseSearchTable>(
+  return std::make_shared<const PoseSearchTable>(loadOrBuildOnDisk<PoseSearchTable>(
       dir.empty() ? std::filesystem::path() : poseSearchCacheFile(dir, key),
       [&](const std::filesystem::path& file) { return loadPoseSearchTable(file, key); },
       [&] { return buildPoseSearchTable(model); },
       [&](const std::filesystem::path& file, const PoseSearchTable& table) { savePoseSearchTable(file, table, key); }));
-  return slot;
 }
 
 namespace {

@@ -42,7 +42,7 @@ struct PoseSearchTable {
 };
 
 struct PoseSearchOptions {
-  // The table's (buildPoseSearchTable; poseSearchTableFor always builds with these defaults):
+  // The table's (buildPoseSearchTable; loadOrBuildPoseSearchTable always builds with these defaults):
   int view_level = 3;          // icosahedron subdivisions: 642 directions (~8 degrees apart)
   int coarse_view_level = 2;   // of which the coarse pass tries 162 (~17 degrees apart)
   int fine_points = 300;       // surface points per view (the refinement's; its coarse scales a third)
@@ -88,9 +88,11 @@ struct SearchedPose {
 // Renders the views (deterministic). Throws std::invalid_argument for an empty mesh.
 PoseSearchTable buildPoseSearchTable(const ObjectModel& model, const PoseSearchOptions& options = {});
 
-// The table of a mesh, built on first use and kept for the process (keyed by the mesh's
-// content, not its address), and on disk for the next ones (lchf/pose_search_cache.h). Thread-safe.
-std::shared_ptr<const PoseSearchTable> poseSearchTableFor(const ObjectModel& model);
+// The table of a mesh from the disk cache (keyed by the mesh's content, not its address;
+// lchf/pose_search_cache.h), else built and saved there. Nothing is kept in memory: the caller
+// keeps it (lchf/detector_model.h). Safe to call from several threads and processes (the cache
+// file is written atomically).
+std::shared_ptr<const PoseSearchTable> loadOrBuildPoseSearchTable(const ObjectModel& model);
 
 // The view that saw the object from where the camera sees it at this pose (camera frame): the
 // one whose camera axis (model frame) is nearest the ray to the centre (model frame).

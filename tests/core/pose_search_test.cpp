@@ -54,14 +54,19 @@ TEST(PoseSearch, EmptyMeshIsRejected) {
   EXPECT_THROW(buildPoseSearchTable(ObjectModel{}), std::invalid_argument);
 }
 
-TEST(PoseSearch, TablesAreSharedByMeshContent) {
+TEST(PoseSearch, TablesAreCachedByMeshContent) {
   const ObjectModel cup = synth::bundledObject(1).model;
   const ObjectModel copy = cup;  // another address, the same mesh
   ObjectModel moved = cup;
   for (Eigen::Vector3f& v : moved.vertices) v.x() += 1.0f;
-  const auto a = poseSearchTableFor(cup), b = poseSearchTableFor(copy), c = poseSearchTableFor(moved);
-  EXPECT_EQ(a.get(), b.get());
-  EXPECT_NE(a.get(), c.get());
+  const auto a = loadOrBuildPoseSearchTable(cup), b = loadOrBuildPoseSearchTable(copy), c = loadOrBuildPoseSearchTable(moved);
+  // Nothing is kept in memory: each call gives its own table, the same for the same content.
+  EXPECT_NE(a.get(), b.get());
+  ASSERT_EQ(a->views.size(), b->views.size());
+  ASSERT_FALSE(a->views.empty());
+  EXPECT_EQ(a->views[3].points, b->views[3].points);
+  ASSERT_EQ(a->views.size(), c->views.size());
+  EXPECT_NE(a->views[3].points, c->views[3].points);  // the moved mesh's own table
 }
 
 TEST(PoseSearch, AgreementCountsSurfaceForOccludersNeitherAndSeeingThroughAgainst) {
@@ -105,7 +110,7 @@ TEST(PoseSearch, AgreementCountsSurfaceForOccludersNeitherAndSeeingThroughAgains
 
 TEST(PoseSearch, FindsAnAwkwardPoseFromAPeakOffItsCentre) {
   const ObjectModel cup = synth::bundledObject(1).model;
-  const auto table = poseSearchTableFor(cup);
+  const auto table = loadOrBuildPoseSearchTable(cup);
   const Eigen::Vector3d centre(40, 30, 750);
   const Rigid3d truth = poseAt(cup, awkwardRotation(), centre);
   const Modalities scene = sceneWith(cup, truth);
@@ -139,7 +144,7 @@ TEST(PoseSearch, FindsAnAwkwardPoseFromAPeakOffItsCentre) {
 
 TEST(PoseSearch, RefinementConvergesFromASmallError) {
   const ObjectModel carton = synth::bundledObject(2).model;
-  const auto table = poseSearchTableFor(carton);
+  const auto table = loadOrBuildPoseSearchTable(carton);
   const Eigen::Vector3d centre(-60, 20, 800);
   const Rigid3d truth = poseAt(carton, awkwardRotation(), centre);
   const Modalities scene = sceneWith(carton, truth);

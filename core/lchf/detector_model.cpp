@@ -1,0 +1,62 @@
+#include "lchf/detector_model.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "lchf/near_symmetry.h"
+#include "model/mesh_decimation.h"
+
+namespace lchf::detector {
+namespace {
+
+// A mesh of at most this many triangles is rendered as it is: it is as coarse as the copy would
+// be (the bundled procedural objects, whose colours change sharply from face to face, would lose
+// them to the clustering).
+constexpr size_t kCoarseMeshFaces = 5000;
+
+bool verifies(const ObjectModel* mesh, const DetectorOptions& o) { return mesh != nullptr && o.verify_rotations > 0; }
+
+}  // namespace
+
+std::string DetectorModel::mismatch(const DetectorOptions& o) const {
+  if (verification != verifies(mesh.get(), o)) return "verification (verify_rotations)";
+  if (!verification) return "";
+  if (pose_search != (o.pose_search > 0)) return "pose_search";
+  if (render_cell != o.render_cell) return "render_cell";
+  if (axis_turns != (o.axis_turns > 1 ? o.axis_turns : 0)) return "axis_turns";
+  if (quarter_turns != o.quarter_turns) return "quarter_turns";
+  return "";
+}
+
+DetectorModel prepareDetectorModel(std::shared_ptr<const Forest> forest, std::shared_ptr<const ObjectModel> mesh,
+                                   const DetectorOptions& options) {
+  if (forest == nullptr) throw std::invalid_argument("prepareDetectorModel: no forest");
+  if (std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
+  DetectorModel m;
+  m.forest = std::move(forest);
+  m.mesh = std::move(mesh);
+  m.verification = verifies(m.mesh.get(), options);
+  if (!m.verification) return m;
+  const ObjectModel& model = *m.mesh;
+  m.pose_search = options.pose_search > 0;
+  m.render_cell = options.render_cell;
+  m.axis_turns = options.axis_turns > 1 ? options.axis_turns : 0;
+  m.quarter_turns = options.quarter_turns;
+  if (m.pose_search) m.search_table = loadOrBuildPoseSearchTable(model);
+  if (options.render_cell > 0.0 && model.faces.size() > kCoarseMeshFaces) {
+    m.render_mesh = std::make_shared<const ObjectModel>(clusterVertices(model, options.render_cell * m.forest->diameter_mm));
+  } else {
+    m.render_mesh = m.mesh;
+  }
+  if (m.axis_turns > 1) {
+    if (const std::optional<RevolutionAxis> axis = revolutionAxisFor(model)) {
+      for (int t = 1; t < m.axis_turns; ++t) m.candidate_turns.push_back(turnAbout(*axis, 2.0 * M_PI * t / m.axis_turns));
+    }
+  }
+  if (m.quarter_turns) {
+    for (const Rigid3d& turn : principalQuarterTurns(model)) m.candidate_turns.push_back(turn);
+  }
+  return m;
+}
+
+}  // namespace lchf::detector
