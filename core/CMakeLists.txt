@@ -30,7 +30,7 @@ lchf_core_folder(model
   PUBLIC_LIBS Eigen3::Eigen
   PRIVATE_LIBS assimp::assimp)
 lchf_core_folder(dataset
-  SOURCES dataset/json_fields.cpp dataset/bop_json.cpp dataset/images.cpp dataset/dataset.cpp dataset/results_csv.cpp dataset/add_model.cpp dataset/frame_job.cpp
+  SOURCES dataset/json_fields.cpp dataset/bop_json.cpp dataset/images.cpp dataset/dataset.cpp dataset/results_csv.cpp dataset/add_model.cpp dataset/frame_job.cpp dataset/frame_list.cpp dataset/results_merge.cpp
   DEPENDS model geometry
   PUBLIC_LIBS nlohmann_json::nlohmann_json opencv_core
   PRIVATE_LIBS opencv_imgcodecs opencv_imgproc)

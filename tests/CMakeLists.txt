@@ -27,7 +27,7 @@ add_executable(core_tests
   core/synth_real_test.cpp
   core/real_rgbd_test.cpp
   core/bad_input_regression_test.cpp
-  core/detect_cancel_test.cpp
+  core/detect_command_test.cpp
   core/detector_presets_test.cpp
   core/visibility_test.cpp
   core/viewpoints_test.cpp
@@ -63,6 +63,7 @@ add_executable(core_tests
   core/pose_search_cache_test.cpp
   core/frame_job_test.cpp
   core/detector_model_test.cpp
+  core/results_merge_test.cpp
   cli/detector_flags_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_cli_flags lchf_test_support lchf_warnings GTest::gtest GTest::gmock

@@ -64,7 +64,7 @@ int runBaseline(BaselineCommandOptions& o) {
           const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           for (const auto& d : found) rows.push_back({frame.scene_id, frame.im_id, d.obj_id, d.score, d.cam_from_model, seconds});
         });
-    writeResultsCsv(o.out, rows);  // atomic: complete for the frames done, however the run ended
+    writeRunResults(o.out, rows, summary, o.frames);  // atomic: complete for the frames done, however the run ended
     return reportFrameJob(summary, o.out, rows.size());
   } catch (const Cancelled&) {
     // Cancelled while the templates or models were being built: no frame was done yet.

@@ -15,5 +15,6 @@ std::function<int()> addDetectCommand(CLI::App& app);
 std::function<int()> addEvalCommand(CLI::App& app);
 std::function<int()> addModelsCommand(CLI::App& app);
 std::function<int()> addBaselineCommand(CLI::App& app);
+std::function<int()> addMergeCommand(CLI::App& app);
 
 }  // namespace lchf::cli

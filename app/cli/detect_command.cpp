@@ -63,7 +63,7 @@ int runDetect(DetectOptions& o) {
           }
         }
       });
-  writeResultsCsv(o.out, rows);  // atomic: complete for the frames done, however the run ended
+  writeRunResults(o.out, rows, summary, o.frames);  // atomic: complete for the frames done, however the run ended
   return reportFrameJob(summary, o.out, rows.size());
 }
 

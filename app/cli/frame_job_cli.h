@@ -6,11 +6,19 @@
 #include <string>
 
 #include "dataset/frame_job.h"
+#include "dataset/results_csv.h"
 
 namespace lchf::cli {
 
-// --scenes, --image-ids, --frames, --frame-step and --keep-going.
+// --scenes, --image-ids, --frames, --frame-step and --shard (of `selection`).
+void addFrameSelectionFlags(CLI::App* cmd, FrameSelection* selection);
+// The selection's flags and --keep-going.
 void addFrameJobFlags(CLI::App* cmd, FrameSelection* selection, FrameJobOptions* options);
+
+// The results CSV (atomic) and beside it the frame list of the run (dataset/frame_list.h),
+// which `lchf merge` checks shards against.
+void writeRunResults(const std::string& out, const std::vector<ResultRow>& rows, const FrameJobSummary& summary,
+                     const FrameSelection& selection);
 
 // Prints what was skipped, why the run ended early if it did, and "N frames, R detections
 // written to OUT; median ... s per frame". The results of the frames done are in `out` either

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   actions.push_back(lchf::cli::addEvalCommand(app));
   actions.push_back(lchf::cli::addModelsCommand(app));
   actions.push_back(lchf::cli::addBaselineCommand(app));
+  actions.push_back(lchf::cli::addMergeCommand(app));
   CLI11_PARSE(app, argc, argv);
   try {
     for (const auto& action : actions) {

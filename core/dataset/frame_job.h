@@ -23,11 +23,22 @@ struct FrameSelection {
   std::vector<int> image_ids = {};  // empty: every image of a scene
   int max_frames = 0;          // per scene (after the step and the image ids); 0: all
   int frame_step = 1;          // every n-th image of a scene
+  // A split of the run (--shard K/N): of the frames selected above, in order, this run does
+  // frame i when i % N == K - 1. The N shards together do exactly the unsharded run's frames,
+  // each as many as the others within one.
+  int shard_index = 1;  // K, 1 to N
+  int shard_count = 1;  // N
 };
 
+// "K/N", or "slurm": K and N from a Slurm job array's environment (SLURM_ARRAY_TASK_ID minus
+// SLURM_ARRAY_TASK_MIN, plus 1; SLURM_ARRAY_TASK_COUNT). Sets `selection`'s shard; "" or what
+// is wrong with `text` (or with the environment).
+std::string parseShard(const std::string& text, FrameSelection* selection);
+
 // The selected frames, scene by scene in the order given (the dataset's when none is), images
-// in id order. Throws std::invalid_argument for a step below 1 or a negative frame count and
-// DataError for a scene the dataset does not have.
+// in id order, then this shard's of them. Throws std::invalid_argument for a step below 1, a
+// negative frame count or a shard outside 1..N, and DataError for a scene the dataset does not
+// have.
 std::vector<FrameRef> selectFrames(const Dataset& dataset, const FrameSelection& selection);
 
 struct FrameJobOptions {
@@ -41,6 +52,7 @@ struct FrameJobSummary {
   std::vector<FrameRef> done;        // frames the work ran on, in order
   std::vector<double> seconds;       // the work's wall time on each done frame
   std::vector<std::string> skipped;  // "scene S image I: why", one per skipped frame
+  std::vector<FrameRef> skipped_frames;  // the same frames
   std::string stopped;               // the error that ended the run early ("" when none did)
   bool cancelled = false;
   bool complete() const { return stopped.empty() && !cancelled; }

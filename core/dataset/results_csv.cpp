@@ -1,5 +1,7 @@
 #include "dataset/results_csv.h"
 
+#include <cctype>
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -10,7 +12,7 @@
 namespace lchf {
 namespace {
 
-constexpr const char* kHeader = "scene_id,im_id,obj_id,score,R,t,time";
+constexpr const char* kHeader = kResultsCsvHeader;
 
 std::vector<std::string> splitOn(const std::string& s, char sep) {
   std::vector<std::string> parts;
@@ -62,7 +64,14 @@ std::vector<ResultRow> readResultsCsv(const std::filesystem::path& path) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    if (line_number == 1 && line.rfind("scene_id", 0) == 0) continue;
+    if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a byte-order mark
+    if (line_number == 1 && !line.empty() && std::isalpha(static_cast<unsigned char>(line[0]))) {
+      // A header: the BOP one, or the columns are not what the rows would be read as.
+      if (line != kHeader)
+        throw DataError(ErrorKind::kInvalidValue, path, "line 1", "the header must be '" + std::string(kHeader) + "', not '" +
+                                                                     line.substr(0, 200) + "'");
+      continue;
+    }
     const std::string entry = "line " + std::to_string(line_number);
     const std::vector<std::string> fields = splitOn(line, ',');
     if (fields.size() != 7) {
@@ -86,6 +95,22 @@ std::vector<ResultRow> readResultsCsv(const std::filesystem::path& path) {
     rows.push_back(row);
   }
   return rows;
+}
+
+std::vector<std::string> resultsCsvRowLines(const std::filesystem::path& path) {
+  std::istringstream in(readFile(path));
+  std::vector<std::string> lines;
+  std::string line;
+  int line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    if (line.empty()) continue;
+    if (line_number == 1 && std::isalpha(static_cast<unsigned char>(line[0]))) continue;  // the header
+    lines.push_back(line);
+  }
+  return lines;
 }
 
 void writeResultsCsv(const std::filesystem::path& path, const std::vector<ResultRow>& rows) {

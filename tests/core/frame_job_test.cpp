@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 
 #include "dataset/bop_layout.h"
@@ -63,6 +65,44 @@ TEST(FrameJob, SelectsByScenesImagesStepAndCount) {
   EXPECT_THROW(selectFrames(*dataset, {.frame_step = 0}), std::invalid_argument);
   EXPECT_THROW(selectFrames(*dataset, {.max_frames = -1}), std::invalid_argument);
   EXPECT_THROW(selectFrames(*dataset, {.scenes = {4711}}), DataError);
+}
+
+// N shards do exactly the unsharded frames, every frame once, as evenly as can be.
+TEST(FrameJob, ShardsSplitTheSelectionExactly) {
+  test::TempDir dir;
+  const auto dataset = fiveByTwo(dir);
+  const auto all = selectFrames(*dataset, {.frame_step = 1});
+  for (int n : {1, 2, 3, 4, 11}) {
+    std::vector<FrameRef> together;
+    for (int k = 1; k <= n; ++k) {
+      FrameSelection s;
+      ASSERT_EQ(parseShard(std::to_string(k) + "/" + std::to_string(n), &s), "");
+      const auto part = selectFrames(*dataset, s);
+      EXPECT_LE(part.size(), (all.size() + n - 1) / n) << k << "/" << n;
+      EXPECT_GE(part.size(), all.size() / n) << k << "/" << n;
+      together.insert(together.end(), part.begin(), part.end());
+    }
+    std::sort(together.begin(), together.end(), [](const FrameRef& a, const FrameRef& b) {
+      return std::make_pair(a.scene_id, a.im_id) < std::make_pair(b.scene_id, b.im_id);
+    });
+    EXPECT_EQ(together, all) << n << " shards";
+  }
+  FrameSelection s;
+  EXPECT_NE(parseShard("0/3", &s), "");
+  EXPECT_NE(parseShard("4/3", &s), "");
+  EXPECT_NE(parseShard("2of3", &s), "");
+  EXPECT_NE(parseShard("2/x", &s), "");
+  // A Slurm job array's task 7 of tasks 5-8 is shard 3/4.
+  setenv("SLURM_ARRAY_TASK_ID", "7", 1);
+  setenv("SLURM_ARRAY_TASK_COUNT", "4", 1);
+  setenv("SLURM_ARRAY_TASK_MIN", "5", 1);
+  EXPECT_EQ(parseShard("slurm", &s), "");
+  EXPECT_EQ(s.shard_index, 3);
+  EXPECT_EQ(s.shard_count, 4);
+  unsetenv("SLURM_ARRAY_TASK_ID");
+  EXPECT_NE(parseShard("slurm", &s).find("SLURM_ARRAY_TASK_ID"), std::string::npos);
+  unsetenv("SLURM_ARRAY_TASK_COUNT");
+  unsetenv("SLURM_ARRAY_TASK_MIN");
 }
 
 TEST(FrameJob, ReportsFromZeroAndRunsEveryFrameInOrder) {

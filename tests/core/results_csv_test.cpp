@@ -4,6 +4,7 @@
 
 #include "test_support.h"
 #include "util/atomic_file.h"
+#include "util/error.h"
 
 namespace lchf {
 
@@ -39,6 +40,29 @@ TEST(ResultsCsv, BadRowsNameTheLine) {
   EXPECT_DATA_ERROR(readResultsCsv(dir / "d.csv"), ErrorKind::kNonFinite, "line 1 score");
   test::writeText(dir / "e.csv", "1,2,3,0.5,3 0 0 0 1 0 0 0 1,1 2 3,0\n");
   EXPECT_DATA_ERROR(readResultsCsv(dir / "e.csv"), ErrorKind::kNotARotation, "line 1 R");
+}
+
+// A header is the BOP one or an error: columns in another order would be read as the wrong
+// fields. A byte-order mark before it is not part of it.
+TEST(ResultsCsv, AHeaderOtherThanBopsIsRefusedAndAByteOrderMarkIgnored) {
+  test::TempDir dir;
+  const std::string row = "2,8,1,0.5,1 0 0 0 1 0 0 0 1,0 0 900,0.1\n";
+  writeFileAtomically(dir / "swapped.csv", "scene_id,obj_id,im_id,score,R,t,time\n" + row);
+  try {
+    readResultsCsv(dir / "swapped.csv");
+    ADD_FAILURE() << "a swapped header was accepted";
+  } catch (const DataError& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::kInvalidValue);
+    EXPECT_NE(std::string(e.what()).find("swapped.csv"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the header must be"), std::string::npos) << e.what();
+  }
+  writeFileAtomically(dir / "bom.csv", "\xEF\xBB\xBFscene_id,im_id,obj_id,score,R,t,time\r\n" + row);
+  const auto rows = readResultsCsv(dir / "bom.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].im_id, 8);
+  // No header at all is fine (the rows start with a number).
+  writeFileAtomically(dir / "bare.csv", row);
+  EXPECT_EQ(readResultsCsv(dir / "bare.csv").size(), 1u);
 }
 
 }  // namespace lchf

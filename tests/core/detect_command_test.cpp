@@ -1,6 +1,7 @@
-// `lchf detect` on a run that does not end well: Ctrl+C stops it inside a frame (between its
-// objects and rounds), a frame that cannot be read stops it or is skipped (--keep-going); the
-// results of the frames done are written as a complete file either way.
+// `lchf detect` over a dataset: Ctrl+C stops it inside a frame (between its objects and rounds),
+// a frame that cannot be read stops it or is skipped (--keep-going), the results of the frames
+// done are written as a complete file either way; a run split into shards (--shard K/N) and put
+// back together by `lchf merge` equals the unsharded run.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -108,6 +109,66 @@ TEST(DetectCommand, AFrameOfAnotherSizeStopsTheRunOrIsSkippedWithKeepGoing) {
   const std::set<int> kept = imagesIn(dir / "kept.csv");
   EXPECT_EQ(kept.count(1), 0u);
   EXPECT_EQ(kept.count(2), 1u) << "the frame after the bad one was detected";
+}
+
+namespace {
+
+// The results' rows without the time column, in order.
+std::vector<std::string> rowsWithoutTime(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::vector<std::string> rows;
+  std::string line;
+  while (std::getline(in, line)) rows.push_back(line.substr(0, line.rfind(',')));
+  return rows;
+}
+
+int exitCode(const std::string& command, std::string* text, const fs::path& log) {
+  const int status = std::system((command + " > " + log.string() + " 2>&1").c_str());
+  std::ifstream in(log);
+  text->assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST(DetectCommand, ShardsMergeIntoTheUnshardedRunAndMergeRefusesIncompleteSets) {
+  test::TempDir dir;
+  joystickSet(dir.path(), 5, 2, 9);
+  std::string text;
+  ASSERT_EQ(WEXITSTATUS(runDetect(dir.path(), "", "--preset fast", dir / "all.csv", dir / "all.log", &text)), 0) << text;
+  const std::vector<std::string> unsharded = rowsWithoutTime(dir / "all.csv");
+  ASSERT_GT(unsharded.size(), 3u) << "the forest should find joysticks";
+  const std::string merge = std::string(LCHF_LCHF_BINARY) + " merge --dataset " + (dir / "set").string();
+  for (int n : {1, 2, 3}) {
+    std::string parts;
+    for (int k = 1; k <= n; ++k) {
+      const fs::path part = dir / ("s" + std::to_string(k) + "_" + std::to_string(n) + ".csv");
+      ASSERT_EQ(WEXITSTATUS(runDetect(dir.path(), "", "--preset fast --shard " + std::to_string(k) + "/" + std::to_string(n), part,
+                                      dir / "part.log", &text)), 0) << text;
+      parts += " " + part.string();
+    }
+    const fs::path merged = dir / ("merged" + std::to_string(n) + ".csv");
+    ASSERT_EQ(exitCode(merge + " --out " + merged.string() + parts, &text, dir / "merge.log"), 0) << text;
+    EXPECT_EQ(rowsWithoutTime(merged), unsharded) << n << " shards";
+  }
+  const std::string s13 = (dir / "s1_3.csv").string(), s23 = (dir / "s2_3.csv").string();
+  // A shard missing, a shard given twice.
+  EXPECT_NE(exitCode(merge + " --out " + (dir / "x.csv").string() + " " + s13 + " " + s23, &text, dir / "merge.log"), 0);
+  EXPECT_NE(text.find("shard 3/3 is missing"), std::string::npos) << text;
+  EXPECT_NE(exitCode(merge + " --out " + (dir / "x.csv").string() + " " + s13 + " " + s13 + " " + s23, &text, dir / "merge.log"), 0);
+  EXPECT_NE(text.find("given twice"), std::string::npos) << text;
+  // A part whose header has two columns swapped (with its frame list).
+  {
+    std::ifstream in(s13);
+    std::string rest((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream out(dir / "swapped.csv");
+    out << "im_id,scene_id" << rest.substr(rest.find(',', rest.find(',') + 1));
+  }
+  fs::copy_file(s13 + ".frames.json", (dir / "swapped.csv").string() + ".frames.json");
+  EXPECT_NE(exitCode(merge + " --out " + (dir / "x.csv").string() + " " + (dir / "swapped.csv").string() + " " + s23 + " " +
+                         (dir / "s3_3.csv").string(), &text, dir / "merge.log"), 0);
+  EXPECT_NE(text.find("swapped.csv"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(dir / "x.csv")) << "nothing written when the parts do not fit";
 }
 
 }  // namespace lchf
