@@ -1,7 +1,7 @@
 # The two commands of the README:
 #   make run   installs what is missing, builds Release, opens the studio on the bundled sample
-#   make test  installs what is missing, builds, runs every test (GUI tests under Xvfb) and the
-#              sanitizer build of the core tests
+#   make test  installs what is missing, builds, runs every test (GUI tests under Xvfb), the
+#              sanitizer build of the core tests and the single-node Slurm test
 BUILD_DIR  ?= build/release
 ASAN_DIR   ?= build/asan
 SAMPLE_DIR ?= build/sample-data
@@ -9,10 +9,13 @@ JOBS       ?= $(shell nproc)
 XVFB       := xvfb-run -a -s '-screen 0 1600x1000x24'
 CMAKE_ARGS ?=
 
-.PHONY: deps configure build sample run test test-release test-asan screenshots bench results studies clean
+.PHONY: deps deps-cluster configure build sample run test test-release test-asan test-cluster screenshots bench results studies clean
 
 deps:
 	@bash scripts/install-deps.sh
+
+deps-cluster:
+	@bash scripts/install-deps.sh --cluster
 
 configure: deps
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DLCHF_WERROR=ON $(CMAKE_ARGS)
@@ -36,7 +39,13 @@ sample: build
 run: sample
 	$(BUILD_DIR)/bin/lchf-studio $(SAMPLE_DIR) $(foreach f,$(SAMPLE_FORESTS),--forest $(f)) --detect
 
-test: test-release test-asan
+test: test-release test-asan test-cluster
+
+# A single-node Slurm on this machine, the job arrays of scripts/slurm/submit.sh (train, detect
+# in 3 shards, merge and evaluate) on a small generated set, checked against the unsharded run
+# (docs/cluster.md). About a minute; stops the daemons it started.
+test-cluster: build deps-cluster
+	bash scripts/slurm/test_cluster.sh $(BUILD_DIR)/bin/lchf build/cluster-test
 
 test-release: build
 	$(XVFB) ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the system packages LCHF Studio needs, from Debian 12's archive only.
 # Idempotent: a second run on a machine that has everything returns in about a second.
+#   --cluster  also a single-node Slurm's (slurmctld, slurmd, the client, munge), for the
+#              cluster test (make test-cluster); the daemons are not started or enabled here.
 set -euo pipefail
 
 PACKAGES=(
@@ -15,6 +17,10 @@ PACKAGES=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
 )
+
+if [ "${1:-}" = "--cluster" ]; then
+  PACKAGES+=(slurmctld slurmd slurm-client munge)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
