@@ -15,6 +15,8 @@ option(LCHF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(LCHF_BUILD_GUI "Build the Qt6 + VTK widgets and the studio" ON)
 option(LCHF_BUILD_TESTS "Build the tests" ON)
 option(LCHF_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer targets for every parser of untrusted input (tests/fuzz; clang only: make fuzz).
+option(LCHF_FUZZ "Build the core with ASan, UBSan and fuzzer coverage, and the fuzz targets" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -36,4 +38,7 @@ if(LCHF_BUILD_TESTS)
 endif()
 if(LCHF_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(LCHF_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

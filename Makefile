@@ -9,7 +9,7 @@ JOBS       ?= $(shell nproc)
 XVFB       := xvfb-run -a -s '-screen 0 1600x1000x24'
 CMAKE_ARGS ?=
 
-.PHONY: deps deps-cluster configure build sample run test test-release test-asan test-cluster screenshots bench results studies clean
+.PHONY: deps deps-cluster configure build sample run test test-release test-asan test-cluster fuzz-build fuzz test-fuzz screenshots bench results studies clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -39,7 +39,7 @@ sample: build
 run: sample
 	$(BUILD_DIR)/bin/lchf-studio $(SAMPLE_DIR) $(foreach f,$(SAMPLE_FORESTS),--forest $(f)) --detect
 
-test: test-release test-asan test-cluster
+test: test-release test-asan test-cluster test-fuzz
 
 # A single-node Slurm on this machine, the job arrays of scripts/slurm/submit.sh (train, detect
 # in 3 shards, merge and evaluate) on a small generated set, checked against the unsharded run
@@ -62,6 +62,24 @@ test-asan: deps
 	cmake --build $(ASAN_DIR) -j $(JOBS) --target core_tests lchf
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir $(ASAN_DIR) --output-on-failure -j $(JOBS) -E '$(ASAN_SKIP)'
+
+# libFuzzer targets for every parser of untrusted input (tests/fuzz), built with clang, ASan and
+# UBSan (float-cast-overflow included) in $(FUZZ_DIR); `make fuzz` runs each for FUZZ_SECONDS
+# (default 600) from the seeds and the corpus grown so far, and fails on any finding
+# (scripts/fuzz.sh). `make test` runs each briefly (FUZZ_CI_SECONDS) so that regressions show.
+FUZZ_DIR        ?= build/fuzz
+FUZZ_SECONDS    ?= 600
+FUZZ_CI_SECONDS ?= 20
+fuzz-build: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLCHF_FUZZ=ON \
+	  -DLCHF_BUILD_GUI=OFF -DLCHF_BUILD_TESTS=OFF -DLCHF_BUILD_BENCH=OFF
+	cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzz_targets
+
+fuzz: fuzz-build build
+	bash scripts/fuzz.sh $(FUZZ_DIR) $(BUILD_DIR)/bin/lchf $(FUZZ_SECONDS)
+
+test-fuzz: fuzz-build build
+	bash scripts/fuzz.sh $(FUZZ_DIR) $(BUILD_DIR)/bin/lchf $(FUZZ_CI_SECONDS)
 
 # README pictures, taken from the real window under Xvfb.
 screenshots: sample

@@ -14,8 +14,8 @@ PACKAGES=(
   # GUI
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev libvtk9-dev
   libgl-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth
+  # tests and benchmarks; clang and its libFuzzer runtime for the fuzz targets (make fuzz)
+  libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth clang libclang-rt-14-dev
 )
 
 if [ "${1:-}" = "--cluster" ]; then

@@ -85,6 +85,10 @@ long Cursor::integer() const {
   if (std::floor(value) != value) {
     fail(ErrorKind::kWrongType, "expected an integer, got " + std::to_string(value));
   }
+  // Beyond 2^53 doubles are not every integer, and beyond long's range the cast is undefined.
+  if (!(std::abs(value) <= 9007199254740992.0)) {
+    fail(ErrorKind::kInvalidValue, "integer out of range: " + std::to_string(value));
+  }
   return static_cast<long>(value);
 }
 

@@ -3,6 +3,9 @@
 #include <algorithm>
 
 #include <cstring>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <map>
 #include <sstream>
 #include <string>
@@ -48,10 +51,30 @@ uint64_t readUnsigned(const char* p, int size, bool big_endian) {
 
 void checkPlyStructure(const std::filesystem::path& path) {
   const std::string bytes = readFile(path);
-  if (bytes.compare(0, 3, "ply") != 0 && bytes.compare(0, 3, "PLY") != 0) return;
   auto fail = [&](const std::string& problem) { throw DataError(ErrorKind::kBadModel, path, "", problem); };
-  const size_t header_end = bytes.find("end_header");
-  if (header_end == std::string::npos) fail("PLY header has no end_header");
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  const bool magic = bytes.compare(0, 3, "ply") == 0 || bytes.compare(0, 3, "PLY") == 0;
+  // A .ply that is not one would go to every other importer of assimp, some of which hung on
+  // such bytes (found by tests/fuzz).
+  if (!magic && extension == ".ply") fail("not a PLY file: it does not start with 'ply'");
+  if (!magic) return;
+  // end_header on a line of its own, and a header of printable text only: a control character
+  // (a vertical tab before end_header) made assimp read the header differently and loop.
+  size_t header_end = std::string::npos;
+  for (size_t at = bytes.find("\nend_header"); at != std::string::npos; at = bytes.find("\nend_header", at + 1)) {
+    const size_t after = at + 11;
+    if (after == bytes.size() || bytes[after] == '\n' || bytes[after] == '\r') {
+      header_end = at + 1;
+      break;
+    }
+  }
+  if (header_end == std::string::npos) fail("PLY header has no end_header line");
+  for (size_t i = 0; i < header_end; ++i) {
+    const unsigned char c = static_cast<unsigned char>(bytes[i]);
+    if ((c < 0x20 && c != '\n' && c != '\r' && c != '\t') || c > 0x7e)
+      fail("PLY header holds a control or non-ASCII character at byte " + std::to_string(i));
+  }
   size_t body = bytes.find('\n', header_end);
   if (body == std::string::npos) fail("PLY header is not terminated by a newline");
   ++body;
@@ -66,7 +89,8 @@ void checkPlyStructure(const std::filesystem::path& path) {
       words >> format;
     } else if (keyword == "element") {
       Element e;
-      if (!(words >> e.name >> e.count) || e.count < 0) fail("bad element line: " + line);
+      std::string rest;
+      if (!(words >> e.name >> e.count) || e.count < 0 || (words >> rest)) fail("bad element line: " + line);
       elements.push_back(e);
     } else if (keyword == "property") {
       if (elements.empty()) fail("property before any element");
@@ -82,22 +106,59 @@ void checkPlyStructure(const std::filesystem::path& path) {
       } else {
         p.value_size = typeSize(type);
       }
+      std::string name, rest;
+      if (!(words >> name) || (words >> rest)) fail("bad property line: " + line);
       if (p.value_size == 0 || (p.is_list && p.count_size == 0)) fail("unknown property type: " + line);
       elements.back().properties.push_back(p);
+    } else if (keyword != "ply" && keyword != "PLY" && keyword != "comment" && keyword != "obj_info" && !keyword.empty()) {
+      // Anything else is a damaged header; assimp's readers hung on some (found by tests/fuzz).
+      fail("unknown PLY header line: " + line.substr(0, 80));
     }
   }
+  if (std::none_of(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; }))
+    fail("the PLY header declares no vertex element");
+  // An element whose entries have no properties holds nothing the file can bound (a property
+  // line run into the element line left one: assimp then spent seconds per hundred thousand).
+  for (const Element& e : elements) {
+    if (e.count > 0 && e.properties.empty()) fail("element '" + e.name + "' has entries but no properties");
+  }
   if (format == "ascii") {
-    // One line per element entry; a truncated file has fewer lines than the header promises.
-    long needed = 0;
-    for (const Element& e : elements) needed += e.count;
-    long lines = 0;
+    // One line per element entry, with exactly the numbers its properties call for: assimp's
+    // reader misreads other lines (and leaks on its error paths), so they never reach it.
     std::istringstream data(bytes.substr(body));
-    while (std::getline(data, line)) {
-      if (line.find_first_not_of(" \t\r") != std::string::npos) ++lines;
-    }
-    if (lines < needed) {
-      fail("truncated: the header promises " + std::to_string(needed) + " data lines, the file has " +
-           std::to_string(lines));
+    auto nextLine = [&](const Element& e, long i) {
+      while (std::getline(data, line)) {
+        if (line.find_first_not_of(" \t\r") != std::string::npos) return line;
+      }
+      fail("truncated: the header promises " + std::to_string(e.count) + " entries of element '" + e.name +
+           "', the file ends at entry " + std::to_string(i));
+      return std::string();  // (fail throws)
+    };
+    auto number = [&](std::istringstream& words, const Element& e, long i) {
+      std::string token;
+      if (!(words >> token)) fail("element '" + e.name + "' entry " + std::to_string(i) + " has too few values");
+      char* end = nullptr;
+      const double v = std::strtod(token.c_str(), &end);
+      if (end != token.c_str() + token.size() || !std::isfinite(v))
+        fail("element '" + e.name + "' entry " + std::to_string(i) + ": '" + token.substr(0, 40) + "' is not a number");
+      return v;  // (finite and whole)
+    };
+    for (const Element& e : elements) {
+      for (long i = 0; i < e.count; ++i) {
+        std::istringstream words(nextLine(e, i));
+        for (const Property& p : e.properties) {
+          if (!p.is_list) {
+            number(words, e, i);
+            continue;
+          }
+          const double n = number(words, e, i);
+          if (n < 0 || n != std::floor(n) || n > 1e6)
+            fail("element '" + e.name + "' entry " + std::to_string(i) + ": a list length of " + std::to_string(n));
+          for (long k = 0; k < static_cast<long>(n); ++k) number(words, e, i);
+        }
+        std::string extra;
+        if (words >> extra) fail("element '" + e.name + "' entry " + std::to_string(i) + " has more values than its properties");
+      }
     }
     return;
   }

@@ -10,7 +10,7 @@
 namespace lchf {
 
 // Throws DataError(kBadModel) naming the file and what is wrong. Returns normally for a
-// well-formed file. Files that do not start with "ply" are left to assimp.
+// well-formed file. A .ply must start with "ply"; other files that do not are left to assimp.
 void checkPlyStructure(const std::filesystem::path& path);
 
 }  // namespace lchf

@@ -2,6 +2,8 @@
 // robustness issue's sweep): each now gets a clear error naming the file.
 #include <gtest/gtest.h>
 
+#include "annotation/project.h"
+
 #include <sys/wait.h>
 
 #include <cmath>
@@ -58,6 +60,67 @@ TEST(BadInputRegression, AFaceIndexOutOfRangeIsRefusedBeforeTheTriangulation) {
   const fs::path ply = dir / "obj.ply";
   writeBinaryPly(ply, "1", face({0, 1, 2, 100000}));
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+}
+
+// Found by the fuzz targets (tests/fuzz): a property line run into the element line before it
+// ("element face 214749roperty list ...") was read as a face element without properties, and
+// assimp spent more than 10 s on it.
+TEST(BadInputRegression, AnElementLineWithTrailingTextOrNoPropertiesIsRefused) {
+  test::TempDir dir;
+  const auto ply = dir / "obj.ply";
+  test::writeText(ply, "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                       "property float z\nelement face 214749roperty list uchar int vertex_indices\nend_header\n");
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+  test::writeText(ply, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                       "element face 1\nend_header\n0 0 0\n1 0 0\n0 1 0\n\n");
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+}
+
+// Found by the fuzz targets: an ASCII entry with a word where a number belongs went to assimp,
+// which misread it and leaked its buffers on the error path. Each entry must hold exactly the
+// numbers its properties call for.
+TEST(BadInputRegression, AsciiPlyEntriesMustHoldExactlyTheirNumbers) {
+  test::TempDir dir;
+  const auto ply = dir / "obj.ply";
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                             "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  test::writeText(ply, header + "0 0 0\n100 0 ader\n0 100 0\n3 0 1 2\n");
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+  test::writeText(ply, header + "0 0 0\n100 0 0\n0 100 0\n3 0 1\n");  // a list shorter than its length
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+  test::writeText(ply, header + "0 0 0 7\n100 0 0\n0 100 0\n3 0 1 2\n");  // a value too many
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+  test::writeText(ply, header + "0 0 0\n100 0 0\n0 100 0\n3 0 1 2\n");
+  EXPECT_EQ(loadObjectModel(ply).faces.size(), 1u);
+  // Found by the fuzz targets too: a .ply that does not start with "ply" went through assimp's
+  // other importers, one of which hung on it.
+  test::writeText(ply, "format binary_little_endian@@ _endian 1.ces\nend_hey\n");
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+  // And header lines no PLY has (an element named "verte|", a line "prortex_indices").
+  test::writeText(ply, "ply\nformat ascii 1.0\nelement verte| 3\nproperty float x\nprortex_indices\nend_header\n0\n0\n0\n");
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+  test::writeText(ply, "ply\nformat ascii 1.0\nelement verte| 3\nproperty float x\nend_header\n0\n0\n0\n");
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+  // end_header after a vertical tab on a property's line: assimp read on and looped.
+  test::writeText(ply, header.substr(0, header.size() - 12 - 1) + "\vend_header\n0 0 0\n100 0 0\n0 100 0\n3 0 1 2\nend_header2 3\n");
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+}
+
+// Found by the fuzz targets: an integer field of 1e300 was cast to long (undefined behaviour,
+// which clang's -fsanitize=float-cast-overflow reports and GCC's UBSan does not).
+TEST(BadInputRegression, IntegersBeyondExactDoublesAreRefusedNotCast) {
+  test::TempDir dir;
+  test::writeText(dir / "scene_gt_info.json",
+                  R"({"0": [{"bbox_obj": [1, 2, 3, 4], "bbox_visib": [1, 2, 3, 4], "px_count_all": 10,)"
+                  R"( "px_count_valid": 9, "px_count_visib": 1e300, "visib_fract": 0.5}]})");
+  EXPECT_DATA_ERROR(bop::readSceneGtInfo(dir / "scene_gt_info.json"), ErrorKind::kInvalidValue, "scene_gt_info.json");
+  test::writeText(dir / "scene_gt.json",
+                  R"({"0": [{"obj_id": 1e300, "cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 800]}]})");
+  EXPECT_DATA_ERROR(bop::readSceneGt(dir / "scene_gt.json"), ErrorKind::kInvalidValue, "scene_gt.json");
+  test::writeText(dir / "project.json",
+                  R"({"format": "lchf-annotation-project", "version": 1, "dataset_root": "x", "split": "test",)"
+                  R"( "scene_id": 1e300, "reference_im_id": 0, "keypoints": [], "cameras": [], "instances": [], "notes": ""})");
+  EXPECT_DATA_ERROR(annotation::loadProject(dir / "project.json"), ErrorKind::kInvalidValue, "project.json");
 }
 
 TEST(BadInputRegression, CameraMatricesBeyondAMillionPixelsAreRefused) {
