@@ -6,10 +6,22 @@
 # over 2.5 GB, an exception other than DataError) is kept in FUZZ_DIR/findings/<target>/ and
 # fails the run. Prints each target's executions and corpus size.
 #   scripts/fuzz.sh FUZZ_DIR LCHF_BIN SECONDS
+#   scripts/fuzz.sh FUZZ_DIR LCHF_BIN --ci RUNS
+# --ci: the same inputs on every machine (RUNS executions per target, libFuzzer's seed 1, a
+# fresh corpus from the seeds only), so that CI is red only for a regression.
 set -euo pipefail
 fuzz=$(readlink -f "$1")
 lchf=$(readlink -f "$2")
-seconds=$3
+if [ "$3" = "--ci" ]; then
+  limit=(-runs="$4" -seed=1)
+  corpus_root=$fuzz/ci-corpus
+  rm -rf "$corpus_root"
+  what="$4 runs"
+else
+  limit=(-max_total_time="$3")
+  corpus_root=$fuzz/corpus
+  what="$3 s"
+fi
 root=$(cd "$(dirname "$0")/.." && pwd)
 targets=(bop_json ply image forest results project)
 
@@ -27,7 +39,7 @@ fi
 
 seeds=$fuzz/seeds
 rm -rf "$seeds"
-for t in "${targets[@]}"; do mkdir -p "$seeds/$t" "$fuzz/corpus/$t" "$fuzz/findings/$t" "$fuzz/logs"; done
+for t in "${targets[@]}"; do mkdir -p "$seeds/$t" "$corpus_root/$t" "$fuzz/findings/$t" "$fuzz/logs"; done
 # A seed for a target whose first byte picks the reader: that byte, then the file.
 kind() { { printf "\\x$(printf %02x "$2")"; cat "$3"; } > "$seeds/$1/$4"; }
 scene=$gen/set/test/000000
@@ -59,16 +71,21 @@ export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 for t in "${targets[@]}"; do
   log=$fuzz/logs/$t.log
-  if "$fuzz/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2560 -max_len=65536 \
-       -artifact_prefix="$fuzz/findings/$t/" -print_final_stats=1 "$fuzz/corpus/$t" "$seeds/$t" > "$log" 2>&1; then
+  run_limit=("${limit[@]}")
+  # Image decoding is about eight times slower per input than the text parsers: a CI run gives
+  # it an eighth of the executions, so that every target takes about as long.
+  if [ "$3" = "--ci" ] && [ "$t" = image ]; then run_limit=(-runs="$(( $4 / 8 ))" -seed=1); fi
+  if "$fuzz/fuzz/fuzz_$t" "${run_limit[@]}" -timeout=10 -rss_limit_mb=2560 -max_len=65536 \
+       -artifact_prefix="$fuzz/findings/$t/" -print_final_stats=1 "$corpus_root/$t" "$seeds/$t" > "$log" 2>&1; then
     status=ok
   else
     status=FINDING
     failed+=("$t")
   fi
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
-  printf 'fuzz %-9s %-7s %8s runs in %s s, corpus %s inputs (log: %s)\n' "$t" "$status" "$runs" "$seconds" \
-    "$(ls "$fuzz/corpus/$t" | wc -l)" "$log"
+  time_s=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | grep -o '[0-9]* second' | grep -o '[0-9]*' || echo '?')
+  printf 'fuzz %-9s %-7s %8s runs in %s s (limit %s), corpus %s inputs (log: %s)\n' "$t" "$status" "$runs" "$time_s" "$what" \
+    "$(ls "$corpus_root/$t" | wc -l)" "$log"
 done
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz: findings in ${failed[*]}: see $fuzz/findings/ and the logs" >&2
