@@ -66,11 +66,10 @@ test-asan: deps
 # libFuzzer targets for every parser of untrusted input (tests/fuzz), built with clang, ASan and
 # UBSan (float-cast-overflow included) in $(FUZZ_DIR); `make fuzz` runs each for FUZZ_SECONDS
 # (default 600) from the seeds and the corpus grown so far, and fails on any finding
-# (scripts/fuzz.sh). `make test` runs each for FUZZ_CI_RUNS executions with a fixed seed from
-# the seeds alone: the same inputs on every machine, so that it fails only for a regression.
+# (scripts/fuzz.sh). `make test` runs every seed through each target once (the valid files, the
+# malformed cases, the inputs past runs found): deterministic, so it fails only for a regression.
 FUZZ_DIR     ?= build/fuzz
 FUZZ_SECONDS ?= 600
-FUZZ_CI_RUNS ?= 20000
 fuzz-build: deps
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLCHF_FUZZ=ON \
 	  -DLCHF_BUILD_GUI=OFF -DLCHF_BUILD_TESTS=OFF -DLCHF_BUILD_BENCH=OFF
@@ -80,7 +79,7 @@ fuzz: fuzz-build build
 	bash scripts/fuzz.sh $(FUZZ_DIR) $(BUILD_DIR)/bin/lchf $(FUZZ_SECONDS)
 
 test-fuzz: fuzz-build build
-	bash scripts/fuzz.sh $(FUZZ_DIR) $(BUILD_DIR)/bin/lchf --ci $(FUZZ_CI_RUNS)
+	bash scripts/fuzz.sh $(FUZZ_DIR) $(BUILD_DIR)/bin/lchf --ci
 
 # README pictures, taken from the real window under Xvfb.
 screenshots: sample

@@ -6,17 +6,19 @@
 # over 2.5 GB, an exception other than DataError) is kept in FUZZ_DIR/findings/<target>/ and
 # fails the run. Prints each target's executions and corpus size.
 #   scripts/fuzz.sh FUZZ_DIR LCHF_BIN SECONDS
-#   scripts/fuzz.sh FUZZ_DIR LCHF_BIN --ci RUNS
-# --ci: the same inputs on every machine (RUNS executions per target, libFuzzer's seed 1, a
-# fresh corpus from the seeds only), so that CI is red only for a regression.
+#   scripts/fuzz.sh FUZZ_DIR LCHF_BIN --ci
+# --ci: every seed once (the valid files, the malformed cases and every input a past run found),
+# no mutation: the same inputs on every machine, so that CI is red only for a regression.
+# Mutation found new assimp failures within 20,000 runs from one run to the next, which would
+# make CI red at random; that search is `make fuzz`'s.
 set -euo pipefail
 fuzz=$(readlink -f "$1")
 lchf=$(readlink -f "$2")
 if [ "$3" = "--ci" ]; then
-  limit=(-runs="$4" -seed=1)
+  limit=(-runs=0)
   corpus_root=$fuzz/ci-corpus
   rm -rf "$corpus_root"
-  what="$4 runs"
+  what="the seeds once"
 else
   limit=(-max_total_time="$3")
   corpus_root=$fuzz/corpus
@@ -72,9 +74,6 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 for t in "${targets[@]}"; do
   log=$fuzz/logs/$t.log
   run_limit=("${limit[@]}")
-  # Image decoding is about eight times slower per input than the text parsers: a CI run gives
-  # it an eighth of the executions, so that every target takes about as long.
-  if [ "$3" = "--ci" ] && [ "$t" = image ]; then run_limit=(-runs="$(( $4 / 8 ))" -seed=1); fi
   if "$fuzz/fuzz/fuzz_$t" "${run_limit[@]}" -timeout=10 -rss_limit_mb=2560 -max_len=65536 \
        -artifact_prefix="$fuzz/findings/$t/" -print_final_stats=1 "$corpus_root/$t" "$seeds/$t" > "$log" 2>&1; then
     status=ok

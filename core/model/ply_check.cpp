@@ -18,6 +18,7 @@ namespace lchf {
 namespace {
 
 struct Property {
+  std::string name;
   bool is_list = false;
   int count_size = 0;  // bytes of the list length (lists only)
   int value_size = 0;  // bytes of one value
@@ -106,8 +107,8 @@ void checkPlyStructure(const std::filesystem::path& path) {
       } else {
         p.value_size = typeSize(type);
       }
-      std::string name, rest;
-      if (!(words >> name) || (words >> rest)) fail("bad property line: " + line);
+      std::string rest;
+      if (!(words >> p.name) || (words >> rest)) fail("bad property line: " + line);
       if (p.value_size == 0 || (p.is_list && p.count_size == 0)) fail("unknown property type: " + line);
       elements.back().properties.push_back(p);
     } else if (keyword != "ply" && keyword != "PLY" && keyword != "comment" && keyword != "obj_info" && !keyword.empty()) {
@@ -179,6 +180,9 @@ void checkPlyStructure(const std::filesystem::path& path) {
     }
     least += entry * static_cast<size_t>(e.count);
   }
+  long vertex_count = 0;
+  for (const Element& e : elements)
+    if (e.name == "vertex") vertex_count = e.count;
   size_t offset = body;
   for (const Element& e : elements) {
     for (long i = 0; i < e.count; ++i) {
@@ -192,6 +196,17 @@ void checkPlyStructure(const std::filesystem::path& path) {
                " runs past the end of the file (" + std::to_string(bytes.size()) + " bytes)");
         }
         const uint64_t n = readUnsigned(bytes.data() + offset, p.count_size, big_endian);
+        const bool corners = e.name == "face" && (p.name == "vertex_indices" || p.name == "vertex_index");
+        if (corners && offset + p.count_size + n * p.value_size <= bytes.size()) {
+          // A face has 3 or more corners, each an index of a vertex: assimp's post-processing
+          // aborted the process on others (found by tests/fuzz).
+          if (n < 3) fail("face " + std::to_string(i) + " has " + std::to_string(n) + " corners");
+          for (uint64_t k = 0; k < n; ++k) {
+            const uint64_t index = readUnsigned(bytes.data() + offset + p.count_size + k * p.value_size, p.value_size, big_endian);
+            if (index >= static_cast<uint64_t>(vertex_count))
+              fail("face " + std::to_string(i) + " uses vertex " + std::to_string(index) + " of " + std::to_string(vertex_count));
+          }
+        }
         offset += p.count_size + n * p.value_size;
       }
       if (offset > bytes.size()) {

@@ -106,6 +106,34 @@ TEST(BadInputRegression, AsciiPlyEntriesMustHoldExactlyTheirNumbers) {
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
 }
 
+// Found by the fuzz targets: binary faces with fewer than 3 corners or a corner past the
+// vertices made assimp's post-processing abort the process (tests/fuzz/seeds/ply/
+// found_face_corners.ply is the input it found).
+TEST(BadInputRegression, BinaryFacesNeedThreeCornersAmongTheVertices) {
+  test::TempDir dir;
+  const auto ply = dir / "obj.ply";
+  auto binaryPly = [&](std::vector<uint8_t> corners, int32_t last) {
+    std::string text = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    const float v[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    text.append(reinterpret_cast<const char*>(v), sizeof v);
+    text.push_back(static_cast<char>(corners.size()));
+    for (size_t k = 0; k < corners.size(); ++k) {
+      const int32_t index = k + 1 == corners.size() ? last : corners[k];
+      text.append(reinterpret_cast<const char*>(&index), sizeof index);
+    }
+    test::writeText(ply, text);
+  };
+  binaryPly({0, 1}, 1);  // two corners
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+  binaryPly({0, 1, 2}, 7);  // a corner past the 3 vertices
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+  binaryPly({0, 1, 2}, -1);
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+  binaryPly({0, 1, 2}, 2);
+  EXPECT_EQ(loadObjectModel(ply).faces.size(), 1u);
+}
+
 // Found by the fuzz targets: an integer field of 1e300 was cast to long (undefined behaviour,
 // which clang's -fsanitize=float-cast-overflow reports and GCC's UBSan does not).
 TEST(BadInputRegression, IntegersBeyondExactDoublesAreRefusedNotCast) {
