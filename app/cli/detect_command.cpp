@@ -40,15 +40,18 @@ int runDetect(DetectOptions& o) {
   const detector::ModelLookup models = [&](int obj_id) {
     return dataset->modelsInfo().count(obj_id) ? dataset->model(obj_id) : nullptr;
   };
-  // Each object prepared once for the run (its pose-search table from the disk cache).
-  const std::vector<detector::DetectorModel> objects = detector::prepareDetectorModels(forests, models, o.detector);
   std::vector<ResultRow> rows;
-  ProgressBar progress;
+  ProgressBar progress;  // from here on Ctrl+C cancels (and the results of the frames done are written)
+  // Each object prepared once for the run (its pose-search table from the disk cache, or built
+  // the first time), on the first frame: the progress shows 0 of N at once, and Ctrl+C during
+  // the preparation stops at the first frame's first poll.
+  std::vector<detector::DetectorModel> objects;
   const FrameJobSummary summary =
       runFrameJob(*dataset, selectFrames(*dataset, o.frames), o.job, &progress, [&](const Frame& frame, ProgressSink* sink) {
         // Ctrl+C stops within the frame, between its objects and rounds, not only between
         // frames; the detector's own stages stay off the frame bar.
         CancellationOf cancellation(sink);
+        if (objects.empty()) objects = detector::prepareDetectorModels(forests, models, o.detector);
         const detector::FrameDetection detection = detector::detectInFrame(objects, frame, o.detector, &cancellation);
         for (const detector::ObjectDetection& object : detection.objects) {
           for (const auto& h : object.result.hypotheses) {
