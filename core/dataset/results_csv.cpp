@@ -79,9 +79,17 @@ std::vector<ResultRow> readResultsCsv(const std::filesystem::path& path) {
                       "expected 7 comma-separated fields, got " + std::to_string(fields.size()));
     }
     ResultRow row;
-    row.scene_id = static_cast<int>(parseNumber(path, entry + " scene_id", fields[0]));
-    row.im_id = static_cast<int>(parseNumber(path, entry + " im_id", fields[1]));
-    row.obj_id = static_cast<int>(parseNumber(path, entry + " obj_id", fields[2]));
+    // Ids are whole numbers an int holds: 2.2e23 was cast to int (undefined; found by tests/fuzz)
+    // and 0.5 read as 0.
+    auto id = [&](const std::string& what, const std::string& field) {
+      const double v = parseNumber(path, entry + " " + what, field);
+      if (!(v >= 0.0 && v <= 2147483647.0) || v != std::floor(v))
+        throw DataError(ErrorKind::kInvalidValue, path, entry + " " + what, "must be a whole number from 0 to 2147483647");
+      return static_cast<int>(v);
+    };
+    row.scene_id = id("scene_id", fields[0]);
+    row.im_id = id("im_id", fields[1]);
+    row.obj_id = id("obj_id", fields[2]);
     row.score = parseNumber(path, entry + " score", fields[3]);
     const std::vector<double> r = parseNumbers(path, entry + " R", fields[4], 9);
     const std::vector<double> t = parseNumbers(path, entry + " t", fields[5], 3);

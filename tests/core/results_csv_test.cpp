@@ -60,6 +60,11 @@ TEST(ResultsCsv, AHeaderOtherThanBopsIsRefusedAndAByteOrderMarkIgnored) {
   const auto rows = readResultsCsv(dir / "bom.csv");
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].im_id, 8);
+  // Ids that are not whole numbers an int holds (2.2e23 was cast to int: found by tests/fuzz).
+  for (const std::string bad : {"0.5", "2.2e23", "-1"}) {
+    writeFileAtomically(dir / "ids.csv", bad + ",8,1,0.5,1 0 0 0 1 0 0 0 1,0 0 900,0.1\n");
+    EXPECT_THROW(readResultsCsv(dir / "ids.csv"), DataError) << bad;
+  }
   // No header at all is fine (the rows start with a number).
   writeFileAtomically(dir / "bare.csv", row);
   EXPECT_EQ(readResultsCsv(dir / "bare.csv").size(), 1u);
