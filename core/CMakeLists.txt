@@ -3,7 +3,7 @@
 # builds on (DEPENDS), and those are the only folders its sources may include (with theirs, and
 # so on down): cmake/CheckSources.cmake fails the build otherwise. The layers, lowest first:
 #   util -> model -> dataset (and geometry) -> render -> synth -> lchf -> baselines, present
-#                                               render -> eval, annotation
+#                                               render -> eval, annotation -> recording
 # lchf_core is every folder, for the CLI, the studio, the tests and the benches.
 set(LCHF_CORE_LAYERS "" CACHE INTERNAL "folder:dependency,...|... of the core's libraries")
 function(lchf_core_folder folder)
@@ -56,9 +56,13 @@ lchf_core_folder(eval
   DEPENDS render
   PRIVATE_LIBS opencv_imgproc pcl_common pcl_kdtree pcl_search)
 lchf_core_folder(annotation
-  SOURCES annotation/keypoint_lift.cpp annotation/rigid_fit.cpp annotation/sequence_registration.cpp annotation/point_icp.cpp annotation/registration_icp.cpp annotation/fused_cloud.cpp annotation/instance_placement.cpp annotation/project_io.cpp annotation/project_registration.cpp annotation/bop_export.cpp annotation/annotation_overlay.cpp
+  SOURCES annotation/keypoint_lift.cpp annotation/rigid_fit.cpp annotation/sequence_registration.cpp annotation/point_icp.cpp annotation/registration_icp.cpp annotation/fused_cloud.cpp annotation/instance_placement.cpp annotation/project_io.cpp annotation/project_registration.cpp annotation/bop_export.cpp annotation/annotation_overlay.cpp annotation/camera_tracking.cpp annotation/pose_graph.cpp annotation/rgbd_alignment.cpp
   DEPENDS render
-  PRIVATE_LIBS opencv_imgproc opencv_calib3d pcl_common pcl_kdtree pcl_search pcl_registration)
+  PRIVATE_LIBS opencv_imgproc opencv_calib3d opencv_features2d opencv_rgbd TBB::tbb pcl_common pcl_kdtree pcl_search pcl_registration)
+lchf_core_folder(recording
+  SOURCES recording/recording_source.cpp recording/camera_calibration.cpp recording/recording_import.cpp
+  DEPENDS annotation
+  PRIVATE_LIBS opencv_imgproc opencv_calib3d)
 lchf_core_folder(present
   SOURCES present/presentation_frame.cpp present/sequence_writer.cpp
   DEPENDS lchf
@@ -73,7 +77,7 @@ add_custom_target(lchf_source_checks ALL
 add_dependencies(lchf_util lchf_source_checks)
 
 add_library(lchf_core INTERFACE)
-target_link_libraries(lchf_core INTERFACE lchf_baselines lchf_present lchf_eval lchf_annotation)
+target_link_libraries(lchf_core INTERFACE lchf_baselines lchf_present lchf_eval lchf_annotation lchf_recording)
 
 # PCL's ICP templates, instantiated here, trip GCC 12's -Warray-bounds inside Eigen's SSE loads
 # (a false positive on Eigen::Vector3f reads); the warning is not about our code.

@@ -64,6 +64,8 @@ add_executable(core_tests
   core/frame_job_test.cpp
   core/detector_model_test.cpp
   core/results_merge_test.cpp
+  core/camera_tracking_test.cpp
+  core/recording_import_test.cpp
   cli/detector_flags_test.cpp
 )
 target_link_libraries(core_tests PRIVATE lchf_core lchf_cli_flags lchf_test_support lchf_warnings GTest::gtest GTest::gmock

@@ -1,0 +1,206 @@
+#include "annotation/camera_tracking.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+#include <tbb/parallel_for.h>
+
+#include "annotation/pose_graph.h"
+#include "annotation/rigid_fit.h"
+
+namespace lchf::annotation {
+namespace {
+
+std::string percent(double share) { return std::to_string(static_cast<int>(std::lround(100.0 * share))) + " %"; }
+
+long gap(size_t a, size_t b) { return std::labs(static_cast<long>(a) - static_cast<long>(b)); }
+
+// Where the failed frame `i` is, from the user's keypoints: with three or more seen in tracked
+// frames a rigid fit; with fewer, the rotation of the nearest tracked frame and the translation
+// that puts the keypoints where the tracked frames saw them.
+struct KeypointGuess {
+  Rigid3d world_from_cam;
+  bool fitted = false;  // a registration of its own (three or more keypoints)
+};
+std::optional<KeypointGuess> keypointGuess(int im_id, const std::vector<KeypointSighting>& keypoints,
+                                           const std::map<int, Eigen::Vector3d>& world_points, const Rigid3d& nearest) {
+  std::vector<Eigen::Vector3d> in_cam, in_world;
+  for (const KeypointSighting& k : keypoints) {
+    const auto it = world_points.find(k.keypoint_id);
+    if (k.im_id == im_id && it != world_points.end()) in_cam.push_back(k.point_in_cam), in_world.push_back(it->second);
+  }
+  if (in_cam.empty()) return std::nullopt;
+  if (in_cam.size() >= 3) {
+    RigidFitOptions fit;
+    fit.use_ransac = false;
+    const RigidFitResult r = fitRigid(in_cam, in_world, fit);
+    if (r.ok()) return KeypointGuess{r.target_from_source, true};
+  }
+  KeypointGuess g;
+  g.world_from_cam.rotation = nearest.rotation;
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < in_cam.size(); ++k) t += in_world[k] - nearest.rotation * in_cam[k];
+  g.world_from_cam.translation = t / static_cast<double>(in_cam.size());
+  return g;
+}
+
+}  // namespace
+
+int TrackingResult::failed() const {
+  return static_cast<int>(std::count_if(frames.begin(), frames.end(), [](const auto& f) { return !f.second.tracked; }));
+}
+
+TrackingResult trackCameras(const std::vector<TrackingFrame>& frames, int reference_im_id,
+                            const std::vector<KeypointSighting>& keypoints, const TrackingOptions& o,
+                            ProgressSink* progress) {
+  const auto ref_it = std::find_if(frames.begin(), frames.end(), [&](const TrackingFrame& f) { return f.im_id == reference_im_id; });
+  if (ref_it == frames.end())
+    throw std::invalid_argument("tracking: the reference frame " + std::to_string(reference_im_id) + " is not among the frames");
+  const size_t n = frames.size(), ref = static_cast<size_t>(ref_it - frames.begin());
+  long step = 0;
+  const long steps = static_cast<long>(n) + 2;
+  reportProgress(progress, "tracking cameras", step, steps);
+  std::vector<AlignedFrame> aligned_frames;
+  for (const TrackingFrame& f : frames) aligned_frames.push_back({f.colour, f.depth_mm, f.intrinsics});
+  const RgbdAligner aligner(std::move(aligned_frames), o.alignment);
+  reportProgress(progress, "tracking cameras", ++step, steps);
+
+  TrackingResult result;
+  std::vector<std::optional<Rigid3d>> world_from_cam(n);
+  auto hasDepth = [&](size_t i, TrackedCamera* report) {
+    if (aligner.depthShare(i) >= o.min_depth_share) return true;
+    report->failure = "no depth (" + percent(aligner.depthShare(i)) + " of the pixels have one)";
+    return false;
+  };
+  TrackedCamera& reference = result.frames[reference_im_id];
+  if (!hasDepth(ref, &reference)) throw std::invalid_argument("tracking: the reference frame has " + reference.failure);
+  reference.tracked = true, reference.agreement = 1.0, reference.residual_mm = 0.0;
+  world_from_cam[ref] = Rigid3d();
+  std::vector<PoseGraphEdge> edges;  // measured motions, for the pose graph
+
+  // Steps 1 and 2, from the reference outwards: each frame against the nearest tracked frame on
+  // its way, from no motion, the last step's motion and the ORB guess.
+  for (int direction : {+1, -1}) {
+    size_t last = ref;
+    std::optional<Rigid3d> velocity;
+    for (long i = static_cast<long>(ref) + direction; i >= 0 && i < static_cast<long>(n); i += direction) {
+      const size_t s = static_cast<size_t>(i), d = last;
+      TrackedCamera& report = result.frames[frames[s].im_id];
+      reportProgress(progress, "tracking cameras", ++step, steps);
+      if (!hasDepth(s, &report)) continue;
+      std::vector<Rigid3d> guesses{Rigid3d()};
+      if (velocity) guesses.push_back(*velocity);
+      if (const std::optional<Rigid3d> g = aligner.featureGuess(s, d)) guesses.push_back(*g);
+      const Alignment a = aligner.align(s, d, guesses);
+      if (!a.ok) {
+        report.failure = "the odometry found no alignment to frame " + std::to_string(frames[d].im_id);
+        continue;
+      }
+      report.agreement = a.judgement.agreement, report.residual_mm = a.judgement.rmse_mm;
+      if (a.judgement.agreement < o.min_agreement) {
+        report.failure = "aligned to frame " + std::to_string(frames[d].im_id) + ", only " + percent(a.judgement.agreement) +
+                         " of its depth agrees";
+        continue;
+      }
+      report.tracked = true, report.aligned_to = frames[d].im_id;
+      world_from_cam[s] = *world_from_cam[d] * a.dst_from_src;
+      edges.push_back({frames[d].im_id, frames[s].im_id, a.dst_from_src, 1.0});
+      velocity = a.dst_from_src;
+      last = s;
+    }
+  }
+
+  // Repairs from the user's keypoints, where they lie in the world seen from the tracked frames.
+  std::map<int, size_t> index_of;
+  for (size_t i = 0; i < n; ++i) index_of[frames[i].im_id] = i;
+  std::map<int, Eigen::Vector3d> world_points;
+  std::map<int, int> sightings;
+  for (const KeypointSighting& k : keypoints) {
+    const auto it = index_of.find(k.im_id);
+    if (it == index_of.end() || !world_from_cam[it->second]) continue;
+    Eigen::Vector3d& sum = world_points.try_emplace(k.keypoint_id, Eigen::Vector3d::Zero()).first->second;
+    sum += *world_from_cam[it->second] * k.point_in_cam;
+    ++sightings[k.keypoint_id];
+  }
+  for (auto& [id, sum] : world_points) sum /= static_cast<double>(sightings[id]);
+  for (size_t i = 0; i < n && !world_points.empty(); ++i) {
+    TrackedCamera& report = result.frames[frames[i].im_id];
+    if (report.tracked || aligner.depthShare(i) < o.min_depth_share) continue;
+    size_t nearest = ref;
+    for (size_t j = 0; j < n; ++j) {
+      if (world_from_cam[j] && gap(j, i) < gap(nearest, i)) nearest = j;
+    }
+    const std::optional<KeypointGuess> guess = keypointGuess(frames[i].im_id, keypoints, world_points, *world_from_cam[nearest]);
+    if (!guess) continue;
+    const Rigid3d nearest_from_cam = world_from_cam[nearest]->inverse() * guess->world_from_cam;
+    const Alignment a = aligner.align(i, nearest, {nearest_from_cam});
+    if (a.ok && a.judgement.agreement >= o.min_agreement) {
+      world_from_cam[i] = *world_from_cam[nearest] * a.dst_from_src;
+      edges.push_back({frames[nearest].im_id, frames[i].im_id, a.dst_from_src, 1.0});
+    } else if (guess->fitted) {
+      world_from_cam[i] = guess->world_from_cam;  // three clicked keypoints: a registration of its own
+    } else {
+      continue;
+    }
+    report.tracked = true, report.from_keypoints = true, report.aligned_to = frames[nearest].im_id, report.failure.clear();
+  }
+
+  // Step 3: the loop constraints. Each tracked frame aligned again to the tracked frames that
+  // still overlap it (the next few in the recording, and frames further on seen from near the
+  // same place), from the chained poses; then everything solved together in a pose graph.
+  std::vector<size_t> tracked;
+  for (size_t i = 0; i < n; ++i) {
+    if (world_from_cam[i]) tracked.push_back(i);
+  }
+  std::vector<std::pair<size_t, size_t>> pairs;  // (source, destination)
+  for (size_t a = 0; a < tracked.size(); ++a) {
+    int loops = 0;
+    for (size_t b = a + 2; b < tracked.size(); ++b) {
+      const Rigid3d j_from_i = world_from_cam[tracked[b]]->inverse() * *world_from_cam[tracked[a]];
+      const bool near_in_order = b - a <= static_cast<size_t>(o.neighbour_span);
+      const bool seen_alike = Eigen::AngleAxisd(j_from_i.rotation).angle() < o.loop_max_deg * M_PI / 180.0 &&
+                              j_from_i.translation.norm() < o.loop_max_mm;
+      if (!near_in_order && (!seen_alike || loops >= o.max_loops_per_frame)) continue;
+      pairs.emplace_back(tracked[a], tracked[b]);
+      if (!near_in_order) ++loops;
+    }
+  }
+  std::vector<Alignment> loop_alignments(pairs.size());
+  tbb::parallel_for(size_t(0), pairs.size(), [&](size_t p) {
+    const auto [i, j] = pairs[p];
+    loop_alignments[p] = aligner.align(i, j, {world_from_cam[j]->inverse() * *world_from_cam[i]});
+  });
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const Alignment& a = loop_alignments[p];
+    if (a.ok && a.judgement.agreement >= o.min_loop_agreement)
+      edges.push_back({frames[pairs[p].second].im_id, frames[pairs[p].first].im_id, a.dst_from_src, 1.0});
+  }
+  if (o.pose_graph) {
+    std::map<int, Rigid3d> initial;
+    for (size_t i : tracked) initial[frames[i].im_id] = *world_from_cam[i];
+    const PoseGraphResult solved = optimisePoseGraph(initial, edges, reference_im_id);
+    for (size_t i : tracked) world_from_cam[i] = solved.world_from_cam.at(frames[i].im_id);
+  }
+  // Optionally every tracked frame against all the others on the depth alone, the reference fixed.
+  if (o.refine) {
+    std::vector<RegisteredDepth> depths;
+    for (size_t i : tracked) depths.push_back({frames[i].im_id, frames[i].depth_mm, frames[i].intrinsics, *world_from_cam[i]});
+    const RegistrationIcpResult refined = refineRegistrationWithIcp(depths, reference_im_id, o.refinement);
+    for (size_t i : tracked) world_from_cam[i] = refined.world_from_cam.at(frames[i].im_id);
+  }
+  reportProgress(progress, "tracking cameras", ++step, steps);
+
+  for (size_t i : tracked) {
+    result.world_from_cam[frames[i].im_id] = *world_from_cam[i];
+    TrackedCamera& report = result.frames[frames[i].im_id];
+    if (report.aligned_to < 0) continue;
+    const size_t d = index_of.at(report.aligned_to);
+    const Judgement j = aligner.judge(i, d, world_from_cam[d]->inverse() * *world_from_cam[i]);
+    report.agreement = j.agreement, report.residual_mm = j.rmse_mm;
+  }
+  return result;
+}
+
+}  // namespace lchf::annotation

@@ -1,0 +1,78 @@
+#pragma once
+// Automatic camera registration of a handheld RGB-D sequence, no keypoint clicked:
+//  1. RGB-D odometry between neighbouring frames (OpenCV contrib's cv::rgbd::RgbdICPOdometry:
+//     photometric and point-to-plane terms over an image pyramid), from the reference frame
+//     outwards in both directions; each frame is aligned to the nearest frame already tracked,
+//     so a frame that fails does not break the chain;
+//  2. each alignment is judged on the depth: the share of the frame's depth points that land
+//     within the tolerance of the other frame's measured surface, and their RMS distance. A frame
+//     without depth, or one whose alignment explains too little, is reported as failed and gets
+//     no pose (better no camera than a wrong one);
+//  3. the tracked frames are refined jointly on their depth images, every frame against all
+//     the others (annotation/registration_icp.h): the loop constraints between frames that
+//     overlap, which removes the drift the chained odometry accumulated.
+// A frame that failed is repaired from keypoints the user clicked: one keypoint seen in the
+// failed frame and in a tracked one gives the odometry a starting translation (with three or
+// more, a rigid fit gives the whole pose), from which it is aligned again.
+#include <map>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "annotation/registration_icp.h"
+#include "annotation/rgbd_alignment.h"
+#include "annotation/sequence_registration.h"
+#include "geometry/camera.h"
+#include "geometry/rigid3d.h"
+#include "util/progress.h"
+
+namespace lchf::annotation {
+
+struct TrackingFrame {
+  int im_id = 0;
+  cv::Mat colour;    // CV_8UC3 BGR (or CV_8U grey)
+  cv::Mat depth_mm;  // CV_32F millimetres, 0 = no measurement
+  Intrinsics intrinsics;
+};
+
+struct TrackingOptions {
+  AlignmentOptions alignment;
+  double min_agreement = 0.3;     // step 2: an alignment whose depth agrees less has failed
+  double min_depth_share = 0.05;  // of a frame's pixels with a depth: fewer is "no depth"
+  // Step 3: each frame aligned again to the next `neighbour_span` tracked frames, and to at most
+  // `max_loops_per_frame` frames further on whose cameras the chain puts within these limits;
+  // edges whose depth agrees less than `min_loop_agreement` are left out.
+  int neighbour_span = 4;
+  int max_loops_per_frame = 2;
+  double loop_max_deg = 20.0, loop_max_mm = 250.0;
+  double min_loop_agreement = 0.6;
+  bool pose_graph = true;
+  // Then, optionally, the depth-only refinement of every frame against all the others.
+  bool refine = false;
+  RegistrationIcpOptions refinement;
+};
+
+struct TrackedCamera {
+  bool tracked = false;
+  int aligned_to = -1;        // the im_id it was aligned to (-1: the reference, or failed)
+  bool from_keypoints = false;  // repaired: the odometry started from the clicked keypoints
+  double agreement = 0.0;     // of step 2
+  double residual_mm = -1.0;  // RMS depth distance of the agreeing points (after step 3 when refined)
+  std::string failure;        // why it has no pose; empty when tracked
+};
+
+struct TrackingResult {
+  std::map<int, Rigid3d> world_from_cam;  // tracked frames; the reference is the world
+  std::map<int, TrackedCamera> frames;    // every frame
+  int failed() const;
+};
+
+// `frames` in recording order; `reference_im_id` one of them. `keypoints` (optional): the
+// user's sightings, used only to repair frames the odometry failed on. Throws
+// std::invalid_argument for an unknown reference, Cancelled when `progress` asks.
+TrackingResult trackCameras(const std::vector<TrackingFrame>& frames, int reference_im_id,
+                            const std::vector<KeypointSighting>& keypoints = {}, const TrackingOptions& options = {},
+                            ProgressSink* progress = nullptr);
+
+}  // namespace lchf::annotation
