@@ -217,7 +217,7 @@ void AnnotationPanel::keyPressEvent(QKeyEvent* event) {
 }
 
 std::filesystem::path AnnotationPanel::projectFileFor(const Dataset& dataset, int scene_id) {
-  return dataset.scene(scene_id)->layout.dir / "lchf_annotation.json";
+  return annotation::defaultProjectFile(dataset.scene(scene_id)->layout.dir);
 }
 
 bool AnnotationPanel::setScene(std::shared_ptr<Dataset> dataset, int scene_id) {

@@ -16,5 +16,7 @@ std::function<int()> addEvalCommand(CLI::App& app);
 std::function<int()> addModelsCommand(CLI::App& app);
 std::function<int()> addBaselineCommand(CLI::App& app);
 std::function<int()> addMergeCommand(CLI::App& app);
+std::function<int()> addImportCommand(CLI::App& app);
+std::function<int()> addTrackCommand(CLI::App& app);
 
 }  // namespace lchf::cli

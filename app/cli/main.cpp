@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   actions.push_back(lchf::cli::addModelsCommand(app));
   actions.push_back(lchf::cli::addBaselineCommand(app));
   actions.push_back(lchf::cli::addMergeCommand(app));
+  actions.push_back(lchf::cli::addImportCommand(app));
+  actions.push_back(lchf::cli::addTrackCommand(app));
   CLI11_PARSE(app, argc, argv);
   try {
     for (const auto& action : actions) {

@@ -174,7 +174,12 @@ TrackingResult trackCameras(const std::vector<TrackingFrame>& frames, int refere
   });
   for (size_t p = 0; p < pairs.size(); ++p) {
     const Alignment& a = loop_alignments[p];
-    if (a.ok && a.judgement.agreement >= o.min_loop_agreement)
+    const auto [i, j] = pairs[p];
+    // A loop edge corrects the chain; one that moves far from it found another surface to lie on.
+    const Rigid3d correction = (world_from_cam[j]->inverse() * *world_from_cam[i]).inverse() * a.dst_from_src;
+    const bool near_chain = correction.translation.norm() < o.loop_max_correction_mm &&
+                            Eigen::AngleAxisd(correction.rotation).angle() < o.loop_max_correction_deg * M_PI / 180.0;
+    if (a.ok && near_chain && a.judgement.agreement >= o.min_loop_agreement)
       edges.push_back({frames[pairs[p].second].im_id, frames[pairs[p].first].im_id, a.dst_from_src, 1.0});
   }
   if (o.pose_graph) {
@@ -183,7 +188,7 @@ TrackingResult trackCameras(const std::vector<TrackingFrame>& frames, int refere
     const PoseGraphResult solved = optimisePoseGraph(initial, edges, reference_im_id);
     for (size_t i : tracked) world_from_cam[i] = solved.world_from_cam.at(frames[i].im_id);
   }
-  // Optionally every tracked frame against all the others on the depth alone, the reference fixed.
+  // Then every tracked frame against all the others on the depth alone, the reference fixed.
   if (o.refine) {
     std::vector<RegisteredDepth> depths;
     for (size_t i : tracked) depths.push_back({frames[i].im_id, frames[i].depth_mm, frames[i].intrinsics, *world_from_cam[i]});

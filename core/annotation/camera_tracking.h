@@ -8,9 +8,10 @@
 //     within the tolerance of the other frame's measured surface, and their RMS distance. A frame
 //     without depth, or one whose alignment explains too little, is reported as failed and gets
 //     no pose (better no camera than a wrong one);
-//  3. the tracked frames are refined jointly on their depth images, every frame against all
-//     the others (annotation/registration_icp.h): the loop constraints between frames that
-//     overlap, which removes the drift the chained odometry accumulated.
+//  3. loop constraints: each frame aligned again to the next few frames and to frames further
+//     on seen from near the same place, all the measured motions solved together in a pose
+//     graph (annotation/pose_graph.h), which outvotes a bad step instead of chaining it; then
+//     every frame refined against all the others on the depth (annotation/registration_icp.h).
 // A frame that failed is repaired from keypoints the user clicked: one keypoint seen in the
 // failed frame and in a tracked one gives the odometry a starting translation (with three or
 // more, a rigid fit gives the whole pose), from which it is aligned again.
@@ -42,14 +43,19 @@ struct TrackingOptions {
   double min_depth_share = 0.05;  // of a frame's pixels with a depth: fewer is "no depth"
   // Step 3: each frame aligned again to the next `neighbour_span` tracked frames, and to at most
   // `max_loops_per_frame` frames further on whose cameras the chain puts within these limits;
-  // edges whose depth agrees less than `min_loop_agreement` are left out.
+  // edges whose depth agrees less than `min_loop_agreement`, or that move further than the
+  // correction limits from the chain, are left out.
   int neighbour_span = 4;
   int max_loops_per_frame = 2;
   double loop_max_deg = 20.0, loop_max_mm = 250.0;
   double min_loop_agreement = 0.6;
+  double loop_max_correction_mm = 20.0, loop_max_correction_deg = 2.0;  // from the chained poses
   bool pose_graph = true;
-  // Then, optionally, the depth-only refinement of every frame against all the others.
-  bool refine = false;
+  // Then the depth-only refinement of every frame against all the others (annotation/
+  // registration_icp.h). On the generated sequences of the tests it lowered the worst camera
+  // error from 1.39 to 1.14 mm (it raised seed 7's from 0.51 to 0.73 and lowered seed 8's from
+  // 1.20 to 0.69), and it needs no texture.
+  bool refine = true;
   RegistrationIcpOptions refinement;
 };
 

@@ -23,6 +23,7 @@ enum class Provenance {
   kImported,     // read from existing BOP annotations
   kKeypoints,    // camera: joint keypoint registration
   kReference,    // camera: the reference frame that defines the world
+  kTracked,      // camera: automatic tracking (annotation/camera_tracking.h)
 };
 const char* provenanceName(Provenance provenance);
 std::optional<Provenance> provenanceFromName(const std::string& name);
@@ -90,6 +91,11 @@ struct AnnotationProject {
   int nextKeypointId() const { return keypoints.empty() ? 1 : keypoints.rbegin()->first + 1; }
   int nextInstanceId() const { return instances.empty() ? 1 : instances.rbegin()->first + 1; }
 };
+
+// Where the studio and `lchf track` keep a scene's project: beside its images.
+inline std::filesystem::path defaultProjectFile(const std::filesystem::path& scene_dir) {
+  return scene_dir / "lchf_annotation.json";
+}
 
 // Now as ISO 8601 UTC with seconds ("2026-12-15T01:05:43Z"), for provenance timestamps.
 std::string timestampNow();

@@ -80,13 +80,14 @@ const char* provenanceName(Provenance p) {
     case Provenance::kImported: return "imported";
     case Provenance::kKeypoints: return "keypoints";
     case Provenance::kReference: return "reference";
+    case Provenance::kTracked: return "tracked";
   }
   return "manual";
 }
 
 std::optional<Provenance> provenanceFromName(const std::string& name) {
   for (Provenance p : {Provenance::kManual, Provenance::kPointPairs, Provenance::kPnp, Provenance::kIcp,
-                       Provenance::kPropagated, Provenance::kImported, Provenance::kKeypoints, Provenance::kReference}) {
+                       Provenance::kPropagated, Provenance::kImported, Provenance::kKeypoints, Provenance::kReference, Provenance::kTracked}) {
     if (name == provenanceName(p)) return p;
   }
   return std::nullopt;

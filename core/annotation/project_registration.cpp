@@ -25,4 +25,26 @@ void applyRegistration(AnnotationProject* project, const RegistrationResult& res
   }
 }
 
+void applyTracking(AnnotationProject* project, const TrackingResult& result, const std::string& timestamp) {
+  Rigid3d world_from_reference;
+  if (const auto it = project->cameras.find(project->reference_im_id); it != project->cameras.end()) {
+    world_from_reference = it->second.world_from_cam;
+  }
+  for (const auto& [im_id, reference_from_cam] : result.world_from_cam) {
+    const Provenance provenance = im_id == project->reference_im_id ? Provenance::kReference : Provenance::kTracked;
+    project->cameras[im_id] = {world_from_reference * reference_from_cam, provenance, timestamp};
+  }
+}
+
+std::vector<TrackingFrame> trackingFramesOf(const Dataset& dataset, int scene_id, ProgressSink* progress) {
+  const std::vector<int> ids = dataset.scene(scene_id)->imageIds();
+  std::vector<TrackingFrame> frames;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    reportProgress(progress, "reading frames", static_cast<long>(i), static_cast<long>(ids.size()));
+    Frame f = dataset.loadFrame(scene_id, ids[i]);
+    frames.push_back({ids[i], std::move(f.colour), std::move(f.depth_mm), f.camera.intrinsics});
+  }
+  return frames;
+}
+
 }  // namespace lchf::annotation

@@ -47,7 +47,7 @@ TEST(AnnotationProject, SaveThenLoadGivesTheIdenticalState) {
 
 TEST(AnnotationProject, ProvenanceNamesRoundTrip) {
   for (Provenance p : {Provenance::kManual, Provenance::kPointPairs, Provenance::kPnp, Provenance::kIcp,
-                       Provenance::kPropagated, Provenance::kImported, Provenance::kKeypoints, Provenance::kReference}) {
+                       Provenance::kPropagated, Provenance::kImported, Provenance::kKeypoints, Provenance::kReference, Provenance::kTracked}) {
     EXPECT_EQ(provenanceFromName(provenanceName(p)), p);
   }
   EXPECT_FALSE(provenanceFromName("magic").has_value());

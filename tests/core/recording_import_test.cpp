@@ -6,6 +6,8 @@
 // refused with a message naming the file, leaving nothing behind.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -14,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "annotation/project.h"
 #include "dataset/bop_json.h"
 #include "dataset/dataset.h"
 #include "dataset/images.h"
@@ -35,6 +38,7 @@ struct Source {
   std::vector<cv::Mat> colour;    // BGR
   std::vector<cv::Mat> depth_mm;  // as the recording stores it (quantised to its units)
   Intrinsics intrinsics;
+  std::vector<Rigid3d> true_cam_from_world;
 };
 
 // A generated 8-frame handheld sequence, loaded once.
@@ -56,6 +60,7 @@ const Source& generated() {
       cv::Mat mm;
       units.convertTo(mm, CV_32F, kTumDepthScale);
       s.colour.push_back(f.colour), s.depth_mm.push_back(mm), s.intrinsics = f.camera.intrinsics;
+      s.true_cam_from_world.push_back(*f.camera.cam_from_world);
     }
     return s;
   }();
@@ -383,6 +388,45 @@ TEST(RecordingImport, CancellingLeavesNothingBehind) {
   cancel.cancel();
   EXPECT_THROW(importRecording(listRecording({tum.dir}), optionsFor(dir / "bop", tum.dir / "camera_info.yaml"), &cancel), Cancelled);
   expectNothingWritten(dir.path());
+}
+
+int run(const std::string& arguments, const fs::path& log, std::string* text) {
+  const int status = std::system((std::string(LCHF_LCHF_BINARY) + " " + arguments + " > " + log.string() + " 2>&1").c_str());
+  std::ifstream in(log);
+  text->assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(ImportAndTrackCommands, ARecordingImportedAndTrackedFromTheCommandLineGetsEveryCamera) {
+  const Source& s = generated();
+  test::TempDir dir;
+  const TumRecording tum = writeTum(dir / "tum", s);
+  std::string out;
+  ASSERT_EQ(run("import --out " + (dir / "bop").string() + " --intrinsics " + (tum.dir / "camera_info.yaml").string() +
+                    " --depth-scale 0.2 " + tum.dir.string(),
+                dir / "import.log", &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("8 frame(s) 640x480"), std::string::npos) << out;
+  EXPECT_NE(out.find("left out 2 image(s)"), std::string::npos) << out;
+  ASSERT_EQ(run("track --dataset " + (dir / "bop").string() + " --scene 0", dir / "track.log", &out), 0) << out;
+  EXPECT_NE(out.find("8 of 8 frame(s) tracked, reference 4"), std::string::npos) << out;
+  const annotation::AnnotationProject project =
+      annotation::loadProject(annotation::defaultProjectFile(dir / "bop" / "test" / "000000"));
+  ASSERT_EQ(project.cameras.size(), 8u);
+  for (const auto& [im_id, camera] : project.cameras) {
+    EXPECT_EQ(camera.provenance, im_id == 4 ? annotation::Provenance::kReference : annotation::Provenance::kTracked);
+    const Rigid3d truth = s.true_cam_from_world[4] * s.true_cam_from_world[im_id].inverse();
+    const Rigid3d diff = truth.inverse() * camera.world_from_cam;
+    EXPECT_LT(diff.translation.norm(), 2.0) << "frame " << im_id;
+    EXPECT_LT(Eigen::AngleAxisd(diff.rotation).angle() * 180.0 / M_PI, 0.3) << "frame " << im_id;
+  }
+  // A bad source is an error naming it, exit status 2.
+  EXPECT_EQ(run("import --out " + (dir / "more").string() + " --fx 500 --fy 500 --cx 320 --cy 240 " + (dir / "nowhere").string(),
+                dir / "bad.log", &out),
+            2);
+  EXPECT_NE(out.find("nowhere"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "more"));
 }
 
 }  // namespace
