@@ -8,6 +8,8 @@ add_library(lchf_widgets STATIC
   main_window.cpp
   main_window_detection.cpp
   main_window_presentation.cpp
+  main_window_import.cpp
+  import_recording_dialog.cpp
   background_task.cpp
   detector_form.cpp
   train_dialog.cpp

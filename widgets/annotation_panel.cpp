@@ -234,6 +234,7 @@ bool AnnotationPanel::setScene(std::shared_ptr<Dataset> dataset, int scene_id) {
   selected_instance_ = 0;
   active_keypoint_ = 0;
   preview_ = {};
+  tracking_.clear();
   preview_keypoints_.clear();
   preview_reference_ = -1;
   gizmo_->detach();

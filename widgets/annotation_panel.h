@@ -21,6 +21,7 @@
 #include <optional>
 #include <vector>
 
+#include "annotation/camera_tracking.h"
 #include "annotation/instance_placement.h"
 #include "annotation/project.h"
 #include "annotation/sequence_registration.h"
@@ -80,6 +81,10 @@ class AnnotationPanel : public QWidget {
   const annotation::RegistrationResult& registrationPreview() const { return preview_; }
   bool registerFrames();       // writes the preview's cameras (one undoable edit)
   bool refineRegistration();   // depth ICP of all registered frames, in the background
+  // Every frame's camera by automatic tracking (annotation/camera_tracking.h), in the background,
+  // with the project's keypoints repairing frames the tracking fails on; one undoable edit.
+  bool trackCameras();
+  const std::map<int, annotation::TrackedCamera>& trackingReport() const { return tracking_; }
   void setReferenceToCurrentFrame();
 
   // Instances.
@@ -174,6 +179,7 @@ class AnnotationPanel : public QWidget {
   int active_keypoint_ = 0;
   int selected_instance_ = 0;
   annotation::RegistrationResult preview_;
+  std::map<int, annotation::TrackedCamera> tracking_;  // the last tracking's report, per frame
   std::map<int, annotation::Keypoint> preview_keypoints_;  // what preview_ was computed from
   int preview_reference_ = -1;
   struct FitRecord {

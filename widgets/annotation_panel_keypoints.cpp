@@ -1,5 +1,6 @@
 // The Keypoints tool of the Annotate tab: clicking keypoints, their and the frames' residual
-// tables, and registering the frames from them (then refining on the depth).
+// tables, registering the frames from them (then refining on the depth), and tracking the
+// cameras automatically.
 #include "annotation_panel.h"
 
 #include <QHBoxLayout>
@@ -49,10 +50,15 @@ QWidget* AnnotationPanel::buildKeypointTab() {
   buttons->addWidget(reference_button);
   keypoint_table_ = makeTable({"Keypoint", "Frames", "Used", "RMSE mm", "RMSE px"},
                               "Residuals of every keypoint in the joint registration; click one to make it active");
-  frame_table_ = makeTable({"Image", "Camera", "Keypoints", "Shared", "RMSE mm", "RMSE px", "Warnings"},
-                           "Per frame: its keypoints and the residuals of the joint registration; red: badly "
-                           "constrained. Double-click to go to the frame");
+  frame_table_ = makeTable({"Image", "Camera", "Keypoints", "Shared", "RMSE mm", "RMSE px", "Tracking", "Warnings"},
+                           "Per frame: its keypoints and the residuals of the joint registration, and how the last "
+                           "tracking aligned it (share of its depth that agrees, RMS mm); red: badly constrained or "
+                           "not tracked. Double-click to go to the frame");
   auto* solve = new QHBoxLayout;
+  auto* track_button = new QPushButton("Track Cameras");
+  track_button->setToolTip("Registers every frame automatically by RGB-D odometry and loop constraints, no keypoint "
+                           "needed; a frame it fails on is repaired by one keypoint clicked there and in a tracked frame");
+  solve->addWidget(track_button);
   auto* register_button = new QPushButton("Register Frames");
   register_button->setToolTip("Writes the joint keypoint registration shown above as the frames' cameras");
   auto* refine_button = new QPushButton("Refine With Depth (ICP)");
@@ -72,6 +78,7 @@ QWidget* AnnotationPanel::buildKeypointTab() {
     if (active_keypoint_ > 0) session_->removeKeypointObservation(active_keypoint_, im_id_);
   });
   connect(reference_button, &QPushButton::clicked, this, &AnnotationPanel::setReferenceToCurrentFrame);
+  connect(track_button, &QPushButton::clicked, this, &AnnotationPanel::trackCameras);
   connect(register_button, &QPushButton::clicked, this, &AnnotationPanel::registerFrames);
   connect(refine_button, &QPushButton::clicked, this, &AnnotationPanel::refineRegistration);
   connect(keypoint_table_, &QTableWidget::cellClicked, this,
@@ -180,6 +187,38 @@ bool AnnotationPanel::refineRegistration() {
                    });
 }
 
+bool AnnotationPanel::trackCameras() {
+  if (!dataset_) return false;
+  const std::shared_ptr<const Dataset> dataset = dataset_;
+  const int scene_id = scene_id_;
+  const int reference = session_->project().reference_im_id;
+  const std::vector<annotation::KeypointSighting> sightings = annotation::sightingsOf(session_->project());
+  auto result = std::make_shared<annotation::TrackingResult>();
+  return startTask("Tracking the cameras",
+                   [dataset, scene_id, reference, sightings, result](ProgressSink* progress) {
+                     const auto frames = annotation::trackingFramesOf(*dataset, scene_id, progress);
+                     *result = annotation::trackCameras(frames, reference, sightings, {}, progress);
+                   },
+                   [this, result] {
+                     tracking_ = result->frames;
+                     session_->apply(QString("Track %1 cameras").arg(result->world_from_cam.size()),
+                                     [&](annotation::AnnotationProject& p) {
+                                       annotation::applyTracking(&p, *result, annotation::timestampNow());
+                                     });
+                     const int failed = result->failed();
+                     if (failed > 0) {
+                       showError(QString("Tracked %1 of %2 frames; %3 failed (red in the table): click one keypoint in "
+                                         "each and in a tracked frame, then track again")
+                                     .arg(result->world_from_cam.size())
+                                     .arg(result->frames.size())
+                                     .arg(failed));
+                     } else {
+                       showStatus(QString("Tracked all %1 frames").arg(result->world_from_cam.size()));
+                     }
+                     refreshTables();
+                   });
+}
+
 void AnnotationPanel::setReferenceToCurrentFrame() {
   const int im_id = im_id_;
   session_->apply(QString("Reference frame = image %1").arg(im_id), [&](annotation::AnnotationProject& p) {
@@ -227,6 +266,16 @@ void AnnotationPanel::refreshTables() {
     const bool solved = report != preview_.frames.end() && report->second.registered;
     if (camera == project.cameras.end() && solved) state = "solvable";
     frame_table_->setItem(row, 1, cell(state));
+    if (const auto t = tracking_.find(im_id); t != tracking_.end()) {
+      const annotation::TrackedCamera& tc = t->second;
+      const QString text = !tc.tracked ? QString::fromStdString("failed: " + tc.failure)
+                           : tc.aligned_to < 0 ? QString("reference")
+                                               : QString("%1 %, %2 mm%3")
+                                                     .arg(100.0 * tc.agreement, 0, 'f', 0)
+                                                     .arg(tc.residual_mm, 0, 'f', 2)
+                                                     .arg(tc.from_keypoints ? " (keypoints)" : "");
+      frame_table_->setItem(row, 6, cell(text, !tc.tracked));
+    }
     if (report == preview_.frames.end()) continue;
     const auto& r = report->second;
     const bool warn = r.keypoints > 0 && r.badlyConstrained();
@@ -236,7 +285,7 @@ void AnnotationPanel::refreshTables() {
     frame_table_->setItem(row, 5, cell(r.registered && r.inliers > 0 ? mm(r.rmse_px) : "-", warn));
     QStringList warnings;
     for (const auto& w : r.warnings) warnings << QString::fromStdString(w);
-    frame_table_->setItem(row, 6, cell(r.keypoints > 0 ? warnings.join("; ") : "", warn));
+    frame_table_->setItem(row, 7, cell(r.keypoints > 0 ? warnings.join("; ") : "", warn));
   }
   refreshInstanceTable();
 }

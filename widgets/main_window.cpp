@@ -118,6 +118,7 @@ void MainWindow::buildMenus() {
   open->setShortcut(QKeySequence::Open);
   recent_menu_ = file->addMenu("Open &Recent");
   refreshRecentMenu();
+  file->addAction("&Import Recording...", this, &MainWindow::showImportDialog);
   file->addSeparator();
   QAction* quit = file->addAction("&Quit", this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);

@@ -16,6 +16,7 @@
 #include "lchf/detect_frame.h"
 #include "lchf/train_object.h"
 #include "present/presentation_frame.h"
+#include "recording/recording_import.h"
 
 class QCheckBox;
 class QDockWidget;
@@ -80,6 +81,12 @@ class MainWindow : public QMainWindow {
   bool startPresentation();
   bool exportPresentation(const QString& path);
   bool exportTrace(const QString& dir);
+  // File > Import Recording... (main_window_import.cpp): the dialog, then importRecording.
+  void showImportDialog();
+  // Imports a recording in the background (recording/recording_import.h); when done, opens
+  // the dataset at the new scene in the Annotate tab. False when it could not start.
+  bool importRecording(const std::vector<std::filesystem::path>& sources, const recording::ImportOptions& options,
+                       double max_time_difference_s = 0.02);
   int forestCount() const { return static_cast<int>(forests_.size()); }
   // Cached detection of a frame of the current scene (nullptr when not detected yet).
   std::shared_ptr<const detector::FrameDetection> cachedDetection(int im_id) const;

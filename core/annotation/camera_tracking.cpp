@@ -167,6 +167,7 @@ TrackingResult trackCameras(const std::vector<TrackingFrame>& frames, int refere
       if (!near_in_order) ++loops;
     }
   }
+  const size_t chain_edges = edges.size();
   std::vector<Alignment> loop_alignments(pairs.size());
   tbb::parallel_for(size_t(0), pairs.size(), [&](size_t p) {
     const auto [i, j] = pairs[p];
@@ -185,7 +186,20 @@ TrackingResult trackCameras(const std::vector<TrackingFrame>& frames, int refere
   if (o.pose_graph) {
     std::map<int, Rigid3d> initial;
     for (size_t i : tracked) initial[frames[i].im_id] = *world_from_cam[i];
-    const PoseGraphResult solved = optimisePoseGraph(initial, edges, reference_im_id);
+    // Solved, then solved again without the loop edges the others contradict (a loop edge over
+    // a wide baseline can settle a centimetre off and still agree on most of its depth; the
+    // Huber weight alone left cameras 2 mm off for it): the chain's edges are always kept, they
+    // hold every frame to the graph.
+    PoseGraphResult solved = optimisePoseGraph(initial, edges, reference_im_id);
+    for (int round = 0; round < 3; ++round) {
+      std::vector<PoseGraphEdge> kept(edges.begin(), edges.begin() + static_cast<long>(chain_edges));
+      for (size_t e = chain_edges; e < edges.size(); ++e) {
+        if (solved.edge_error.at({edges[e].from, edges[e].to}) <= o.loop_rejection) kept.push_back(edges[e]);
+      }
+      if (kept.size() == edges.size()) break;
+      edges = std::move(kept);
+      solved = optimisePoseGraph(initial, edges, reference_im_id);
+    }
     for (size_t i : tracked) world_from_cam[i] = solved.world_from_cam.at(frames[i].im_id);
   }
   // Then every tracked frame against all the others on the depth alone, the reference fixed.

@@ -50,6 +50,9 @@ struct TrackingOptions {
   double loop_max_deg = 20.0, loop_max_mm = 250.0;
   double min_loop_agreement = 0.6;
   double loop_max_correction_mm = 20.0, loop_max_correction_deg = 2.0;  // from the chained poses
+  // After the solve, loop edges whose error exceeds this (in the graph's sigmas: 1 mm, 0.1 deg)
+  // are dropped and the graph solved again.
+  double loop_rejection = 3.0;
   bool pose_graph = true;
   // Then the depth-only refinement of every frame against all the others (annotation/
   // registration_icp.h). On the generated sequences of the tests it lowered the worst camera
