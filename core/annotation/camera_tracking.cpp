@@ -17,33 +17,52 @@ std::string percent(double share) { return std::to_string(static_cast<int>(std::
 
 long gap(size_t a, size_t b) { return std::labs(static_cast<long>(a) - static_cast<long>(b)); }
 
-// Where the failed frame `i` is, from the user's keypoints: with three or more seen in tracked
-// frames a rigid fit; with fewer, the rotation of the nearest tracked frame and the translation
-// that puts the keypoints where the tracked frames saw them.
-struct KeypointGuess {
-  Rigid3d world_from_cam;
-  bool fitted = false;  // a registration of its own (three or more keypoints)
-};
-std::optional<KeypointGuess> keypointGuess(int im_id, const std::vector<KeypointSighting>& keypoints,
-                                           const std::map<int, Eigen::Vector3d>& world_points, const Rigid3d& nearest) {
+// Where the failed frame may be, from the user's keypoints seen in tracked frames: with three
+// or more a rigid fit; with fewer, the keypoints pin the translation and the rotation is not
+// known, so the camera is turned about them in steps from the nearest tracked frame's rotation
+// (a handheld camera turns mostly about its x and y axes) for the odometry to start from each.
+struct KeypointGuesses {
+  std::vector<Rigid3d> world_from_cam;
+  bool fitted = false;  // world_from_cam[0] is a rigid fit of three or more keypoints
   std::vector<Eigen::Vector3d> in_cam, in_world;
+};
+KeypointGuesses keypointGuesses(int im_id, const std::vector<KeypointSighting>& keypoints,
+                                const std::map<int, Eigen::Vector3d>& world_points, const Rigid3d& nearest) {
+  KeypointGuesses g;
   for (const KeypointSighting& k : keypoints) {
     const auto it = world_points.find(k.keypoint_id);
-    if (k.im_id == im_id && it != world_points.end()) in_cam.push_back(k.point_in_cam), in_world.push_back(it->second);
+    if (k.im_id == im_id && it != world_points.end()) g.in_cam.push_back(k.point_in_cam), g.in_world.push_back(it->second);
   }
-  if (in_cam.empty()) return std::nullopt;
-  if (in_cam.size() >= 3) {
+  if (g.in_cam.empty()) return g;
+  if (g.in_cam.size() >= 3) {
     RigidFitOptions fit;
     fit.use_ransac = false;
-    const RigidFitResult r = fitRigid(in_cam, in_world, fit);
-    if (r.ok()) return KeypointGuess{r.target_from_source, true};
+    const RigidFitResult r = fitRigid(g.in_cam, g.in_world, fit);
+    if (r.ok()) {
+      g.world_from_cam.push_back(r.target_from_source);
+      g.fitted = true;
+      return g;
+    }
   }
-  KeypointGuess g;
-  g.world_from_cam.rotation = nearest.rotation;
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  for (size_t k = 0; k < in_cam.size(); ++k) t += in_world[k] - nearest.rotation * in_cam[k];
-  g.world_from_cam.translation = t / static_cast<double>(in_cam.size());
+  for (int yaw = -45; yaw <= 45; yaw += 15) {
+    for (int pitch = -45; pitch <= 45; pitch += 15) {
+      Rigid3d pose;
+      pose.rotation = nearest.rotation * Eigen::AngleAxisd(yaw * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                      Eigen::AngleAxisd(pitch * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      Eigen::Vector3d t = Eigen::Vector3d::Zero();
+      for (size_t k = 0; k < g.in_cam.size(); ++k) t += g.in_world[k] - pose.rotation * g.in_cam[k];
+      pose.translation = t / static_cast<double>(g.in_cam.size());
+      g.world_from_cam.push_back(pose);
+    }
+  }
   return g;
+}
+
+// The farthest a keypoint lands from where the tracked frames put it, with the frame at `pose`.
+double keypointResidual(const KeypointGuesses& g, const Rigid3d& world_from_cam) {
+  double worst = 0.0;
+  for (size_t k = 0; k < g.in_cam.size(); ++k) worst = std::max(worst, (world_from_cam * g.in_cam[k] - g.in_world[k]).norm());
+  return worst;
 }
 
 }  // namespace
@@ -132,16 +151,27 @@ TrackingResult trackCameras(const std::vector<TrackingFrame>& frames, int refere
     for (size_t j = 0; j < n; ++j) {
       if (world_from_cam[j] && gap(j, i) < gap(nearest, i)) nearest = j;
     }
-    const std::optional<KeypointGuess> guess = keypointGuess(frames[i].im_id, keypoints, world_points, *world_from_cam[nearest]);
-    if (!guess) continue;
-    const Rigid3d nearest_from_cam = world_from_cam[nearest]->inverse() * guess->world_from_cam;
-    const Alignment a = aligner.align(i, nearest, {nearest_from_cam});
-    if (a.ok && a.judgement.agreement >= o.min_agreement) {
-      world_from_cam[i] = *world_from_cam[nearest] * a.dst_from_src;
-      edges.push_back({frames[nearest].im_id, frames[i].im_id, a.dst_from_src, 1.0});
-    } else if (guess->fitted) {
-      world_from_cam[i] = guess->world_from_cam;  // three clicked keypoints: a registration of its own
+    const KeypointGuesses guesses = keypointGuesses(frames[i].im_id, keypoints, world_points, *world_from_cam[nearest]);
+    if (guesses.world_from_cam.empty()) continue;
+    // The odometry from every guess; the result that agrees best and keeps the keypoints where
+    // the tracked frames saw them (else it found another surface to lie on).
+    std::vector<Alignment> tried(guesses.world_from_cam.size());
+    tbb::parallel_for(size_t(0), tried.size(), [&](size_t g) {
+      tried[g] = aligner.align(i, nearest, {world_from_cam[nearest]->inverse() * guesses.world_from_cam[g]});
+    });
+    const Alignment* best = nullptr;
+    for (const Alignment& a : tried) {
+      if (!a.ok || a.judgement.agreement < o.min_agreement) continue;
+      if (keypointResidual(guesses, *world_from_cam[nearest] * a.dst_from_src) > o.keypoint_tolerance_mm) continue;
+      if (best == nullptr || a.judgement.agreement > best->judgement.agreement) best = &a;
+    }
+    if (best != nullptr) {
+      world_from_cam[i] = *world_from_cam[nearest] * best->dst_from_src;
+      edges.push_back({frames[nearest].im_id, frames[i].im_id, best->dst_from_src, 1.0});
+    } else if (guesses.fitted) {
+      world_from_cam[i] = guesses.world_from_cam[0];  // three clicked keypoints: a registration of its own
     } else {
+      report.failure += "; the keypoints clicked here did not repair it (click more, or one nearer the middle)";
       continue;
     }
     report.tracked = true, report.from_keypoints = true, report.aligned_to = frames[nearest].im_id, report.failure.clear();

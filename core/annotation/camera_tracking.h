@@ -13,8 +13,9 @@
 //     graph (annotation/pose_graph.h), which outvotes a bad step instead of chaining it; then
 //     every frame refined against all the others on the depth (annotation/registration_icp.h).
 // A frame that failed is repaired from keypoints the user clicked: one keypoint seen in the
-// failed frame and in a tracked one gives the odometry a starting translation (with three or
-// more, a rigid fit gives the whole pose), from which it is aligned again.
+// failed frame and in a tracked one pins the translation, and the odometry starts from the
+// camera turned about it in steps (with three or more keypoints, a rigid fit gives the whole
+// pose); a result that moves the keypoints is refused.
 #include <map>
 #include <string>
 #include <vector>
@@ -41,6 +42,9 @@ struct TrackingOptions {
   AlignmentOptions alignment;
   double min_agreement = 0.3;     // step 2: an alignment whose depth agrees less has failed
   double min_depth_share = 0.05;  // of a frame's pixels with a depth: fewer is "no depth"
+  // Repairs: an alignment from the keypoints is kept only if it leaves every keypoint within
+  // this of where the tracked frames saw it.
+  double keypoint_tolerance_mm = 15.0;
   // Step 3: each frame aligned again to the next `neighbour_span` tracked frames, and to at most
   // `max_loops_per_frame` frames further on whose cameras the chain puts within these limits;
   // edges whose depth agrees less than `min_loop_agreement`, or that move further than the

@@ -122,6 +122,39 @@ TEST(CameraTracking, AFrameWithABlankDepthIsReportedFailedNotPlacedAndTheOthersS
   EXPECT_LT(e.worst_deg, 0.3);
 }
 
+// A frame the tracking cannot align (a jump of 8 frames, and no texture: its colour image is
+// blank, so no features and no photometric term) is reported failed; one keypoint clicked in it
+// and in a tracked frame repairs it.
+TEST(CameraTracking, AFrameItFailsOnIsReportedAndOneKeypointRepairsIt) {
+  const Sequence& s = sequence(7);
+  const std::vector<int> kept = {6, 7, 8, 9, 10, 11, 19};
+  std::vector<TrackingFrame> frames;
+  std::vector<Rigid3d> truth;
+  for (int i : kept) frames.push_back(s.frames[i]), truth.push_back(s.true_cam_from_world[i]);
+  frames.back().colour = cv::Mat(frames.back().colour.size(), CV_8UC3, cv::Scalar(128, 128, 128));
+  const TrackingResult failed = trackCameras(frames, kReference);
+  EXPECT_EQ(failed.failed(), 1);
+  EXPECT_FALSE(failed.frames.at(19).tracked);
+  EXPECT_FALSE(failed.frames.at(19).failure.empty());
+  EXPECT_EQ(failed.world_from_cam.count(19), 0u);
+
+  // The keypoint: a scene point (the table's centre) clicked in frames 11 and 19, lifted.
+  std::vector<KeypointSighting> clicked;
+  for (int im_id : {11, 19}) {
+    KeypointSighting k;
+    k.keypoint_id = 1, k.im_id = im_id;
+    k.point_in_cam = s.true_cam_from_world[im_id] * Eigen::Vector3d::Zero();
+    clicked.push_back(k);
+  }
+  const TrackingResult repaired = trackCameras(frames, kReference, clicked);
+  EXPECT_EQ(repaired.failed(), 0);
+  EXPECT_TRUE(repaired.frames.at(19).tracked);
+  EXPECT_TRUE(repaired.frames.at(19).from_keypoints);
+  const Errors e = errorsOf(repaired, frames, truth, 4, "seed 7, frame 19 after 11 without texture, one keypoint");
+  EXPECT_LT(e.worst_mm, 3.0);
+  EXPECT_LT(e.worst_deg, 0.3);
+}
+
 TEST(CameraTracking, AReferenceOutsideTheFramesIsRefused) {
   const Sequence& s = sequence(7);
   EXPECT_THROW(trackCameras({s.frames[0], s.frames[1]}, 99), std::invalid_argument);
