@@ -25,7 +25,7 @@ else
   what="$3 s"
 fi
 root=$(cd "$(dirname "$0")/.." && pwd)
-targets=(bop_json ply image forest results project)
+targets=(bop_json ply image forest results project recording)
 
 gen=$fuzz/generated
 if [ ! -f "$gen/done" ]; then

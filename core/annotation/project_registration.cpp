@@ -14,26 +14,31 @@ std::vector<KeypointSighting> sightingsOf(const AnnotationProject& project) {
   return sightings;
 }
 
-void applyRegistration(AnnotationProject* project, const RegistrationResult& result, const std::string& timestamp) {
+namespace {
+
+// Cameras in the registration's world (the reference camera) set in the project's world: when
+// the project already has one (its reference has a camera, e.g. imported), anchored to it, so
+// instances already placed stay where they are.
+void setCameras(AnnotationProject* project, const std::map<int, Rigid3d>& reference_from_cam, Provenance provenance,
+                const std::string& timestamp) {
   Rigid3d world_from_reference;
   if (const auto it = project->cameras.find(project->reference_im_id); it != project->cameras.end()) {
     world_from_reference = it->second.world_from_cam;
   }
-  for (const auto& [im_id, reference_from_cam] : result.world_from_cam) {
-    const Provenance provenance = im_id == project->reference_im_id ? Provenance::kReference : Provenance::kKeypoints;
-    project->cameras[im_id] = {world_from_reference * reference_from_cam, provenance, timestamp};
+  for (const auto& [im_id, pose] : reference_from_cam) {
+    project->cameras[im_id] = {world_from_reference * pose, im_id == project->reference_im_id ? Provenance::kReference : provenance,
+                               timestamp};
   }
 }
 
+}  // namespace
+
+void applyRegistration(AnnotationProject* project, const RegistrationResult& result, const std::string& timestamp) {
+  setCameras(project, result.world_from_cam, Provenance::kKeypoints, timestamp);
+}
+
 void applyTracking(AnnotationProject* project, const TrackingResult& result, const std::string& timestamp) {
-  Rigid3d world_from_reference;
-  if (const auto it = project->cameras.find(project->reference_im_id); it != project->cameras.end()) {
-    world_from_reference = it->second.world_from_cam;
-  }
-  for (const auto& [im_id, reference_from_cam] : result.world_from_cam) {
-    const Provenance provenance = im_id == project->reference_im_id ? Provenance::kReference : Provenance::kTracked;
-    project->cameras[im_id] = {world_from_reference * reference_from_cam, provenance, timestamp};
-  }
+  setCameras(project, result.world_from_cam, Provenance::kTracked, timestamp);
 }
 
 std::vector<TrackingFrame> trackingFramesOf(const Dataset& dataset, int scene_id, ProgressSink* progress) {

@@ -67,6 +67,10 @@ CameraCalibration readCameraCalibration(const std::filesystem::path& file) {
     if (!fs.open(text, flags)) throw DataError(ErrorKind::kUnreadable, file, "", "not an OpenCV or ROS calibration file");
   } catch (const cv::Exception& e) {
     throw DataError(ErrorKind::kMalformedJson, file, "", std::string("not an OpenCV or ROS calibration file: ") + e.err);
+  } catch (const DataError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw DataError(ErrorKind::kMalformedJson, file, "", std::string("not an OpenCV or ROS calibration file (") + e.what() + ")");
   }
   CameraCalibration calibration;
   try {
@@ -104,6 +108,12 @@ CameraCalibration readCameraCalibration(const std::filesystem::path& file) {
     calibration.intrinsics.height = imageSide(fs, {"image_height", "height"}, file);
   } catch (const cv::Exception& e) {
     throw DataError(ErrorKind::kWrongType, file, "", std::string("cannot read the calibration: ") + e.err);
+  } catch (const DataError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // OpenCV's parser lets standard exceptions through on some malformed files (a
+    // std::length_error from a garbled YAML, found by the recording fuzz target).
+    throw DataError(ErrorKind::kMalformedJson, file, "", std::string("not a readable calibration file (") + e.what() + ")");
   }
   return calibration;
 }

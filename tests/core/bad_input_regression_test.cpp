@@ -14,6 +14,8 @@
 #include "dataset/bop_json.h"
 #include "lchf/forest_io.h"
 #include "model/object_model.h"
+#include "recording/camera_calibration.h"
+#include "util/atomic_file.h"
 #include "synth/bundled_objects.h"
 #include "test_support.h"
 
@@ -192,6 +194,15 @@ TEST(BadInputRegression, InfoAndPreviewOnASceneWithoutImagesSayItAndDoNotCrash) 
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("no images"), std::string::npos) << text;
   }
+}
+
+// Found by the recording fuzz target: a garbled ROS calibration on which OpenCV's YAML parser
+// threw std::length_error (not cv::Exception), which escaped as "basic_string::_M_create".
+TEST(BadInputRegression, AGarbledCalibrationYamlIsADataErrorNamingTheFile) {
+  test::TempDir dir;
+  const std::string seed = readFile(std::filesystem::path(LCHF_SOURCE_DIR) / "tests/fuzz/seeds/recording/found_length_error");
+  test::writeText(dir / "garbled.yaml", seed.substr(1));  // the first byte picked the reader
+  EXPECT_DATA_ERROR(recording::readCameraCalibration(dir / "garbled.yaml"), ErrorKind::kMalformedJson, "garbled.yaml");
 }
 
 }  // namespace lchf

@@ -2,13 +2,14 @@
 # built with ASan, UBSan (with float-cast-overflow) and coverage; `make fuzz` runs them.
 # Each links only the core folder its parser lives in (and what that builds on), so the
 # instrumented build compiles no more than the parsers need.
-set(LCHF_FUZZ_TARGETS bop_json ply image forest results project)
+set(LCHF_FUZZ_TARGETS bop_json ply image forest results project recording)
 set(lib_bop_json lchf_dataset)
 set(lib_ply lchf_model)
 set(lib_image lchf_dataset)
 set(lib_forest lchf_lchf)
 set(lib_results lchf_dataset)
 set(lib_project lchf_annotation)
+set(lib_recording lchf_recording)
 foreach(target ${LCHF_FUZZ_TARGETS})
   add_executable(fuzz_${target} ${target}_fuzz.cpp)
   target_link_libraries(fuzz_${target} PRIVATE ${lib_${target}})

@@ -26,6 +26,7 @@ inline std::filesystem::path asFile(const uint8_t* data, size_t size, const std:
     return d;
   }();
   const std::filesystem::path path = dir / name;
+  std::filesystem::create_directories(path.parent_path());  // `name` may name a folder too
   std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
 }
