@@ -88,6 +88,10 @@ ImportRecordingDialog::ImportRecordingDialog(const QString& dataset, QWidget* pa
   min_sharpness_ = numberBox(0.0, 0.99, 2, 0.0, "keep all");
   min_sharpness_->setToolTip("Drop frames whose sharpness is below this share of the recording's median (e.g. 0.5)");
   form->addRow("Drop blurred frames below", min_sharpness_);
+  min_motion_ = numberBox(0.0, 10000.0, 0, 0.0, "every frame");
+  min_motion_->setToolTip("Keyframes by camera motion: the frames are tracked and one is kept when the camera moved "
+                          "this many millimetres since the last one kept");
+  form->addRow("Keyframes every (mm of motion)", min_motion_);
   max_time_ = numberBox(0.0, 1.0, 3, 0.02);
   max_time_->setToolTip("TUM layout: seconds between a colour and a depth image that still pair");
   form->addRow("Pairing tolerance (s)", max_time_);
@@ -138,6 +142,7 @@ recording::ImportOptions ImportRecordingDialog::options() const {
   o.depth_scale_mm = depth_scale_->value();
   o.every = every_->value();
   o.min_sharpness = min_sharpness_->value();
+  o.min_motion_mm = min_motion_->value();
   o.keep_going = keep_going_->isChecked();
   return o;
 }

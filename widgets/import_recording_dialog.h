@@ -50,6 +50,7 @@ class ImportRecordingDialog : public QDialog {
   QDoubleSpinBox* depth_scale_ = nullptr;
   QSpinBox* every_ = nullptr;
   QDoubleSpinBox* min_sharpness_ = nullptr;
+  QDoubleSpinBox* min_motion_ = nullptr;
   QDoubleSpinBox* max_time_ = nullptr;
   QCheckBox* keep_going_ = nullptr;
   QLabel* problem_ = nullptr;

@@ -84,6 +84,13 @@ std::function<int()> addImportCommand(CLI::App& app) {
                   "drop frames whose sharpness (variance of the Laplacian) is below this share of the recording's "
                   "median, e.g. 0.5 (default 0: keep all)")
       ->check(CLI::Range(0.0, 0.99));
+  cmd->add_option("--min-motion", o->import.min_motion_mm,
+                  "keyframes by camera motion: track the frames and keep one when the camera moved this many mm since "
+                  "the last kept (default 0: off)")
+      ->check(CLI::Range(0.0, 10000.0));
+  cmd->add_option("--min-turn", o->import.min_motion_deg,
+                  "keyframes by camera motion: ... or turned this many degrees (default 0: off)")
+      ->check(CLI::Range(0.0, 180.0));
   cmd->add_option("--max-time-difference", o->max_time_difference, "TUM: seconds between a colour and a depth image that still pair")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "annotation/camera_tracking.h"
 #include "dataset/bop_json.h"
 #include "dataset/bop_layout.h"
 #include "dataset/images.h"
@@ -35,6 +37,8 @@ void validate(const ImportOptions& o) {
   if (!(o.depth_scale_mm > 0.0) || !std::isfinite(o.depth_scale_mm) || o.depth_scale_mm > 1000.0)
     throw std::invalid_argument("depth_scale_mm: must be above 0 and at most 1000 mm per unit");
   if (o.every < 1) throw std::invalid_argument("every: must be 1 or more");
+  if (!(o.min_motion_mm >= 0.0) || !(o.min_motion_deg >= 0.0) || !std::isfinite(o.min_motion_mm) || !std::isfinite(o.min_motion_deg))
+    throw std::invalid_argument("min_motion_mm, min_motion_deg: must be 0 or more");
   if (!(o.min_sharpness >= 0.0 && o.min_sharpness < 1.0)) throw std::invalid_argument("min_sharpness: must be 0 to below 1");
   for (const std::optional<double>* v : {&o.fx, &o.fy, &o.cx, &o.cy}) {
     if (v->has_value() && !std::isfinite(**v)) throw std::invalid_argument("intrinsics: must be finite numbers");
@@ -115,6 +119,55 @@ ReadFrame readFrame(const RecordingFrame& f, double depth_scale) {
   return out;
 }
 
+// Keyframes by motion: the chosen frames tracked, and a frame kept when its camera moved or
+// turned enough since the last one kept. Frames that cannot be read stay (the import reports
+// them); frames the tracking fails on stay too (no motion to judge them by).
+std::vector<size_t> keyframesByMotion(const RecordingListing& listing, const std::vector<size_t>& chosen, const Intrinsics& k,
+                                      const ImportOptions& o, ProgressSink* progress, std::vector<std::string>* skipped) {
+  std::vector<annotation::TrackingFrame> frames;
+  std::vector<size_t> readable;
+  for (size_t n : chosen) {
+    reportProgress(progress, "reading frames for the keyframes", static_cast<long>(frames.size()), static_cast<long>(chosen.size()));
+    try {
+      ReadFrame f = readFrame(listing.frames[n], o.depth_scale_mm);
+      Intrinsics frame_k = k;
+      frame_k.width = f.colour.cols, frame_k.height = f.colour.rows;
+      frames.push_back({static_cast<int>(frames.size()), std::move(f.colour), std::move(f.depth_mm), frame_k});
+      readable.push_back(n);
+    } catch (const DataError&) {
+      // reported when the import reads it again
+    }
+  }
+  if (frames.size() < 2) return chosen;
+  const annotation::TrackingResult tracked = annotation::trackCameras(frames, 0, {}, {}, progress);
+  std::vector<size_t> kept;
+  std::optional<Rigid3d> last;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    const auto it = tracked.world_from_cam.find(static_cast<int>(f));
+    if (it == tracked.world_from_cam.end()) {
+      kept.push_back(readable[f]);
+      continue;
+    }
+    if (last) {
+      const Rigid3d motion = last->inverse() * it->second;
+      const bool moved = (o.min_motion_mm > 0.0 && motion.translation.norm() >= o.min_motion_mm) ||
+                         (o.min_motion_deg > 0.0 && Eigen::AngleAxisd(motion.rotation).angle() * 180.0 / M_PI >= o.min_motion_deg);
+      if (!moved) {
+        skipped->push_back(listing.frames[readable[f]].name + ": the camera moved too little since the last keyframe");
+        continue;
+      }
+    }
+    kept.push_back(readable[f]);
+    last = it->second;
+  }
+  // The unreadable ones, in their places, for the import to report.
+  for (size_t n : chosen) {
+    if (std::find(readable.begin(), readable.end(), n) == readable.end()) kept.push_back(n);
+  }
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
 }  // namespace
 
 ImportSummary importRecording(const RecordingListing& listing, const ImportOptions& options, ProgressSink* progress) {
@@ -181,6 +234,8 @@ ImportSummary importRecording(const RecordingListing& listing, const ImportOptio
       chosen = std::move(kept);
     }
   }
+  if (options.min_motion_mm > 0.0 || options.min_motion_deg > 0.0)
+    chosen = keyframesByMotion(listing, chosen, calibration.intrinsics, options, progress, &summary.skipped);
 
   SceneCameras cameras;
   nlohmann::json sources = nlohmann::json::object();

@@ -17,7 +17,9 @@
 //    camera matrix (depth by nearest neighbour, so no depths are mixed across edges): BOP and
 //    every tool here assume an undistorted pinhole camera;
 //  - keyframes: every n-th frame, then frames blurrier than a share of the recording's median
-//    sharpness (variance of the Laplacian) dropped.
+//    sharpness (variance of the Laplacian) dropped, then (optionally) only frames the camera
+//    moved or turned enough to, tracked on the images as recorded (before undistortion: the
+//    choice needs the motion roughly, not the poses).
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -40,6 +42,10 @@ struct ImportOptions {
   double depth_scale_mm = 1.0;  // millimetres per stored depth unit
   int every = 1;                // keep every n-th frame of the recording
   double min_sharpness = 0.0;   // drop frames below this share of the median sharpness (0: none)
+  // Keyframes by camera motion: the frames are tracked (annotation/camera_tracking.h) and a
+  // frame is kept when its camera moved at least this far or turned at least this much since
+  // the last one kept (both 0: every frame). Frames the tracking fails on are kept.
+  double min_motion_mm = 0.0, min_motion_deg = 0.0;
   bool keep_going = false;      // skip (and report) a frame that cannot be read, instead of stopping
 };
 

@@ -259,6 +259,41 @@ TEST(RecordingImport, KeyframesEveryNthAndBlurredFramesDropped) {
   expectSameImage(dataset->loadFrame(0, 2).colour, s.colour[6], "the third frame kept is the recording's seventh");
 }
 
+TEST(RecordingImport, KeyframesByCameraMotionKeepFramesTheCameraMovedEnoughTo) {
+  const Source& s = generated();
+  test::TempDir dir;
+  const TumRecording tum = writeTum(dir / "tum", s);
+  ImportOptions o = optionsFor(dir / "bop", tum.dir / "camera_info.yaml");
+  o.min_motion_mm = 200.0;
+  const ImportSummary summary = importRecording(listRecording({tum.dir}), o);
+  EXPECT_GE(summary.frames, 2);
+  EXPECT_LT(summary.frames, static_cast<int>(s.colour.size()));
+  // Which source frames were kept (by their colour), and the true motion between them.
+  const auto dataset = Dataset::open(dir / "bop");
+  std::vector<size_t> kept;
+  for (int im_id : dataset->scene(0)->imageIds()) {
+    const cv::Mat colour = dataset->loadFrame(0, im_id).colour;
+    for (size_t i = 0; i < s.colour.size(); ++i) {
+      if (cv::norm(colour, s.colour[i], cv::NORM_INF) == 0.0) kept.push_back(i);
+    }
+  }
+  ASSERT_EQ(static_cast<int>(kept.size()), summary.frames);
+  EXPECT_EQ(kept.front(), 0u);
+  std::printf("[ keyframes ] %d of %zu frames kept at 200 mm of camera motion\n", summary.frames, s.colour.size());
+  for (size_t n = 1; n < kept.size(); ++n) {
+    const Rigid3d motion = s.true_cam_from_world[kept[n - 1]] * s.true_cam_from_world[kept[n]].inverse();
+    EXPECT_GE(motion.translation.norm(), 190.0) << "frames " << kept[n - 1] << " and " << kept[n];
+    // ... and the frame before it had not moved that far yet.
+    const Rigid3d short_of = s.true_cam_from_world[kept[n - 1]] * s.true_cam_from_world[kept[n] - 1].inverse();
+    if (kept[n] - 1 > kept[n - 1]) {
+      EXPECT_LT(short_of.translation.norm(), 210.0);
+    }
+  }
+  size_t moved_too_little = 0;
+  for (const std::string& why : summary.skipped) moved_too_little += why.find("moved too little") != std::string::npos;
+  EXPECT_EQ(moved_too_little, s.colour.size() - kept.size());
+}
+
 TEST(RecordingImport, LensDistortionIsRemovedFromColourAndDepthAlike) {
   const Source& s = generated();
   test::TempDir dir;
