@@ -48,6 +48,22 @@ int imageSide(const cv::FileStorage& fs, std::initializer_list<const char*> keys
   return static_cast<int>(v);
 }
 
+// Inside a catch block: the exception in flight as a DataError naming the file. OpenCV's
+// FileStorage throws cv::Exception (as `cv_kind`) and, on some garbled files, standard exceptions
+// too (a std::length_error from a garbled YAML, found by the recording fuzz target); a DataError
+// passes as it is.
+[[noreturn]] void throwAsDataError(const std::filesystem::path& file, ErrorKind cv_kind, const std::string& problem) {
+  try {
+    throw;
+  } catch (const DataError&) {
+    throw;
+  } catch (const cv::Exception& e) {
+    throw DataError(cv_kind, file, "", problem + ": " + e.err);
+  } catch (const std::exception& e) {
+    throw DataError(ErrorKind::kMalformedJson, file, "", problem + " (" + e.what() + ")");
+  }
+}
+
 }  // namespace
 
 bool CameraCalibration::hasDistortion() const {
@@ -65,12 +81,8 @@ CameraCalibration readCameraCalibration(const std::filesystem::path& file) {
     int flags = cv::FileStorage::READ | cv::FileStorage::MEMORY;
     if (yaml) flags |= cv::FileStorage::FORMAT_YAML;
     if (!fs.open(text, flags)) throw DataError(ErrorKind::kUnreadable, file, "", "not an OpenCV or ROS calibration file");
-  } catch (const cv::Exception& e) {
-    throw DataError(ErrorKind::kMalformedJson, file, "", std::string("not an OpenCV or ROS calibration file: ") + e.err);
-  } catch (const DataError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw DataError(ErrorKind::kMalformedJson, file, "", std::string("not an OpenCV or ROS calibration file (") + e.what() + ")");
+  } catch (...) {
+    throwAsDataError(file, ErrorKind::kMalformedJson, "not an OpenCV or ROS calibration file");
   }
   CameraCalibration calibration;
   try {
@@ -106,14 +118,8 @@ CameraCalibration readCameraCalibration(const std::filesystem::path& file) {
     }
     calibration.intrinsics.width = imageSide(fs, {"image_width", "width"}, file);
     calibration.intrinsics.height = imageSide(fs, {"image_height", "height"}, file);
-  } catch (const cv::Exception& e) {
-    throw DataError(ErrorKind::kWrongType, file, "", std::string("cannot read the calibration: ") + e.err);
-  } catch (const DataError&) {
-    throw;
-  } catch (const std::exception& e) {
-    // OpenCV's parser lets standard exceptions through on some malformed files (a
-    // std::length_error from a garbled YAML, found by the recording fuzz target).
-    throw DataError(ErrorKind::kMalformedJson, file, "", std::string("not a readable calibration file (") + e.what() + ")");
+  } catch (...) {
+    throwAsDataError(file, ErrorKind::kWrongType, "cannot read the calibration");
   }
   return calibration;
 }
