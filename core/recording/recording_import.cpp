@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <stdexcept>
 
@@ -121,9 +122,11 @@ ReadFrame readFrame(const RecordingFrame& f, double depth_scale) {
 
 // Keyframes by motion: the chosen frames tracked, and a frame kept when its camera moved or
 // turned enough since the last one kept. Frames that cannot be read stay (the import reports
-// them); frames the tracking fails on stay too (no motion to judge them by).
+// them); frames the tracking fails on stay too (no motion to judge them by). The frames kept are
+// handed back in `read` (by listing index), so that the import does not read them again.
 std::vector<size_t> keyframesByMotion(const RecordingListing& listing, const std::vector<size_t>& chosen, const Intrinsics& k,
-                                      const ImportOptions& o, ProgressSink* progress, std::vector<std::string>* skipped) {
+                                      const ImportOptions& o, ProgressSink* progress, std::vector<std::string>* skipped,
+                                      std::map<size_t, ReadFrame>* read) {
   std::vector<annotation::TrackingFrame> frames;
   std::vector<size_t> readable;
   for (size_t n : chosen) {
@@ -159,6 +162,10 @@ std::vector<size_t> keyframesByMotion(const RecordingListing& listing, const std
     }
     kept.push_back(readable[f]);
     last = it->second;
+  }
+  for (size_t f = 0; f < frames.size(); ++f) {
+    if (std::binary_search(kept.begin(), kept.end(), readable[f]))
+      (*read)[readable[f]] = {std::move(frames[f].colour), std::move(frames[f].depth_mm)};
   }
   // The unreadable ones, in their places, for the import to report.
   for (size_t n : chosen) {
@@ -234,8 +241,9 @@ ImportSummary importRecording(const RecordingListing& listing, const ImportOptio
       chosen = std::move(kept);
     }
   }
+  std::map<size_t, ReadFrame> read;  // frames read already (by listing index)
   if (options.min_motion_mm > 0.0 || options.min_motion_deg > 0.0)
-    chosen = keyframesByMotion(listing, chosen, calibration.intrinsics, options, progress, &summary.skipped);
+    chosen = keyframesByMotion(listing, chosen, calibration.intrinsics, options, progress, &summary.skipped, &read);
 
   SceneCameras cameras;
   nlohmann::json sources = nlohmann::json::object();
@@ -246,7 +254,12 @@ ImportSummary importRecording(const RecordingListing& listing, const ImportOptio
     const RecordingFrame& f = listing.frames[chosen[n]];
     ReadFrame frame;
     try {
-      frame = readFrame(f, options.depth_scale_mm);
+      if (auto it = read.find(chosen[n]); it != read.end()) {
+        frame = std::move(it->second);
+        read.erase(it);
+      } else {
+        frame = readFrame(f, options.depth_scale_mm);
+      }
       if (width > 0 && (frame.colour.cols != width || frame.colour.rows != height))
         throw DataError(ErrorKind::kBadImage, f.colour, "",
                         "is " + sizeText(frame.colour.cols, frame.colour.rows) + ", the frames before it " + sizeText(width, height));
