@@ -4,6 +4,7 @@
 # so on down): cmake/CheckSources.cmake fails the build otherwise. The layers, lowest first:
 #   util -> model -> dataset (and geometry) -> render -> synth -> lchf -> baselines, present
 #                                               render -> eval, annotation -> recording
+#                                                     lchf + annotation -> proposals
 # lchf_core is every folder, for the CLI, the studio, the tests and the benches.
 set(LCHF_CORE_LAYERS "" CACHE INTERNAL "folder:dependency,...|... of the core's libraries")
 function(lchf_core_folder folder)
@@ -63,6 +64,9 @@ lchf_core_folder(recording
   SOURCES recording/recording_source.cpp recording/camera_calibration.cpp recording/recording_import.cpp
   DEPENDS annotation
   PRIVATE_LIBS opencv_imgproc opencv_calib3d)
+lchf_core_folder(proposals
+  SOURCES proposals/symmetric_pose.cpp proposals/detection_clustering.cpp proposals/instance_proposals.cpp
+  DEPENDS annotation lchf)
 lchf_core_folder(present
   SOURCES present/presentation_frame.cpp present/sequence_writer.cpp
   DEPENDS lchf
@@ -77,7 +81,7 @@ add_custom_target(lchf_source_checks ALL
 add_dependencies(lchf_util lchf_source_checks)
 
 add_library(lchf_core INTERFACE)
-target_link_libraries(lchf_core INTERFACE lchf_baselines lchf_present lchf_eval lchf_annotation lchf_recording)
+target_link_libraries(lchf_core INTERFACE lchf_baselines lchf_present lchf_eval lchf_annotation lchf_recording lchf_proposals)
 
 # PCL's ICP templates, instantiated here, trip GCC 12's -Warray-bounds inside Eigen's SSE loads
 # (a false positive on Eigen::Vector3f reads); the warning is not about our code.

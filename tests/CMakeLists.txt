@@ -5,9 +5,9 @@ include(GoogleTest)
 set(LCHF_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder with lmo_scene2_rgb")
 
 # Temporary folders, the shared-data location, small meshes: used by every test binary.
-add_library(lchf_test_support STATIC core/test_support.cpp)
+add_library(lchf_test_support STATIC core/test_support.cpp core/recording_writer.cpp)
 target_include_directories(lchf_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
-target_link_libraries(lchf_test_support PUBLIC lchf_core GTest::gtest PRIVATE lchf_warnings)
+target_link_libraries(lchf_test_support PUBLIC lchf_core GTest::gtest PRIVATE lchf_warnings opencv_imgcodecs)
 target_compile_definitions(lchf_test_support PRIVATE LCHF_SHARED_DATA="${LCHF_SHARED_DATA}")
 
 add_executable(core_tests
@@ -48,6 +48,8 @@ add_executable(core_tests
   core/annotation_bop_export_test.cpp
   core/registration_icp_test.cpp
   core/annotation_e2e_test.cpp
+  core/instance_proposals_test.cpp
+  core/proposal_e2e_test.cpp
   core/annotation_overlay_test.cpp
   core/add_model_test.cpp
   core/eval_metrics_test.cpp

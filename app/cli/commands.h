@@ -18,5 +18,6 @@ std::function<int()> addBaselineCommand(CLI::App& app);
 std::function<int()> addMergeCommand(CLI::App& app);
 std::function<int()> addImportCommand(CLI::App& app);
 std::function<int()> addTrackCommand(CLI::App& app);
+std::function<int()> addProposeCommand(CLI::App& app);
 
 }  // namespace lchf::cli

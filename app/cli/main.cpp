@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   actions.push_back(lchf::cli::addMergeCommand(app));
   actions.push_back(lchf::cli::addImportCommand(app));
   actions.push_back(lchf::cli::addTrackCommand(app));
+  actions.push_back(lchf::cli::addProposeCommand(app));
   CLI11_PARSE(app, argc, argv);
   try {
     for (const auto& action : actions) {

@@ -27,16 +27,5 @@ class ProgressBar : public ProgressSink {
   long logged_tenth_ = -1;
 };
 
-// Passes another sink's cancellation through and drops its reports: for inner work whose
-// progress would overwrite the outer loop's bar (one frame's objects inside `lchf detect`).
-class CancellationOf : public ProgressSink {
- public:
-  explicit CancellationOf(const ProgressSink* outer) : outer_(outer) {}
-  void report(const std::string&, long, long) override {}
-  bool cancelled() const override { return outer_ != nullptr && outer_->cancelled(); }
-
- private:
-  const ProgressSink* outer_;
-};
 
 }  // namespace lchf::cli

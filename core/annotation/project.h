@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geometry/rigid3d.h"
 
@@ -24,6 +25,7 @@ enum class Provenance {
   kKeypoints,    // camera: joint keypoint registration
   kReference,    // camera: the reference frame that defines the world
   kTracked,      // camera: automatic tracking (annotation/camera_tracking.h)
+  kProposed,     // instance: proposed by the detector, accepted by the user (proposals/)
 };
 const char* provenanceName(Provenance provenance);
 std::optional<Provenance> provenanceFromName(const std::string& name);
@@ -74,6 +76,23 @@ struct ObjectInstance {
   }
 };
 
+// An instance the detector proposed (proposals/instance_proposals.h): detections of several
+// frames that agree on one pose in the world. It waits, drawn apart from the instances, until
+// the user accepts it (it becomes an ObjectInstance with provenance "proposed") or rejects it.
+struct InstanceProposal {
+  int obj_id = 0;
+  Rigid3d world_from_model;
+  std::vector<int> support;  // frames whose detections agree on it (im_ids, ascending)
+  int frames_in_view = 0;    // frames the detector ran on that see it: support is out of these
+  double score = 0.0;        // mean detector score of the supporting detections
+  double fit = 0.0;          // share of its pixels the measured depth confirms (median over frames)
+  std::string timestamp;
+  bool operator==(const InstanceProposal& o) const {
+    return obj_id == o.obj_id && sameTransform(world_from_model, o.world_from_model) && support == o.support &&
+           frames_in_view == o.frames_in_view && score == o.score && fit == o.fit && timestamp == o.timestamp;
+  }
+};
+
 struct AnnotationProject {
   static constexpr int kFormatVersion = 1;
 
@@ -84,12 +103,14 @@ struct AnnotationProject {
   std::map<int, Keypoint> keypoints;             // keypoint id ->
   std::map<int, CameraRegistration> cameras;     // im_id -> registered frames only
   std::map<int, ObjectInstance> instances;       // instance id ->
+  std::map<int, InstanceProposal> proposals;     // proposal id -> (pending: neither accepted nor rejected)
   std::string notes;
 
   bool operator==(const AnnotationProject&) const = default;
 
   int nextKeypointId() const { return keypoints.empty() ? 1 : keypoints.rbegin()->first + 1; }
   int nextInstanceId() const { return instances.empty() ? 1 : instances.rbegin()->first + 1; }
+  int nextProposalId() const { return proposals.empty() ? 1 : proposals.rbegin()->first + 1; }
 };
 
 // Where the studio and `lchf track` keep a scene's project: beside its images.

@@ -1,4 +1,5 @@
 // Reading and writing the annotation project file.
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <limits>
@@ -81,13 +82,15 @@ const char* provenanceName(Provenance p) {
     case Provenance::kKeypoints: return "keypoints";
     case Provenance::kReference: return "reference";
     case Provenance::kTracked: return "tracked";
+    case Provenance::kProposed: return "proposed";
   }
   return "manual";
 }
 
 std::optional<Provenance> provenanceFromName(const std::string& name) {
   for (Provenance p : {Provenance::kManual, Provenance::kPointPairs, Provenance::kPnp, Provenance::kIcp,
-                       Provenance::kPropagated, Provenance::kImported, Provenance::kKeypoints, Provenance::kReference, Provenance::kTracked}) {
+                       Provenance::kPropagated, Provenance::kImported, Provenance::kKeypoints, Provenance::kReference, Provenance::kTracked,
+                       Provenance::kProposed}) {
     if (name == provenanceName(p)) return p;
   }
   return std::nullopt;
@@ -133,6 +136,17 @@ void saveProject(const fs::path& path, const AnnotationProject& p) {
                          {"provenance", provenanceName(i.provenance)},
                          {"timestamp", i.timestamp}});
   }
+  json proposals = json::array();
+  for (const auto& [id, q] : p.proposals) {
+    proposals.push_back({{"proposal_id", id},
+                         {"obj_id", q.obj_id},
+                         {"world_from_model", poseToJson(q.world_from_model)},
+                         {"support", q.support},
+                         {"frames_in_view", q.frames_in_view},
+                         {"score", q.score},
+                         {"fit", q.fit},
+                         {"timestamp", q.timestamp}});
+  }
   const json root = {{"format", kFormatName},
                      {"version", AnnotationProject::kFormatVersion},
                      {"dataset_root", p.dataset_root.generic_string()},
@@ -142,6 +156,7 @@ void saveProject(const fs::path& path, const AnnotationProject& p) {
                      {"keypoints", std::move(keypoints)},
                      {"cameras", std::move(cameras)},
                      {"instances", std::move(instances)},
+                     {"proposals", std::move(proposals)},
                      {"notes", p.notes}};
   json_fields::writeJsonAtomically(path, root);
 }
@@ -220,6 +235,33 @@ AnnotationProject loadProject(const fs::path& path) {
     if (obj_id < 1) c.field("obj_id").fail(ErrorKind::kInvalidValue, "obj_id must be positive");
     p.instances[id] = {obj_id, readPose(c.field("world_from_model")), readProvenance(c.field("provenance")),
                        readString(c.field("timestamp"))};
+  }
+
+  // Pending proposals; files written before proposals existed have none.
+  if (top.has("proposals")) {
+    const Cursor proposals = top.field("proposals");
+    for (size_t i = 0; i < proposals.arraySize(); ++i) {
+      const Cursor c = proposals.element(i);
+      c.requireObject();
+      const int id = readId(c.field("proposal_id"));
+      if (p.proposals.count(id)) c.field("proposal_id").fail(ErrorKind::kInvalidValue, "proposal id " + std::to_string(id) + " appears twice");
+      InstanceProposal q;
+      q.obj_id = readInt(c.field("obj_id"));
+      if (q.obj_id < 1) c.field("obj_id").fail(ErrorKind::kInvalidValue, "obj_id must be positive");
+      q.world_from_model = readPose(c.field("world_from_model"));
+      const Cursor support = c.field("support");
+      for (size_t j = 0; j < support.arraySize(); ++j) q.support.push_back(readId(support.element(j)));
+      if (!std::is_sorted(q.support.begin(), q.support.end()) ||
+          std::adjacent_find(q.support.begin(), q.support.end()) != q.support.end()) {
+        support.fail(ErrorKind::kInvalidValue, "frames must be distinct and ascending");
+      }
+      q.frames_in_view = readId(c.field("frames_in_view"));
+      q.score = c.field("score").number();
+      q.fit = c.field("fit").number();
+      if (!(q.fit >= 0.0 && q.fit <= 1.0)) c.field("fit").fail(ErrorKind::kInvalidValue, "must be in [0, 1]");
+      q.timestamp = readString(c.field("timestamp"));
+      p.proposals[id] = std::move(q);
+    }
   }
   return p;
 }

@@ -37,4 +37,17 @@ class CancelFlag : public ProgressSink {
   std::atomic<bool> flag_{false};
 };
 
+// Passes another sink's cancellation through and drops its reports: for inner work whose
+// progress would overwrite the outer loop's bar (one frame's objects inside `lchf detect`,
+// one frame's detection inside the instance proposals).
+class CancellationOf : public ProgressSink {
+ public:
+  explicit CancellationOf(const ProgressSink* outer) : outer_(outer) {}
+  void report(const std::string&, long, long) override {}
+  bool cancelled() const override { return outer_ != nullptr && outer_->cancelled(); }
+
+ private:
+  const ProgressSink* outer_;
+};
+
 }  // namespace lchf

@@ -28,6 +28,15 @@ AnnotationProject sampleProject() {
   p.cameras[9] = {pose, Provenance::kKeypoints, "2026-12-15T01:01:00Z"};
   p.instances[1] = {5, pose, Provenance::kIcp, "2026-12-15T01:02:00Z"};
   p.instances[3] = {8, pose.inverse(), Provenance::kPnp, "2026-12-15T01:03:00Z"};
+  InstanceProposal proposal;
+  proposal.obj_id = 2;
+  proposal.world_from_model = pose;
+  proposal.support = {4, 9};
+  proposal.frames_in_view = 3;
+  proposal.score = 0.0625;
+  proposal.fit = 0.875;
+  proposal.timestamp = "2026-12-18T01:04:00Z";
+  p.proposals[2] = proposal;
   p.notes = "second \"pass\"\nunicode: \u00e9";
   return p;
 }
@@ -43,11 +52,27 @@ TEST(AnnotationProject, SaveThenLoadGivesTheIdenticalState) {
   EXPECT_NE(r, p);
   EXPECT_EQ(p.nextInstanceId(), 4);
   EXPECT_EQ(AnnotationProject().nextKeypointId(), 1);
+  EXPECT_EQ(p.nextProposalId(), 3);
+  r = q;
+  r.proposals[2].support.push_back(11);
+  EXPECT_NE(r, p);
+}
+
+TEST(AnnotationProject, AFileWrittenBeforeProposalsExistedLoadsWithNone) {
+  test::TempDir dir;
+  saveProject(dir / "a.json", sampleProject());
+  nlohmann::json old = nlohmann::json::parse(readFile(dir / "a.json"));
+  old.erase("proposals");
+  test::writeText(dir / "old.json", old.dump());
+  AnnotationProject expected = sampleProject();
+  expected.proposals.clear();
+  EXPECT_EQ(loadProject(dir / "old.json"), expected);
 }
 
 TEST(AnnotationProject, ProvenanceNamesRoundTrip) {
   for (Provenance p : {Provenance::kManual, Provenance::kPointPairs, Provenance::kPnp, Provenance::kIcp,
-                       Provenance::kPropagated, Provenance::kImported, Provenance::kKeypoints, Provenance::kReference, Provenance::kTracked}) {
+                       Provenance::kPropagated, Provenance::kImported, Provenance::kKeypoints, Provenance::kReference, Provenance::kTracked,
+                       Provenance::kProposed}) {
     EXPECT_EQ(provenanceFromName(provenanceName(p)), p);
   }
   EXPECT_FALSE(provenanceFromName("magic").has_value());
@@ -75,6 +100,9 @@ TEST(AnnotationProject, BadFilesGiveADataErrorNamingFileAndProblem) {
   EXPECT_DATA_ERROR(loadProject(variant("prov.json", "\"pnp\"", "\"guess\"")), ErrorKind::kInvalidValue, "guess");
   EXPECT_DATA_ERROR(loadProject(variant("frame.json", "\"im_id\": 9", "\"im_id\": 4")), ErrorKind::kInvalidValue, "twice");
   EXPECT_DATA_ERROR(loadProject(variant("nofield.json", "\"obj_id\": 5,", "")), ErrorKind::kMissingField, "obj_id");
+  EXPECT_DATA_ERROR(loadProject(variant("support.json", "\"support\": [\n        4,\n        9\n      ]", "\"support\": [9, 4]")),
+                    ErrorKind::kInvalidValue, "proposals[0].support");
+  EXPECT_DATA_ERROR(loadProject(variant("fit.json", "\"fit\": 0.875", "\"fit\": 1.5")), ErrorKind::kInvalidValue, "proposals[0].fit");
   // A scaled rotation.
   nlohmann::json scaled = nlohmann::json::parse(good);
   scaled["cameras"][0]["world_from_cam"]["R"][0] = 1.5;
