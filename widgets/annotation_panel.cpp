@@ -100,6 +100,7 @@ void AnnotationPanel::buildLayout() {
   tools_ = new QTabWidget;
   tools_->addTab(buildKeypointTab(), "Keypoints");
   tools_->addTab(buildInstanceTab(), "Instances");
+  tools_->addTab(buildProposalTab(), "Proposals");
   history_ = new QUndoView(session_->undoStack());
   history_->setEmptyLabel("Opened project");
   history_->setToolTip("Every edit; click one to go back to it (Ctrl+Z / Ctrl+Shift+Z)");
@@ -363,6 +364,7 @@ void AnnotationPanel::onProjectChanged() {
   const auto& project = session_->project();
   if (selected_instance_ != 0 && !project.instances.contains(selected_instance_)) selected_instance_ = 0;
   if (active_keypoint_ != 0 && !project.keypoints.contains(active_keypoint_)) active_keypoint_ = 0;
+  if (selected_proposal_ != 0 && !project.proposals.contains(selected_proposal_)) selected_proposal_ = 0;
   recomputePreview();
   if (notes_->toPlainText().toStdString() != project.notes) {
     const QSignalBlocker block(notes_);

@@ -10,7 +10,8 @@
 // the pending pick lists of the point-pair and PnP tools.
 //
 // annotation_panel.cpp: layout, project lifecycle, frames, drawing, keypoints and registration.
-// annotation_panel_instances.cpp: the instance tools; annotation_panel_views.cpp: the pictures.
+// annotation_panel_instances.cpp: the instance tools; annotation_panel_proposals.cpp: the
+// detector's instance proposals; annotation_panel_views.cpp: the pictures.
 #include <QPointer>
 #include <QWidget>
 #include <array>
@@ -26,6 +27,8 @@
 #include "annotation/project.h"
 #include "annotation/sequence_registration.h"
 #include "dataset/dataset.h"
+#include "lchf/detect_frame.h"
+#include "proposals/instance_proposals.h"
 #include "util/progress.h"
 
 class QCheckBox;
@@ -33,6 +36,7 @@ class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
 class QPlainTextEdit;
+class QSpinBox;
 class QPushButton;
 class QTableWidget;
 class QTableWidgetItem;
@@ -112,6 +116,24 @@ class AnnotationPanel : public QWidget {
   // scaled to millimetres; returns its id, 0 on failure (lastError()).
   int addObjectModel(const QString& mesh_file, double scale_to_mm);
 
+  // Proposals (annotation_panel_proposals.cpp): the detector run on the registered frames,
+  // one proposed instance per cluster of agreeing detections (proposals/instance_proposals.h).
+  // The forests, meshes and detector options come from `source` (the main window's loaded
+  // forests and detector form), asked when Propose Instances is pressed.
+  struct DetectorInputs {
+    std::vector<std::shared_ptr<const detector::Forest>> forests;
+    detector::ModelLookup models;
+    detector::DetectorOptions options;
+  };
+  void setDetectorSource(std::function<DetectorInputs()> source) { detector_source_ = std::move(source); }
+  bool proposeInstances();  // in the background; the proposals replace the pending ones (one undoable edit)
+  int acceptProposal(int proposal_id);  // the new instance's id (selected), 0 when there is no such proposal
+  int acceptAllProposals();             // how many (one undoable edit)
+  bool rejectProposal(int proposal_id);
+  void selectProposal(int proposal_id);
+  int selectedProposal() const { return selected_proposal_; }
+  const proposals::ProposalRun& lastProposalRun() const { return proposal_run_; }
+
   // Import / export.
   bool importExistingAnnotations();
   bool exportScene(const QString& scene_dir);  // in the background
@@ -127,6 +149,9 @@ class AnnotationPanel : public QWidget {
   QTableWidget* frameTable() const { return frame_table_; }
   QTableWidget* keypointTable() const { return keypoint_table_; }
   QTableWidget* instanceTable() const { return instance_table_; }
+  QTableWidget* proposalTable() const { return proposal_table_; }
+  QSpinBox* proposalFramesField() const { return proposal_frames_; }
+  QTabWidget* toolTabs() const { return tools_; }
   QPushButton* restoreButton() const { return restore_button_; }
   BackgroundTask* task() const { return task_; }
   int currentImId() const { return im_id_; }
@@ -147,6 +172,8 @@ class AnnotationPanel : public QWidget {
   void buildLayout();
   QWidget* buildKeypointTab();
   QWidget* buildInstanceTab();
+  QWidget* buildProposalTab();
+  void refreshProposalTable();
   void onProjectChanged();
   void refreshViews();
   void refreshImage();
@@ -187,6 +214,9 @@ class AnnotationPanel : public QWidget {
     Rigid3d world_from_model;  // the pose it describes: stale once the pose changes
   };
   std::map<int, FitRecord> fits_;
+  std::function<DetectorInputs()> detector_source_;
+  proposals::ProposalRun proposal_run_;  // the last run's report
+  int selected_proposal_ = 0;
   std::vector<Eigen::Vector3d> model_picks_;
   std::vector<Eigen::Vector3d> scene_picks_;
   std::vector<Eigen::Vector2d> image_picks_;
@@ -220,6 +250,9 @@ class AnnotationPanel : public QWidget {
   QTableWidget* frame_table_ = nullptr;
   QTableWidget* keypoint_table_ = nullptr;
   QTableWidget* instance_table_ = nullptr;
+  QTableWidget* proposal_table_ = nullptr;
+  QSpinBox* proposal_frames_ = nullptr;
+  QLabel* proposal_label_ = nullptr;
   QComboBox* object_combo_ = nullptr;
   QLabel* picks_label_ = nullptr;
   QLabel* fit_label_ = nullptr;

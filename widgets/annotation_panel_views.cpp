@@ -16,6 +16,11 @@
 #include "magnifier.h"
 
 namespace lchf::widgets {
+namespace {
+
+const cv::Vec3b kProposalColour(255, 80, 255);  // BGR magenta; the dashes, not the colour, set proposals apart
+
+}  // namespace
 
 void AnnotationPanel::refreshViews() {
   if (!isVisible()) {
@@ -46,6 +51,17 @@ void AnnotationPanel::refreshImage() {
       if (id == selected_instance_ && dragging_cam_from_model_) cam_from_model = *dragging_cam_from_model_;
       instances.push_back({m.get(), cam_from_model, instanceColour(id), id == selected_instance_,
                            QString("#%1 obj %2").arg(id).arg(instance.obj_id).toStdString()});
+    }
+    // Pending proposals: dashed outlines in one colour of their own, until accepted.
+    for (const auto& [id, proposal] : project.proposals) {
+      auto m = model(proposal.obj_id);
+      if (!m) continue;
+      keep.push_back(m);
+      annotation::OverlayInstance drawn{m.get(), annotation::camFromModel(*world_from_cam, proposal.world_from_model),
+                                        kProposalColour, id == selected_proposal_,
+                                        QString("P%1 obj %2?").arg(id).arg(proposal.obj_id).toStdString()};
+      drawn.proposal = true;
+      instances.push_back(drawn);
     }
   }
   std::vector<annotation::OverlayKeypoint> keypoints;
@@ -128,6 +144,13 @@ void AnnotationPanel::refresh3d() {
         selected_pose = pose;
         selected_model = m;
       }
+    }
+    // Proposals as wireframes (never picked: mesh_instances_ covers the instances only).
+    for (const auto& [id, proposal] : session_->project().proposals) {
+      auto m = model(proposal.obj_id);
+      if (!m) continue;
+      meshes.push_back({m, annotation::camFromModel(*world_from_cam, proposal.world_from_model), kProposalColour, true,
+                        id == selected_proposal_ ? 1.0 : 0.7, true});
     }
   }
   view_3d_->setMeshes(meshes);

@@ -26,6 +26,7 @@
 #include <QTabWidget>
 #include <QVBoxLayout>
 
+#include "annotation_panel.h"
 #include "background_task.h"
 #include "dataset/frame_job.h"
 #include "detector_form.h"
@@ -50,6 +51,10 @@ constexpr int kCloudStride = 2;
 
 void MainWindow::buildDetectorDock() {
   task_ = new BackgroundTask(this);
+  // The Annotate tab's Propose Instances detects with what this dock has loaded and set.
+  annotation_->setDetectorSource([this] {
+    return AnnotationPanel::DetectorInputs{votingForests(), modelLookup(), detector_form_->options()};
+  });
   auto* panel = new QWidget;
   auto* layout = new QVBoxLayout(panel);
   forest_list_ = new QListWidget;

@@ -21,6 +21,18 @@ void drawOutline(cv::Mat& out, const cv::Mat& mask, const cv::Scalar& colour, in
   cv::drawContours(out, contours, -1, colour, thickness, cv::LINE_AA);
 }
 
+// Every other run of `dash` contour pixels: the outline of a proposal. Not antialiased: the
+// smoothing would close the gaps between dashes this short.
+void drawDashedOutline(cv::Mat& out, const cv::Mat& mask, const cv::Scalar& colour, int thickness, int dash = 8) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  for (const auto& contour : contours) {
+    for (size_t i = 0; i + 1 < contour.size(); ++i) {
+      if ((i / dash) % 2 == 0) cv::line(out, contour[i], contour[i + 1], colour, thickness, cv::LINE_8);
+    }
+  }
+}
+
 void drawLabel(cv::Mat& out, const std::string& text, cv::Point at, const cv::Scalar& colour) {
   cv::putText(out, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
   cv::putText(out, text, at, cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
@@ -76,7 +88,7 @@ cv::Mat drawAnnotationOverlay(const cv::Mat& bgr, const cv::Mat& depth_mm, const
   for (size_t d = 0; d < drawable.size(); ++d) {
     const auto& instance = instances[drawable[d]];
     const cv::Scalar colour(instance.colour_bgr[0], instance.colour_bgr[1], instance.colour_bgr[2]);
-    filled.setTo(colour, visible_masks[d]);
+    if (!instance.proposal) filled.setTo(colour, visible_masks[d]);
   }
   cv::addWeighted(filled, options.fill_alpha, out, 1.0 - options.fill_alpha, 0.0, out);
   const int period = std::max(2, options.hatch_period_px);
@@ -85,7 +97,7 @@ cv::Mat drawAnnotationOverlay(const cv::Mat& bgr, const cv::Mat& depth_mm, const
     const cv::Vec3b colour = instance.colour_bgr;
     // Hidden parts: diagonal hatching at full colour, the image left visible between lines.
     const cv::Mat& hidden = hidden_masks[d];
-    for (int v = 0; v < hidden.rows; ++v) {
+    for (int v = 0; v < (instance.proposal ? 0 : hidden.rows); ++v) {
       const uint8_t* h = hidden.ptr<uint8_t>(v);
       cv::Vec3b* o = out.ptr<cv::Vec3b>(v);
       for (int u = 0; u < hidden.cols; ++u) {
@@ -93,7 +105,11 @@ cv::Mat drawAnnotationOverlay(const cv::Mat& bgr, const cv::Mat& depth_mm, const
       }
     }
     const cv::Scalar line(colour[0], colour[1], colour[2]);
-    drawOutline(out, visible_masks[d], instance.selected ? kWhite : line, instance.selected ? 2 : 1);
+    if (instance.proposal) {
+      drawDashedOutline(out, visible_masks[d] | hidden_masks[d], instance.selected ? kWhite : line, 2);
+    } else {
+      drawOutline(out, visible_masks[d], instance.selected ? kWhite : line, instance.selected ? 2 : 1);
+    }
     if (!instance.label.empty()) {
       const Eigen::Vector3d centre = instance.cam_from_model * instance.model->bboxCentre().cast<double>();
       if (centre.z() > 1.0) {

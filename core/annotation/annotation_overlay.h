@@ -1,7 +1,7 @@
 #pragma once
 // The annotation view of one frame: every placed instance projected onto the colour image,
 // with the parts hidden behind the measured depth drawn differently from the visible ones
-// (hatched instead of filled), and the keypoints clicked in the frame, numbered, with a line to
+// (hatched instead of filled), proposals as dashed outlines, and the keypoints clicked in the frame, numbered, with a line to
 // where the registration puts them. Drawn by the core so the studio, its screenshots and the
 // tests see the same picture.
 #include <Eigen/Core>
@@ -22,6 +22,9 @@ struct OverlayInstance {
   cv::Vec3b colour_bgr{0, 200, 255};
   bool selected = false;
   std::string label;  // drawn at the projected centre, e.g. "#3 obj 2"
+  // A proposal waiting to be accepted (proposals/): a dashed outline only, no fill and no
+  // hatching, so it is never mistaken for an instance.
+  bool proposal = false;
 };
 
 struct OverlayKeypoint {

@@ -164,6 +164,15 @@ ProposalRun proposeInstances(const Dataset& dataset, const AnnotationProject& pr
     throw std::invalid_argument("proposal options: " + problem);
   }
   if (objects.empty()) throw std::invalid_argument("no forest to propose instances with");
+  std::string unknown;
+  for (const detector::DetectorModel& o : objects) {
+    if (o.forest && !dataset.modelsInfo().contains(o.forest->obj_id)) unknown += " " + std::to_string(o.forest->obj_id);
+  }
+  if (!unknown.empty()) {
+    // Proposals are placed, judged and exported with the meshes of the dataset's models/.
+    throw std::invalid_argument("the dataset has no model of object(s)" + unknown + " (" + dataset.modelsDir().string() +
+                                "): add the mesh the forest was trained from");
+  }
   const std::vector<int> frames = proposalFrames(project, options.max_frames);
   if (frames.empty()) throw std::invalid_argument("no registered frame: register or track the cameras first");
 

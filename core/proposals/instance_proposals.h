@@ -59,8 +59,9 @@ std::vector<int> proposalFrames(const annotation::AnnotationProject& project, in
 
 // The whole run: detect (each frame with every object of `objects`, prepared for `detector`),
 // cluster, judge. The project is read only (its cameras, and its instances: no proposal is made
-// where an instance already is). Throws std::invalid_argument for invalid options or no
-// registered frame, Cancelled when `progress` asks to stop.
+// where an instance already is). Throws std::invalid_argument for invalid options, a forest of
+// an object the dataset has no model of, or no registered frame; Cancelled when `progress`
+// asks to stop.
 ProposalRun proposeInstances(const Dataset& dataset, const annotation::AnnotationProject& project,
                              const std::vector<detector::DetectorModel>& objects, const detector::DetectorOptions& detector,
                              const ProposalOptions& options = {}, ProgressSink* progress = nullptr);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include "render/rasterizer.h"
 #include "test_support.h"
 
@@ -47,6 +49,37 @@ TEST(AnnotationOverlay, HiddenPartsAreHatchedAndVisiblePartsFilled) {
   EXPECT_EQ(hatched + untouched, 60);
   EXPECT_GE(hatched, 8);
   EXPECT_GE(untouched, 40);
+}
+
+// A proposal is a dashed outline: nothing inside it is touched, and its outline has gaps.
+TEST(AnnotationOverlay, AProposalIsADashedOutlineWithNothingFilledOrHatched) {
+  const ObjectModel box = test::makeBox(200, 100, 50);
+  const Rigid3d cam_from_model{Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 600)};
+  cv::Mat depth(480, 640, CV_32F, cv::Scalar(0));
+  depth.colRange(0, 320).setTo(500.0f);
+  const cv::Mat grey(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
+  OverlayInstance proposal{&box, cam_from_model, {0, 0, 255}, false, ""};
+  proposal.proposal = true;
+  OverlayMasks masks;
+  const cv::Mat out = drawAnnotationOverlay(grey, depth, kK, {proposal}, {}, {}, &masks);
+  const cv::Mat full = renderMask(kK, {&box, cam_from_model});
+  cv::Mat inner;
+  cv::erode(full, inner, cv::Mat(), {-1, -1}, 4);
+  cv::Mat changed;
+  cv::inRange(out, cv::Scalar(90, 90, 90), cv::Scalar(90, 90, 90), changed);
+  changed = ~changed;
+  EXPECT_EQ(cv::countNonZero(changed & inner), 0) << "inside is left as it was, hidden part included";
+  cv::Mat ring;
+  cv::dilate(full, ring, cv::Mat(), {-1, -1}, 1);
+  cv::Mat edge = ring & ~inner;
+  const int drawn = cv::countNonZero(changed & edge);
+  EXPECT_GT(drawn, 200);
+  // Along the bottom edge (the box spans about 192 px) the dashes leave gaps.
+  int gaps = 0;
+  const cv::Rect box_rect = cv::boundingRect(full);
+  const int v = box_rect.y + box_rect.height - 1;
+  for (int u = box_rect.x + 10; u < box_rect.x + box_rect.width - 10; ++u) gaps += out.at<cv::Vec3b>(v, u) == cv::Vec3b(90, 90, 90);
+  EXPECT_GT(gaps, 30);
 }
 
 TEST(AnnotationOverlay, WithoutDepthEverythingIsVisibleAndKeypointsAreDrawn) {

@@ -4,7 +4,7 @@
 //   import the recording into a dataset holding the objects' models; Track Cameras (no keypoint
 //   clicked); load the forests (trained by the project beforehand, not counted as annotation);
 //   Propose Instances; Accept All; each instance selected and refined by ICP on the fused cloud;
-//   export. The exported BOP scene is compared with the generator's truth in every frame.
+//   export. The same flow clicked through in the real window: tests/widgets/annotate_recording_test.cpp. The exported BOP scene is compared with the generator's truth in every frame.
 // 291 actions did this by hand (tests/core/annotation_e2e_test.cpp, issue 7).
 #include <gtest/gtest.h>
 
@@ -106,9 +106,10 @@ TEST(ProposalEndToEnd, ARecordingAnnotatedWithTheDetectorsProposalsInFewActionsM
   EXPECT_LT(worst_camera_mm, 2.0);
   EXPECT_LT(worst_camera_deg, 0.3);
 
-  // Load the forests (one file dialog, the five files), then Propose Instances.
+  // Load the forests (one file dialog, the five files), then the Proposals tab and Propose
+  // Instances.
   actions += 2;
-  ++actions;
+  actions += 2;
   const auto propose_started = Clock::now();
   const detector::DetectorOptions detector;  // the default: the accurate preset
   const auto objects = detector::prepareDetectorModels(
@@ -137,8 +138,9 @@ TEST(ProposalEndToEnd, ARecordingAnnotatedWithTheDetectorsProposalsInFewActionsM
   std::map<int, double> proposal_pct;
   for (const auto& [id, p] : project.proposals) proposal_pct[p.obj_id] = errorPct(p.obj_id, p.world_from_model);
 
-  // Accept All, then each instance selected and refined by ICP on the fused cloud.
-  ++actions;
+  // Accept All, then the Instances tab and each instance selected and refined by ICP on the
+  // fused cloud.
+  actions += 2;
   ASSERT_EQ(acceptAllProposals(&project, annotation::timestampNow()), 5);
   const auto icp_started = Clock::now();
   std::vector<annotation::RegisteredDepth> views;

@@ -7,7 +7,7 @@ add_executable(widget_tests
   detector_form_test.cpp
   annotation_session_test.cpp
   annotation_panel_test.cpp
-  import_track_test.cpp
+  annotate_recording_test.cpp
   no_qt5_test.cpp
 )
 target_link_libraries(widget_tests PRIVATE lchf_widgets lchf_test_support lchf_warnings Qt6::Test GTest::gtest
