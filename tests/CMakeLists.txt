@@ -50,6 +50,7 @@ add_executable(core_tests
   core/annotation_e2e_test.cpp
   core/instance_proposals_test.cpp
   core/proposal_e2e_test.cpp
+  core/propose_command_test.cpp
   core/annotation_overlay_test.cpp
   core/add_model_test.cpp
   core/eval_metrics_test.cpp
