@@ -8,6 +8,8 @@
 
 #include "annotation/project.h"
 #include "dataset/dataset.h"
+#include "lchf/detect_frame.h"
+#include "lchf/detector_presets.h"
 #include "proposals/detection_clustering.h"
 #include "proposals/instance_proposals.h"
 #include "proposals/symmetric_pose.h"
@@ -187,6 +189,32 @@ TEST(InstanceProposals, FramesAreSpreadEvenlyAndOptionsAreValidated) {
   o.cluster.rotation_deg = 0;
   EXPECT_NE(o.validate().find("cluster.rotation_deg"), std::string::npos);
   EXPECT_THROW(proposeInstances(*generated().dataset, annotation::AnnotationProject{}, {}, {}, o), std::invalid_argument);
+}
+
+// Cancels at the `n`-th report: the run stops there with Cancelled.
+class CancelAt : public ProgressSink {
+ public:
+  explicit CancelAt(int n) : n_(n) {}
+  void report(const std::string&, long, long) override { ++reports_; }
+  bool cancelled() const override { return reports_ >= n_; }
+
+ private:
+  int n_;
+  int reports_ = 0;
+};
+
+TEST(InstanceProposals, ARunCanBeCancelledBeforeAndBetweenFrames) {
+  Scene& s = generated();
+  const auto forest = std::make_shared<const detector::Forest>(test::smallForest(*s.dataset->model(1), 1));
+  detector::DetectorOptions fast = detector::detectorPreset("paper");  // votes only: the frames go quickly
+  fast.iterations = 0;
+  const auto objects = detector::prepareDetectorModels({forest}, [&](int id) { return s.dataset->model(id); }, fast);
+  CancelAt at_once(1), after_one(2);
+  EXPECT_THROW(proposeInstances(*s.dataset, s.project, objects, fast, {}, &at_once), Cancelled);
+  EXPECT_THROW(proposeInstances(*s.dataset, s.project, objects, fast, {}, &after_one), Cancelled);
+  CancelAt never(1 << 30);
+  const ProposalRun run = proposeInstances(*s.dataset, s.project, objects, fast, {}, &never);
+  EXPECT_EQ(run.frames.size(), 6u);
 }
 
 TEST(InstanceProposals, AcceptingMakesInstancesWithProvenanceProposedAndRejectingDropsThem) {
