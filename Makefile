@@ -55,7 +55,7 @@ test-release: build
 # ASAN_SKIP: the end-to-end tests that train and detect (or track cameras) for minutes. Under the sanitizers they
 # took 2,800 of the 3,200 test-seconds (CI 80 min); they run in the Release build above, and
 # DetectInFrame.EqualsTheDetectorRunDirectly keeps one whole train-and-detect run under ASan.
-ASAN_SKIP ?= ^(RealRgbd|DetectorEndToEnd|AnnotationEndToEnd|ExplainAway|RevolutionAxis|DetectorTurns|LeafPriors)\.|^PoseSearch\.(TablesAreCachedByMeshContent|TableHoldsTheVisibleSurfaceOfEveryView|FindsAnAwkwardPoseFromAPeakOffItsCentre)$$|^DetectCommand\.(CtrlCStops|ShardsMerge)|^CameraTracking\.(Every|Still|AFrame)|^ImportAndTrackCommands\.|^ProposalEndToEnd\.|^ProposeCommand\.Proposes
+ASAN_SKIP ?= ^(RealRgbd|DetectorEndToEnd|AnnotationEndToEnd|ExplainAway|RevolutionAxis|DetectorTurns|LeafPriors)\.|^PoseSearch\.(TablesAreCachedByMeshContent|TableHoldsTheVisibleSurfaceOfEveryView|FindsAnAwkwardPoseFromAPeakOffItsCentre)$$|^DetectCommand\.(CtrlCStops|ShardsMerge)|^CameraTracking\.(Every|Still|AFrame|Keypoints)|^ImportAndTrackCommands\.|^ProposalEndToEnd\.|^ProposeCommand\.Proposes
 test-asan: deps
 	cmake -S . -B $(ASAN_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLCHF_SANITIZE=ON \
 	  -DLCHF_BUILD_GUI=OFF -DLCHF_WERROR=ON

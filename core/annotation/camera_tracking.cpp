@@ -65,6 +65,26 @@ double keypointResidual(const KeypointGuesses& g, const Rigid3d& world_from_cam)
   return worst;
 }
 
+// Point pairs between consecutive sightings (in image order) of each keypoint among the
+// tracked frames.
+std::vector<PointPairEdge> keypointPairs(const std::vector<KeypointSighting>& keypoints, const TrackingResult& result,
+                                         double sigma_mm) {
+  std::map<int, std::vector<const KeypointSighting*>> by_keypoint;
+  for (const KeypointSighting& k : keypoints) {
+    const auto it = result.frames.find(k.im_id);
+    if (it != result.frames.end() && it->second.tracked) by_keypoint[k.keypoint_id].push_back(&k);
+  }
+  std::vector<PointPairEdge> pairs;
+  for (auto& [id, sightings] : by_keypoint) {
+    std::sort(sightings.begin(), sightings.end(), [](const auto* a, const auto* b) { return a->im_id < b->im_id; });
+    for (size_t i = 1; i < sightings.size(); ++i) {
+      pairs.push_back({sightings[i - 1]->im_id, sightings[i]->im_id, sightings[i - 1]->point_in_cam, sightings[i]->point_in_cam,
+                       sigma_mm});
+    }
+  }
+  return pairs;
+}
+
 }  // namespace
 
 int TrackingResult::failed() const {
@@ -213,6 +233,10 @@ TrackingResult trackCameras(const std::vector<TrackingFrame>& frames, int refere
     if (a.ok && near_chain && a.judgement.agreement >= o.min_loop_agreement)
       edges.push_back({frames[pairs[p].second].im_id, frames[pairs[p].first].im_id, a.dst_from_src, 1.0});
   }
+  // The user's keypoints join the solve: each seen in two or more tracked frames links its
+  // consecutive sightings as point pairs, jointly with the odometry (what the depth alone
+  // cannot hold, a camera sliding along a flat table, they do).
+  const std::vector<PointPairEdge> point_pairs = keypointPairs(keypoints, result, o.keypoint_sigma_mm);
   if (o.pose_graph) {
     std::map<int, Rigid3d> initial;
     for (size_t i : tracked) initial[frames[i].im_id] = *world_from_cam[i];
@@ -220,7 +244,7 @@ TrackingResult trackCameras(const std::vector<TrackingFrame>& frames, int refere
     // a wide baseline can settle a centimetre off and still agree on most of its depth; the
     // Huber weight alone left cameras 2 mm off for it): the chain's edges are always kept, they
     // hold every frame to the graph.
-    PoseGraphResult solved = optimisePoseGraph(initial, edges, reference_im_id);
+    PoseGraphResult solved = optimisePoseGraph(initial, edges, reference_im_id, {}, point_pairs);
     for (int round = 0; round < 3; ++round) {
       std::vector<PoseGraphEdge> kept(edges.begin(), edges.begin() + static_cast<long>(chain_edges));
       for (size_t e = chain_edges; e < edges.size(); ++e) {
@@ -228,7 +252,7 @@ TrackingResult trackCameras(const std::vector<TrackingFrame>& frames, int refere
       }
       if (kept.size() == edges.size()) break;
       edges = std::move(kept);
-      solved = optimisePoseGraph(initial, edges, reference_im_id);
+      solved = optimisePoseGraph(initial, edges, reference_im_id, {}, point_pairs);
     }
     for (size_t i : tracked) world_from_cam[i] = solved.world_from_cam.at(frames[i].im_id);
   }

@@ -58,6 +58,9 @@ struct TrackingOptions {
   // are dropped and the graph solved again.
   double loop_rejection = 3.0;
   bool pose_graph = true;
+  // Keypoints seen in two or more tracked frames join the pose graph as point pairs with this
+  // error (a click's lifted point: about 2 mm rms along the ray, docs/annotation.md).
+  double keypoint_sigma_mm = 2.0;
   // Then the depth-only refinement of every frame against all the others (annotation/
   // registration_icp.h). On the generated sequences of the tests it lowered the worst camera
   // error from 1.39 to 1.14 mm (it raised seed 7's from 0.51 to 0.73 and lowered seed 8's from

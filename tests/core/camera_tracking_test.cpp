@@ -5,8 +5,10 @@
 
 #include <cstdio>
 #include <memory>
+#include <random>
 
 #include "annotation/camera_tracking.h"
+#include "annotation/pose_graph.h"
 #include "dataset/dataset.h"
 #include "synth/scene_generator.h"
 #include "test_support.h"
@@ -151,8 +153,90 @@ TEST(CameraTracking, AFrameItFailsOnIsReportedAndOneKeypointRepairsIt) {
   EXPECT_TRUE(repaired.frames.at(19).tracked);
   EXPECT_TRUE(repaired.frames.at(19).from_keypoints);
   const Errors e = errorsOf(repaired, frames, truth, 4, "seed 7, frame 19 after 11 without texture, one keypoint");
-  EXPECT_LT(e.worst_mm, 3.0);
+  EXPECT_LT(e.worst_mm, 2.5);
   EXPECT_LT(e.worst_deg, 0.3);
+}
+
+// The weak case of the tracking (docs/annotation.md): two objects on a wide table, depth
+// stored in whole millimetres; the table dominates every frame and the odometry lets the camera
+// slide along it undetected (seed 13: 33 mm in tracking_bench). Keypoints clicked on the table
+// join the pose graph jointly with the odometry and pull the cameras back, a third of the way:
+// the odometry's edges are confident where they are biased, so the joint solve still weighs
+// them against the clicks (the limit is in the notes of issue 19).
+TEST(CameraTracking, KeypointsWhereTheDepthLetsTheCameraSlideJoinTheSolveAndPullItBack) {
+  test::TempDir dir;
+  synth::SceneGeneratorOptions options;
+  options.object_ids = {1, 2};
+  options.instances_per_object = 1;
+  options.frames_per_scene = 8;
+  options.seed = 13;
+  synth::generateDataset(dir / "data", options);
+  const auto dataset = Dataset::open(dir / "data");
+  std::vector<TrackingFrame> frames;
+  std::vector<Rigid3d> truth;
+  for (int im_id : dataset->scene(0)->imageIds()) {
+    const Frame f = dataset->loadFrame(0, im_id);
+    cv::Mat units, mm;
+    f.depth_mm.convertTo(units, CV_16U);  // a millimetre sensor
+    units.convertTo(mm, CV_32F);
+    frames.push_back({im_id, f.colour, mm, f.camera.intrinsics});
+    truth.push_back(*f.camera.cam_from_world);
+  }
+  const int reference = frames.front().im_id;
+  const Errors alone = errorsOf(trackCameras(frames, reference), frames, truth, 0, "seed 13, 8 frames, mm depth, no keypoint");
+
+  // Four points of the table (a square of 240 mm about its centre), clicked in every frame that
+  // shows them unoccluded; lifted with 1 mm of noise per axis.
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<KeypointSighting> clicked;
+  int clicks = 0;
+  const std::vector<Eigen::Vector3d> table = {{-120, -120, 0}, {120, -120, 0}, {120, 120, 0}, {-120, 120, 0}};
+  for (size_t k = 0; k < table.size(); ++k) {
+    for (size_t i = 0; i < frames.size(); ++i) {
+      const Eigen::Vector3d p = truth[i] * table[k];
+      const Eigen::Vector2d uv = frames[i].intrinsics.project(p);
+      const int u = static_cast<int>(std::lround(uv.x())), v = static_cast<int>(std::lround(uv.y()));
+      if (p.z() < 100.0 || u < 15 || v < 15 || u >= frames[i].depth_mm.cols - 15 || v >= frames[i].depth_mm.rows - 15) continue;
+      if (std::abs(frames[i].depth_mm.at<float>(v, u) - p.z()) > 12.0) continue;  // hidden by an object, or a hole
+      KeypointSighting s;
+      s.keypoint_id = static_cast<int>(k) + 1, s.im_id = frames[i].im_id;
+      s.point_in_cam = p + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+      clicked.push_back(s);
+      ++clicks;
+    }
+  }
+  const TrackingResult joint = trackCameras(frames, reference, clicked);
+  EXPECT_EQ(joint.failed(), 0);
+  char label[96];
+  std::snprintf(label, sizeof label, "seed 13, 8 frames, mm depth, %d keypoint clicks (4 table points)", clicks);
+  const Errors e = errorsOf(joint, frames, truth, 0, label);
+  EXPECT_LT(e.worst_mm, 0.8 * alone.worst_mm);
+  EXPECT_LT(e.worst_deg, 0.8 * alone.worst_deg);
+}
+
+// Point pairs alone determine a pose; with a motion edge that disagrees, enough of them win.
+TEST(PoseGraph, PointPairsSeenFromTwoCamerasDetermineTheirRelativePose) {
+  const Rigid3d world_from_b(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 0.5).normalized()).toRotationMatrix(), {80, -30, 15});
+  // Spread wide: four points within 150 mm of each other at 750 mm leave the camera free to turn
+  // about them by a degree, which moves its centre by 12 mm for 1.6 mm at the points.
+  const std::vector<Eigen::Vector3d> world = {{-400, -300, 500}, {400, -300, 900}, {400, 300, 600}, {-400, 300, 1000}};
+  std::vector<PointPairEdge> pairs;
+  for (const Eigen::Vector3d& p : world) pairs.push_back({0, 1, p, world_from_b.inverse() * p, 2.0});
+  pairs.push_back({0, 7, world[0], world[0], 2.0});  // names an unknown pose: ignored
+  const PoseGraphResult r = optimisePoseGraph({{0, Rigid3d()}, {1, Rigid3d()}}, {}, 0, {}, pairs);
+  const Rigid3d diff = world_from_b.inverse() * r.world_from_cam.at(1);
+  EXPECT_LT(diff.translation.norm(), 1e-4);
+  EXPECT_LT(Eigen::AngleAxisd(diff.rotation).angle(), 1e-6);
+  ASSERT_EQ(r.point_pair_error_mm.size(), 5u);
+  EXPECT_LT(r.point_pair_error_mm[0], 1e-4);
+  EXPECT_EQ(r.point_pair_error_mm[4], -1.0);
+  // A measured motion 30 mm off, against the four points: the points hold (Huber-weighted edge).
+  const Rigid3d wrong(world_from_b.rotation, world_from_b.translation + Eigen::Vector3d(30, 0, 0));
+  std::vector<PointPairEdge> many;
+  for (int repeat = 0; repeat < 5; ++repeat) many.insert(many.end(), pairs.begin(), pairs.begin() + 4);
+  const PoseGraphResult held = optimisePoseGraph({{0, Rigid3d()}, {1, wrong}}, {{0, 1, wrong, 1.0}}, 0, {}, many);
+  EXPECT_LT((held.world_from_cam.at(1).translation - world_from_b.translation).norm(), 3.0);
 }
 
 TEST(CameraTracking, AReferenceOutsideTheFramesIsRefused) {
