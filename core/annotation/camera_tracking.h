@@ -12,10 +12,11 @@
 //     on seen from near the same place, all the measured motions solved together in a pose
 //     graph (annotation/pose_graph.h), which outvotes a bad step instead of chaining it; then
 //     every frame refined against all the others on the depth (annotation/registration_icp.h).
-// A frame that failed is repaired from keypoints the user clicked: one keypoint seen in the
-// failed frame and in a tracked one pins the translation, and the odometry starts from the
-// camera turned about it in steps (with three or more keypoints, a rigid fit gives the whole
-// pose); a result that moves the keypoints is refused.
+// Keypoints the user clicked join in two ways. A frame that failed is repaired: one keypoint
+// seen in the failed frame and in a tracked one pins the translation, and the odometry starts
+// from the camera turned about it in steps (with three or more keypoints, a rigid fit gives the
+// whole pose); a result that moves the keypoints is refused. And every keypoint seen in two or
+// more tracked frames is a point pair in the pose graph, solved jointly with the odometry.
 #include <map>
 #include <string>
 #include <vector>
@@ -85,7 +86,7 @@ struct TrackingResult {
 };
 
 // `frames` in recording order; `reference_im_id` one of them. `keypoints` (optional): the
-// user's sightings, used only to repair frames the odometry failed on. Throws
+// user's sightings (repairs and point pairs, above). Throws
 // std::invalid_argument for an unknown reference, Cancelled when `progress` asks.
 TrackingResult trackCameras(const std::vector<TrackingFrame>& frames, int reference_im_id,
                             const std::vector<KeypointSighting>& keypoints = {}, const TrackingOptions& options = {},
