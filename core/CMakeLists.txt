@@ -41,7 +41,7 @@ lchf_core_folder(render
   PUBLIC_LIBS opencv_core
   PRIVATE_LIBS opencv_imgproc)
 lchf_core_folder(synth
-  SOURCES synth/mesh_builder.cpp synth/bundled_objects.cpp synth/scene_generator.cpp synth/model_objects.cpp synth/real_background.cpp synth/sensor_model.cpp
+  SOURCES synth/mesh_builder.cpp synth/bundled_objects.cpp synth/scene_generator.cpp synth/shard_merge.cpp synth/model_objects.cpp synth/real_background.cpp synth/sensor_model.cpp
   DEPENDS render
   PRIVATE_LIBS opencv_imgproc)
 lchf_core_folder(lchf

@@ -25,6 +25,8 @@ add_executable(core_tests
   core/bundled_objects_test.cpp
   core/scene_generator_test.cpp
   core/synth_real_test.cpp
+  core/synth_shard_test.cpp
+  core/shard_commands_test.cpp
   core/real_rgbd_test.cpp
   core/bad_input_regression_test.cpp
   core/detect_command_test.cpp

@@ -7,6 +7,8 @@
 #include "synth/bundled_objects.h"
 #include "synth/real_background.h"
 #include "synth/scene_generator.h"
+#include "synth/shard_merge.h"
+#include "dataset/frame_job.h"
 
 namespace lchf::cli {
 namespace {
@@ -24,9 +26,30 @@ struct SynthCommandOptions {
   bool no_grazing_dropout = false;
   bool no_holes = false;
   bool no_lighting_changes = false;
+  std::string shard;               // K/N or slurm
+  std::vector<std::string> merge;  // shards to put together into --out
 };
 
+// `lchf synth --merge PART... --out DIR`: the shards of a split run into one dataset.
+int runMerge(const SynthCommandOptions& options) {
+  std::vector<std::filesystem::path> parts(options.merge.begin(), options.merge.end());
+  const synth::ShardMergeSummary summary = synth::mergeGeneratedShards(parts, options.out);
+  std::printf("merged %d shard(s) into %s: %d scene(s), %d shared file(s)\n", summary.shards, options.out.c_str(),
+              summary.scenes, summary.files);
+  return 0;
+}
+
 int runSynth(SynthCommandOptions& options) {
+  if (!options.merge.empty()) return runMerge(options);
+  if (!options.shard.empty()) {
+    FrameSelection shard;  // the frame jobs' --shard parser: K/N, or slurm from the job array
+    if (const std::string e = parseShard(options.shard, &shard); !e.empty()) {
+      std::fprintf(stderr, "error: %s\n", e.c_str());
+      return 2;
+    }
+    options.generator.shard_index = shard.shard_index;
+    options.generator.shard_count = shard.shard_count;
+  }
   synth::SensorOptions& sensor = options.generator.sensor;
   sensor.depth_noise = !options.no_depth_noise;
   sensor.quantisation = !options.no_quantisation;
@@ -109,6 +132,13 @@ std::function<int()> addSynthCommand(CLI::App& app) {
   cmd->add_flag("--no-lighting-changes", options->no_lighting_changes, "same light in every frame");
   cmd->add_option("--lateral-offset", sensor.lateral_offset_px, "depth shifted against colour, pixels")->capture_default_str();
   cmd->add_option("--colour-noise", sensor.colour_noise_sigma, "colour noise sigma (8-bit units)")->capture_default_str();
+  cmd->add_option("--shard", options->shard,
+                  "K/N: generate only the scenes K-1, K-1+N, ... of the run (each scene has its own seed: the N shards "
+                  "are the whole run's scenes byte for byte), into --out; slurm: K and N from the Slurm job array");
+  cmd->add_option("--merge", options->merge,
+                  "put the shards of one --shard run (their --out folders, all N) together into --out, the dataset the "
+                  "unsharded run writes")
+      ->check(CLI::ExistingDirectory);
   return [cmd, options]() { return cmd->parsed() ? runSynth(*options) : -1; };
 }
 

@@ -42,8 +42,13 @@ template <typename Fn>
 void forEachIdEntry(const fs::path& path, const json& root, Fn&& fn) {
   Cursor top(path, root);
   top.requireObject();
+  std::map<int, std::string> seen;  // id -> its key: "0" and "000" are one id
   for (auto it = root.begin(); it != root.end(); ++it) {
     const int id = json_fields::parseIdKey(path, it.key());
+    if (const auto [at, fresh] = seen.emplace(id, it.key()); !fresh) {
+      throw DataError(ErrorKind::kInvalidValue, path, "'" + it.key() + "'",
+                      "id " + std::to_string(id) + " appears twice (as '" + at->second + "' and '" + it.key() + "')");
+    }
     fn(id, Cursor(path, it.value(), "'" + it.key() + "'"));
   }
 }

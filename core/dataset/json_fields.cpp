@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <set>
+#include <vector>
 
 #include "geometry/rigid3d.h"
 #include "util/atomic_file.h"
@@ -15,8 +17,27 @@ const char* typeName(const json& node) { return node.type_name(); }
 
 json parseFile(const std::filesystem::path& path) {
   const std::string text = readFile(path);
+  // The JSON text allows a key twice in one object and nlohmann keeps the last silently; a file
+  // that says two things is refused instead. Keys of the objects open at each depth.
+  std::vector<std::set<std::string>> open_objects;
+  std::string duplicate;
+  const json::parser_callback_t no_duplicate_keys = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) {
+      open_objects.emplace_back();
+    } else if (event == json::parse_event_t::object_end) {
+      if (!open_objects.empty()) open_objects.pop_back();
+    } else if (event == json::parse_event_t::key && !open_objects.empty() && duplicate.empty()) {
+      const std::string key = parsed.get<std::string>();
+      if (!open_objects.back().insert(key).second) duplicate = key;
+    }
+    return true;
+  };
   try {
-    return json::parse(text);
+    json root = json::parse(text, no_duplicate_keys);
+    if (!duplicate.empty()) {
+      throw DataError(ErrorKind::kInvalidValue, path, "'" + duplicate.substr(0, 64) + "'", "key appears twice in one object");
+    }
+    return root;
   } catch (const json::parse_error& e) {
     throw DataError(ErrorKind::kMalformedJson, path, "", e.what());
   } catch (const json::out_of_range& e) {

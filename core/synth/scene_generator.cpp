@@ -15,6 +15,7 @@
 #include "synth/mesh_builder.h"
 #include "synth/model_objects.h"
 #include "synth/real_background.h"
+#include "synth/shard_merge.h"
 #include "util/error.h"
 
 namespace lchf::synth {
@@ -100,6 +101,8 @@ std::string SceneGeneratorOptions::validate() const {
     if (id < 1) return "object_ids: " + std::to_string(id) + " is not an object id (BOP ids start at 1)";
   }
   if (scenes < 1 || scenes > 1000) return "scenes: must be 1 to 1000";
+  if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) return "shard: K/N needs 1 <= K <= N";
+  if (shard_count > scenes) return "shard: N must not exceed the number of scenes (each shard generates whole scenes)";
   if (frames_per_scene < 1 || frames_per_scene > 10000) return "frames_per_scene: must be 1 to 10000";
   if (instances_per_object < 1 || instances_per_object > 20) return "instances_per_object: must be 1 to 20";
   if (distractors < 0 || distractors > 50) return "distractors: must be 0 to 50";
@@ -337,8 +340,12 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
 
   GenerationSummary summary;
   std::vector<bop::TestTarget> targets;
-  const long total_frames = static_cast<long>(options.scenes) * options.frames_per_scene;
+  auto inShard = [&](int scene_id) { return scene_id % options.shard_count == options.shard_index - 1; };
+  int shard_scenes = 0;
+  for (int scene_id = 0; scene_id < options.scenes; ++scene_id) shard_scenes += inShard(scene_id);
+  const long total_frames = static_cast<long>(shard_scenes) * options.frames_per_scene;
   for (int scene_id = 0; scene_id < options.scenes; ++scene_id) {
+    if (!inShard(scene_id)) continue;
     // One generator per scene, seeded from (seed, scene): scenes do not depend on each other.
     std::mt19937_64 rng(options.seed * 1000003ULL + static_cast<uint64_t>(scene_id));
     SceneSetup scene;
@@ -393,7 +400,8 @@ GenerationSummary generateDataset(const fs::path& out, const SceneGeneratorOptio
     targets.insert(targets.end(), scene_targets.begin(), scene_targets.end());
     ++summary.scenes;
   }
-  bop::writeTestTargets(out / "test_targets_bop19.json", targets);
+  bop::writeTestTargets(out / "test_targets_bop19.json", targets);  // a shard's: its own scenes
+  if (options.shard_count > 1) writeShardRecord(out, options);
   return summary;
 }
 

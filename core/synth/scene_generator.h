@@ -49,6 +49,11 @@ struct SceneGeneratorOptions {
   double camera_distance_mm = 800.0;  // mean distance from the scene centre
   double depth_scale = 0.1;           // stored depth units of 0.1 mm, as BOP's synthetic sets
   SensorOptions sensor;
+  // A shard of the run (lchf synth --shard K/N): only the scenes whose id is K-1 modulo N. Every
+  // scene has its own seed, so the N shards together generate the whole run's scenes byte for
+  // byte; mergeGeneratedShards (synth/shard_merge.h) puts their folders into one dataset. A
+  // sharded run also writes synth_shard.json, which the merge checks.
+  int shard_index = 1, shard_count = 1;
 
   // Empty when valid; else names the field and the rule.
   std::string validate() const;

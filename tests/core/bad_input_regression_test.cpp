@@ -206,3 +206,37 @@ TEST(BadInputRegression, AGarbledCalibrationYamlIsADataErrorNamingTheFile) {
 }
 
 }  // namespace lchf
+
+namespace lchf {
+namespace {
+
+// Issue 21's sweep: a key given twice (nlohmann keeps the last silently) and one id written two
+// ways ("0" and "000", which BOP's readers both take as 0) were accepted, the second entry
+// overriding the first. Now each is refused, naming the file and the key.
+TEST(BadInputRegression, AKeyGivenTwiceOrOneIdWrittenTwoWaysIsRefused) {
+  test::TempDir dir;
+  const std::string camera = R"({"cam_K": [500, 0, 320, 0, 500, 240, 0, 0, 1], "depth_scale": 0.1})";
+  test::writeText(dir / "scene_camera.json", "{\"0\": " + camera + ", \"0\": " + camera + "}");
+  EXPECT_DATA_ERROR(bop::readSceneCameras(dir / "scene_camera.json"), ErrorKind::kInvalidValue, "scene_camera.json");
+  test::writeText(dir / "nested.json", "{\"0\": {\"cam_K\": [500, 0, 320, 0, 500, 240, 0, 0, 1], \"depth_scale\": 0.1, "
+                                       "\"depth_scale\": 1e300}}");
+  try {
+    bop::readSceneCameras(dir / "nested.json");
+    ADD_FAILURE() << "a duplicate depth_scale was accepted";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("'depth_scale'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("twice"), std::string::npos) << e.what();
+  }
+  // One id written two ways.
+  test::writeText(dir / "scene_camera2.json", "{\"0\": " + camera + ", \"000\": " + camera + "}");
+  EXPECT_DATA_ERROR(bop::readSceneCameras(dir / "scene_camera2.json"), ErrorKind::kInvalidValue, "appears twice (as '0' and '000')");
+  const std::string info = R"({"diameter": 100.0, "min_x": -50, "min_y": -50, "min_z": -50, "size_x": 100, "size_y": 100, "size_z": 100})";
+  test::writeText(dir / "models_info.json", "{\"1\": " + info + ", \"01\": " + info + "}");
+  EXPECT_DATA_ERROR(bop::readModelsInfo(dir / "models_info.json"), ErrorKind::kInvalidValue, "appears twice (as '01' and '1')");
+  // The same keys in different objects are fine.
+  test::writeText(dir / "two.json", "{\"0\": " + camera + ", \"1\": " + camera + "}");
+  EXPECT_EQ(bop::readSceneCameras(dir / "two.json").size(), 2u);
+}
+
+}  // namespace
+}  // namespace lchf

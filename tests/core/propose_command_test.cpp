@@ -13,18 +13,14 @@
 #include "lchf/forest_io.h"
 #include "lchf/train_object.h"
 #include "synth/scene_generator.h"
+#include "cli_runner.h"
 #include "test_support.h"
 
 namespace lchf::proposals {
 namespace {
 namespace fs = std::filesystem;
 
-int run(const std::string& arguments, const fs::path& log, std::string* text) {
-  const int status = std::system((std::string(LCHF_LCHF_BINARY) + " " + arguments + " > " + log.string() + " 2>&1").c_str());
-  std::ifstream in(log);
-  text->assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int run(const std::string& arguments, const fs::path& log, std::string* text) { return test::runLchf(arguments, log, text); }
 
 // A generated 6-frame sequence of objects 1 and 2 whose project has the true cameras (world =
 // the first camera), and a forest of each object.

@@ -25,6 +25,7 @@
 #include "recording/recording_import.h"
 #include "recording/recording_source.h"
 #include "synth/scene_generator.h"
+#include "cli_runner.h"
 #include "test_support.h"
 #include "util/atomic_file.h"
 
@@ -425,12 +426,7 @@ TEST(RecordingImport, CancellingLeavesNothingBehind) {
   expectNothingWritten(dir.path());
 }
 
-int run(const std::string& arguments, const fs::path& log, std::string* text) {
-  const int status = std::system((std::string(LCHF_LCHF_BINARY) + " " + arguments + " > " + log.string() + " 2>&1").c_str());
-  std::ifstream in(log);
-  text->assign((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int run(const std::string& arguments, const fs::path& log, std::string* text) { return test::runLchf(arguments, log, text); }
 
 TEST(ImportAndTrackCommands, ARecordingImportedAndTrackedFromTheCommandLineGetsEveryCamera) {
   const Source& s = generated();
