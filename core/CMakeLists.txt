@@ -53,7 +53,7 @@ lchf_core_folder(baselines
   DEPENDS lchf
   PRIVATE_LIBS opencv_imgproc opencv_rgbd opencv_surface_matching)
 lchf_core_folder(eval
-  SOURCES eval/pose_error.cpp eval/vsd.cpp eval/matching.cpp eval/evaluate.cpp eval/plots.cpp eval/report_writer.cpp
+  SOURCES eval/pose_error.cpp eval/vsd.cpp eval/matching.cpp eval/evaluate.cpp eval/match_parts.cpp eval/plots.cpp eval/report_writer.cpp
   DEPENDS render
   PRIVATE_LIBS opencv_imgproc pcl_common pcl_kdtree pcl_search)
 lchf_core_folder(annotation

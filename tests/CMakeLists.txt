@@ -57,6 +57,7 @@ add_executable(core_tests
   core/add_model_test.cpp
   core/eval_metrics_test.cpp
   core/vsd_test.cpp
+  core/eval_shard_test.cpp
   core/placed_agreement_test.cpp
   core/revolution_axis_cache_test.cpp
   core/pose_search_test.cpp

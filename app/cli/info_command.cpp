@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "dataset/dataset.h"
+#include "progress_bar.h"
 #include "util/error.h"
 
 namespace lchf::cli {
@@ -13,6 +14,7 @@ namespace {
 struct InfoOptions {
   std::string dataset_dir;
   std::string split;
+  bool quick = false;  // do not decode the images
 };
 
 int runInfo(const InfoOptions& options) {
@@ -61,7 +63,16 @@ int runInfo(const InfoOptions& options) {
                 first.cam_from_world ? ", camera poses (cam_R_w2c)" : "");
   }
   std::printf("frames: %ld, gt instances: %ld\n", total_frames, total_instances);
-  const std::vector<std::string> problems = dataset->validate();
+  std::vector<std::string> problems = dataset->validate();
+  if (!options.quick) {
+    ProgressBar progress;
+    try {
+      const std::vector<std::string> images = dataset->validateImages(&progress);
+      problems.insert(problems.end(), images.begin(), images.end());
+    } catch (const Cancelled&) {
+      problems.push_back("the images were not all decoded (cancelled)");
+    }
+  }
   if (problems.empty()) {
     std::printf("problems: none\n");
     return 0;
@@ -81,6 +92,9 @@ std::function<int()> addInfoCommand(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--split", options->split, "split folder to show (default: test, or the first found)");
+  cmd->add_flag("--quick", options->quick,
+                "do not decode the images (by default every colour and depth image is read: truncated files, 8-bit or "
+                "colour depth, sizes that disagree)");
   return [cmd, options]() { return cmd->parsed() ? runInfo(*options) : -1; };
 }
 

@@ -153,6 +153,39 @@ Frame Dataset::loadFrame(int scene_id, int im_id) const {
   return frame;
 }
 
+std::vector<std::string> Dataset::validateImages(ProgressSink* progress, int per_scene) const {
+  std::vector<std::string> problems;
+  long total = 0, done = 0;
+  std::vector<std::shared_ptr<const Scene>> scenes;
+  for (int scene_id : scene_ids_) {
+    try {
+      scenes.push_back(scene(scene_id));
+      total += static_cast<long>(scenes.back()->cameras.size());
+    } catch (const DataError&) {
+      // An unreadable scene is validate()'s problem.
+    }
+  }
+  std::error_code ec;
+  for (const auto& s : scenes) {
+    int bad = 0;
+    for (int im_id : s->imageIds()) {
+      reportProgress(progress, "decoding images", done++, total);
+      // Missing files are counted by validate(); here only what a present file holds.
+      if (!fs::exists(colourPathOf(s->layout, im_id), ec)) continue;
+      try {
+        loadFrame(s->scene_id, im_id);
+      } catch (const DataError& e) {
+        if (++bad <= per_scene) problems.push_back(e.what());
+      }
+    }
+    if (bad > per_scene) {
+      problems.push_back(s->layout.dir.string() + ": " + std::to_string(bad - per_scene) + " more bad image(s)");
+    }
+  }
+  reportProgress(progress, "decoding images", total, total);
+  return problems;
+}
+
 std::vector<std::string> Dataset::validate() const {
   std::vector<std::string> problems;
   std::error_code ec;

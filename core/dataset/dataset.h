@@ -15,6 +15,7 @@
 #include "dataset/bop_layout.h"
 #include "dataset/bop_types.h"
 #include "model/object_model.h"
+#include "util/progress.h"
 
 namespace lchf {
 
@@ -67,6 +68,11 @@ class Dataset {
   // Everything wrong with the dataset that can be found without decoding every image:
   // unreadable JSON, missing images, unknown object ids, missing model files, count mismatches.
   std::vector<std::string> validate() const;
+  // Every frame's colour and depth image decoded, as the tools would load it: truncated or
+  // corrupt files, 8-bit or colour depth images, sizes that disagree with the colour image or
+  // camera.json. One line per bad image (the file and the problem), at most `per_scene` per
+  // scene and then a count of the rest. Files missing altogether are validate()'s.
+  std::vector<std::string> validateImages(ProgressSink* progress = nullptr, int per_scene = 10) const;
 
  private:
   Dataset() = default;

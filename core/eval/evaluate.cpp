@@ -17,8 +17,10 @@ double EvaluationReport::meanF1() const {
   return sum / static_cast<double>(objects.size());
 }
 
-EvaluationReport evaluate(const Dataset& dataset, const std::vector<ResultRow>& results, const MatchOptions& options,
-                          bool all_gt_images) {
+std::vector<ImageMatches> matchImages(const Dataset& dataset, const std::vector<ResultRow>& results,
+                                      const MatchOptions& options, bool all_gt_images, int shard_index, int shard_count,
+                                      int* total) {
+  if (shard_count < 1 || shard_index < 1 || shard_index > shard_count) throw std::invalid_argument("shard: K/N needs 1 <= K <= N");
   std::map<std::pair<int, int>, std::vector<ResultRow>> by_image;
   std::set<int> result_objects;
   for (const ResultRow& r : results) {
@@ -30,15 +32,16 @@ EvaluationReport evaluate(const Dataset& dataset, const std::vector<ResultRow>& 
       for (int im_id : dataset.scene(scene_id)->imageIds()) by_image[{scene_id, im_id}];
   }
   std::map<int, std::vector<Eigen::Vector3f>> points;
-  std::map<int, std::vector<ImageMatch>> matches;
-  EvaluationReport report;
-  std::vector<double> times;
+  std::vector<ImageMatches> out;
+  int judged = 0;  // images with ground truth so far: the shard split runs over these
   for (auto& [key, rows] : by_image) {
     const auto scene = dataset.scene(key.first);
     const auto gt_it = scene->gt.find(key.second);
     if (gt_it == scene->gt.end()) continue;
-    ++report.images;
-    if (!rows.empty()) times.push_back(rows.front().time_s);
+    if (judged++ % shard_count != shard_index - 1) continue;
+    ImageMatches image;
+    image.scene_id = key.first, image.im_id = key.second;
+    if (!rows.empty()) image.time_s = rows.front().time_s;
     const auto info_it = scene->gt_info.find(key.second);
     // VSD judges against the measured depth: the frame is loaded once per image.
     std::optional<Frame> frame;
@@ -64,18 +67,33 @@ EvaluationReport evaluate(const Dataset& dataset, const std::vector<ResultRow>& 
       const bool symmetric = info.isSymmetric();
       const auto& pts = points[obj_id];
       const auto model = options.metric == PoseMetric::kVsd ? dataset.model(obj_id) : nullptr;
-      ImageMatch m = matchImage(dets, gt, info.diameter, options, [&](const ResultRow& d, const GtInstance& g) {
+      image.objects[obj_id] = matchImage(dets, gt, info.diameter, options, [&](const ResultRow& d, const GtInstance& g) {
         if (model) return vsdError(*model, d.cam_from_model, g.cam_from_model, frame->depth_mm, frame->camera.intrinsics, options.vsd);
         return poseError(pts, symmetric, d.cam_from_model, g.cam_from_model);
       });
+    }
+    out.push_back(std::move(image));
+  }
+  if (total != nullptr) *total = judged;
+  return out;
+}
+
+EvaluationReport aggregate(const std::vector<ImageMatches>& images, const ModelsInfo& infos) {
+  EvaluationReport report;
+  std::map<int, std::vector<ImageMatch>> matches;
+  std::vector<double> times;
+  for (const ImageMatches& image : images) {
+    ++report.images;
+    if (image.time_s) times.push_back(*image.time_s);
+    for (const auto& [obj_id, m] : image.objects) {
       ObjectReport& obj = report.objects[obj_id];
       obj.obj_id = obj_id;
-      obj.symmetric = symmetric;
+      obj.symmetric = infos.contains(obj_id) && infos.at(obj_id).isSymmetric();
       if (m.relevant_gt > 0) {
         ++obj.images;
         if (!m.detections.empty() && m.detections.front().true_positive) ++obj.top1_correct;
       }
-      matches[obj_id].push_back(std::move(m));
+      matches[obj_id].push_back(m);
     }
   }
   for (auto& [obj_id, obj] : report.objects) {
@@ -96,6 +114,11 @@ EvaluationReport evaluate(const Dataset& dataset, const std::vector<ResultRow>& 
     report.p90_time_s = times[std::min(times.size() - 1, static_cast<size_t>(0.9 * times.size()))];
   }
   return report;
+}
+
+EvaluationReport evaluate(const Dataset& dataset, const std::vector<ResultRow>& results, const MatchOptions& options,
+                          bool all_gt_images) {
+  return aggregate(matchImages(dataset, results, options, all_gt_images), dataset.modelsInfo());
 }
 
 }  // namespace lchf::eval

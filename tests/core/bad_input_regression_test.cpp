@@ -17,7 +17,11 @@
 #include "recording/camera_calibration.h"
 #include "util/atomic_file.h"
 #include "synth/bundled_objects.h"
+#include "synth/scene_generator.h"
+#include "cli_runner.h"
 #include "test_support.h"
+
+#include <opencv2/imgcodecs.hpp>
 
 namespace lchf {
 namespace fs = std::filesystem;
@@ -236,6 +240,35 @@ TEST(BadInputRegression, AKeyGivenTwiceOrOneIdWrittenTwoWaysIsRefused) {
   // The same keys in different objects are fine.
   test::writeText(dir / "two.json", "{\"0\": " + camera + ", \"1\": " + camera + "}");
   EXPECT_EQ(bop::readSceneCameras(dir / "two.json").size(), 2u);
+}
+
+}  // namespace
+}  // namespace lchf
+
+namespace lchf {
+namespace {
+
+// Issue 21's sweep: `lchf info` said "problems: none" for truncated, 8-bit and colour depth
+// images because it never decoded them. Now it decodes every image (--quick skips that).
+TEST(BadInputRegression, InfoDecodesTheImagesAndNamesTheBadOnes) {
+  test::TempDir dir;
+  synth::SceneGeneratorOptions o;
+  o.object_ids = {1};
+  o.instances_per_object = 1;
+  o.frames_per_scene = 3;
+  synth::generateDataset(dir / "set", o);
+  const std::filesystem::path depth = dir / "set" / "test" / "000000" / "depth";
+  const std::string whole = readFile(depth / "000000.png");
+  test::writeText(depth / "000000.png", whole.substr(0, whole.size() / 3));  // truncated
+  cv::imwrite((depth / "000001.png").string(), cv::Mat(480, 640, CV_8U, cv::Scalar(90)));  // 8-bit depth
+  std::string out;
+  EXPECT_EQ(test::runLchf("info " + (dir / "set").string(), dir / "info.log", &out), 3) << out;
+  EXPECT_NE(out.find("problems: 2"), std::string::npos) << out;
+  EXPECT_NE(out.find("depth/000000.png"), std::string::npos) << out;
+  EXPECT_NE(out.find("depth/000001.png"), std::string::npos) << out;
+  EXPECT_EQ(out.find("depth/000002.png"), std::string::npos) << out;
+  EXPECT_EQ(test::runLchf("info --quick " + (dir / "set").string(), dir / "quick.log", &out), 0) << out;
+  EXPECT_NE(out.find("problems: none"), std::string::npos) << out;
 }
 
 }  // namespace
