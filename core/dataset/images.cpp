@@ -1,6 +1,10 @@
 #include "dataset/images.h"
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <vector>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -11,12 +15,29 @@ namespace lchf {
 namespace fs = std::filesystem;
 namespace {
 
+// The formats BOP images come in: PNG, JPEG, TIFF (gray/). OpenCV picks its decoder from the
+// file's first bytes, trying every codec it was built with; Debian's includes GDCM, whose DICOM
+// reader aborts the process on a damaged file carrying DICOM's "DICM" mark (found by
+// tests/fuzz). So only files that start as one of these formats reach cv::imdecode, which then
+// picks that format's decoder (registered before GDCM's).
+bool isSupportedImage(const std::vector<uchar>& bytes) {
+  auto startsWith = [&](std::initializer_list<uchar> magic) {
+    return bytes.size() >= magic.size() && std::equal(magic.begin(), magic.end(), bytes.begin());
+  };
+  return startsWith({0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}) || startsWith({0xff, 0xd8, 0xff}) ||
+         startsWith({'I', 'I', 0x2a, 0x00}) || startsWith({'M', 'M', 0x00, 0x2a});
+}
+
 cv::Mat readAnyImage(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw DataError(ErrorKind::kMissingFile, path, "", "image not found");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DataError(ErrorKind::kUnreadable, path, "", "cannot open image");
+  const std::vector<uchar> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!isSupportedImage(bytes)) throw DataError(ErrorKind::kBadImage, path, "", "not a PNG, JPEG or TIFF image");
   cv::Mat image;
   try {
-    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+    image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     throw DataError(ErrorKind::kBadImage, path, "", std::string("cannot decode: ") + e.what());
   }

@@ -87,11 +87,17 @@ void checkPlyStructure(const std::filesystem::path& path) {
     std::string keyword;
     words >> keyword;
     if (keyword == "format") {
+      // One format line, as the PLY specification has it: a second one switched the reader
+      // from text to binary mid-header, and assimp leaked on what followed (found by tests/fuzz).
+      if (!format.empty()) fail("the PLY header gives its format twice");
       words >> format;
+      if (format.empty()) fail("bad format line: " + line);
     } else if (keyword == "element") {
       Element e;
       std::string rest;
       if (!(words >> e.name >> e.count) || e.count < 0 || (words >> rest)) fail("bad element line: " + line);
+      if (std::any_of(elements.begin(), elements.end(), [&](const Element& o) { return o.name == e.name; }))
+        fail("element '" + e.name.substr(0, 40) + "' is declared twice");
       elements.push_back(e);
     } else if (keyword == "property") {
       if (elements.empty()) fail("property before any element");

@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "dataset/bop_json.h"
+#include "dataset/images.h"
 #include "lchf/forest_io.h"
 #include "model/object_model.h"
 #include "recording/camera_calibration.h"
@@ -107,6 +108,14 @@ TEST(BadInputRegression, AsciiPlyEntriesMustHoldExactlyTheirNumbers) {
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
   test::writeText(ply, "ply\nformat ascii 1.0\nelement verte| 3\nproperty float x\nend_header\n0\n0\n0\n");
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
+  // Found by the ply fuzz target (session 14): a second format line (text, then binary) and a
+  // second vertex element; assimp leaked on it. The specification has one of each.
+  const std::string found = readFile(std::filesystem::path(LCHF_SOURCE_DIR) / "tests/fuzz/seeds/ply/found_assimp_leak_two_formats.ply");
+  test::writeText(ply, found);
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "format twice");
+  test::writeText(ply, "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement vertex 1\nproperty float y\n"
+                       "end_header\n0\n0\n");
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "element 'vertex' is declared twice");
   // end_header after a vertical tab on a property's line: assimp read on and looped.
   test::writeText(ply, header.substr(0, header.size() - 12 - 1) + "\vend_header\n0 0 0\n100 0 0\n0 100 0\n3 0 1 2\nend_header2 3\n");
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
@@ -269,6 +278,31 @@ TEST(BadInputRegression, InfoDecodesTheImagesAndNamesTheBadOnes) {
   EXPECT_EQ(out.find("depth/000002.png"), std::string::npos) << out;
   EXPECT_EQ(test::runLchf("info --quick " + (dir / "set").string(), dir / "quick.log", &out), 0) << out;
   EXPECT_NE(out.find("problems: none"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace lchf
+
+namespace lchf {
+namespace {
+
+// Found by the image fuzz target (session 14): bytes with DICOM's "DICM" mark where a DICOM
+// file has it sent cv::imread to GDCM's reader, which aborted the process (an assertion). Only
+// PNG, JPEG and TIFF files reach OpenCV now; anything else is a DataError naming the file.
+TEST(BadInputRegression, AnImageThatIsNoPngJpegOrTiffIsRefusedBeforeOpenCvDecodesIt) {
+  test::TempDir dir;
+  const std::string found = readFile(std::filesystem::path(LCHF_SOURCE_DIR) / "tests/fuzz/seeds/image/found_gdcm_abort");
+  test::writeText(dir / "colour.jpg", found.substr(1));  // the first byte picked the reader
+  EXPECT_DATA_ERROR(readColourImage(dir / "colour.jpg"), ErrorKind::kBadImage, "not a PNG, JPEG or TIFF image");
+  EXPECT_DATA_ERROR(readDepthImage(dir / "colour.jpg", 0.1), ErrorKind::kBadImage, "colour.jpg");
+  test::writeText(dir / "bitmap.png", "BM" + std::string(100, '\0'));  // a BMP named .png
+  EXPECT_DATA_ERROR(readMaskImage(dir / "bitmap.png"), ErrorKind::kBadImage, "not a PNG, JPEG or TIFF image");
+  // The formats BOP uses still read.
+  const cv::Mat grey(4, 4, CV_8UC3, cv::Scalar(1, 2, 3));
+  cv::imwrite((dir / "a.png").string(), grey);
+  cv::imwrite((dir / "a.jpg").string(), grey);
+  cv::imwrite((dir / "a.tif").string(), grey);
+  for (const char* name : {"a.png", "a.jpg", "a.tif"}) EXPECT_EQ(readColourImage(dir / name).cols, 4) << name;
 }
 
 }  // namespace
