@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every fuzz target (tests/fuzz, built by `make fuzz-build`) for SECONDS each, from a seed
 # corpus of valid files (a generated dataset, a small forest, the results of one detection, an
-# annotation project) and the malformed cases in tests/fuzz/seeds/. The corpus grows in
+# annotation project), the malformed cases in tests/fuzz/seeds/ and the committed corpus in
+# tests/fuzz/corpus/. The corpus grows in
 # FUZZ_DIR/corpus/ from run to run; a finding (crash, sanitizer report, hang over 10 s, memory
 # over 2.5 GB, an exception other than DataError) is kept in FUZZ_DIR/findings/<target>/ and
 # fails the run. Prints each target's executions and corpus size.
@@ -66,6 +67,8 @@ kind results 1 "$gen/results.csv.frames.json" frame_list
 cp "$gen/project.json" "$seeds/project/generated.json"
 for t in "${targets[@]}"; do
   [ -d "$root/tests/fuzz/seeds/$t" ] && cp "$root/tests/fuzz/seeds/$t"/* "$seeds/$t/"
+  # The committed corpus: what the long runs reached (minimised with -merge=1), replayed by CI.
+  [ -d "$root/tests/fuzz/corpus/$t" ] && cp "$root/tests/fuzz/corpus/$t"/* "$seeds/$t/"
 done
 
 failed=()
