@@ -1,8 +1,7 @@
 #include "dataset/bop_json.h"
 
-#include <map>
-
 #include <cmath>
+#include <map>
 
 #include "dataset/json_fields.h"
 
@@ -16,6 +15,8 @@ namespace {
 BBox readBBox(const Cursor& cursor) {
   const std::vector<double> v = cursor.numbers(4);
   for (double x : v) {
+    // The range first: casting a double beyond int's range is undefined (found by tests/fuzz).
+    if (!(std::abs(x) <= 1e9)) cursor.fail(ErrorKind::kInvalidValue, "bbox values must lie within +-1e9 pixels");
     if (x != static_cast<int>(x)) cursor.fail(ErrorKind::kWrongType, "bbox values must be integers");
   }
   return {static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]),

@@ -307,3 +307,19 @@ TEST(BadInputRegression, AnImageThatIsNoPngJpegOrTiffIsRefusedBeforeOpenCvDecode
 
 }  // namespace
 }  // namespace lchf
+
+namespace lchf {
+namespace {
+
+// Found by the bop_json fuzz target (session 14): a bbox value of -1.1e100 in
+// scene_gt_info.json was cast to int (undefined behaviour, caught by UBSan's float-cast-overflow
+// check). Now the range is checked first.
+TEST(BadInputRegression, ABboxValueBeyondIntIsRefusedBeforeItIsCast) {
+  test::TempDir dir;
+  const std::string found = readFile(std::filesystem::path(LCHF_SOURCE_DIR) / "tests/fuzz/seeds/bop_json/found_bbox_beyond_int");
+  test::writeText(dir / "scene_gt_info.json", found.substr(1));  // the first byte picked the reader
+  EXPECT_DATA_ERROR(bop::readSceneGtInfo(dir / "scene_gt_info.json"), ErrorKind::kInvalidValue, "within +-1e9 pixels");
+}
+
+}  // namespace
+}  // namespace lchf
