@@ -131,7 +131,14 @@ void checkPlyStructure(const std::filesystem::path& path) {
   }
   if (format == "ascii") {
     // One line per element entry, with exactly the numbers its properties call for: assimp's
-    // reader misreads other lines (and leaks on its error paths), so they never reach it.
+    // reader misreads other lines (and leaks on its error paths), so they never reach it. Its
+    // reader separates numbers by spaces and tabs only: a vertical tab or form feed, which
+    // std::istream takes as a space too, misaligned it and it leaked (found by tests/fuzz).
+    for (size_t i = body; i < bytes.size(); ++i) {
+      const unsigned char c = static_cast<unsigned char>(bytes[i]);
+      if ((c < 0x20 && c != '\n' && c != '\r' && c != '\t') || c > 0x7e)
+        fail("ASCII PLY data holds a control or non-ASCII character at byte " + std::to_string(i));
+    }
     std::istringstream data(bytes.substr(body));
     auto nextLine = [&](const Element& e, long i) {
       while (std::getline(data, line)) {
@@ -166,6 +173,10 @@ void checkPlyStructure(const std::filesystem::path& path) {
         std::string extra;
         if (words >> extra) fail("element '" + e.name + "' entry " + std::to_string(i) + " has more values than its properties");
       }
+    }
+    // Nothing after the last entry: assimp read such lines as more entries.
+    while (std::getline(data, line)) {
+      if (line.find_first_not_of(" \t\r") != std::string::npos) fail("ASCII PLY data goes on after the entries its header declares");
     }
     return;
   }

@@ -116,6 +116,13 @@ TEST(BadInputRegression, AsciiPlyEntriesMustHoldExactlyTheirNumbers) {
   test::writeText(ply, "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement vertex 1\nproperty float y\n"
                        "end_header\n0\n0\n");
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "element 'vertex' is declared twice");
+  // And (session 14 too) a vertical tab between numbers and a line after the last entry: assimp
+  // split the numbers differently, read on and leaked.
+  const std::string tab = readFile(std::filesystem::path(LCHF_SOURCE_DIR) / "tests/fuzz/seeds/ply/found_assimp_leak_vertical_tab.ply");
+  test::writeText(ply, tab);
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "control or non-ASCII character");
+  test::writeText(ply, header + "0 0 0\n100 0 0\n0 100 0\n3 0 1 2\n3 1 2 0\n");
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "goes on after the entries");
   // end_header after a vertical tab on a property's line: assimp read on and looped.
   test::writeText(ply, header.substr(0, header.size() - 12 - 1) + "\vend_header\n0 0 0\n100 0 0\n0 100 0\n3 0 1 2\nend_header2 3\n");
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
