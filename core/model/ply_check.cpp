@@ -122,8 +122,12 @@ void checkPlyStructure(const std::filesystem::path& path) {
       fail("unknown PLY header line: " + line.substr(0, 80));
     }
   }
-  if (std::none_of(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; }))
-    fail("the PLY header declares no vertex element");
+  const auto vertex = std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
+  if (vertex == elements.end()) fail("the PLY header declares no vertex element");
+  for (const char* axis : {"x", "y", "z"}) {
+    if (std::none_of(vertex->properties.begin(), vertex->properties.end(), [&](const Property& p) { return p.name == axis; }))
+      fail(std::string("the vertex element has no property ") + axis);
+  }
   // An element whose entries have no properties holds nothing the file can bound (a property
   // line run into the element line left one: assimp then spent seconds per hundred thousand).
   for (const Element& e : elements) {
@@ -151,6 +155,9 @@ void checkPlyStructure(const std::filesystem::path& path) {
     auto number = [&](std::istringstream& words, const Element& e, long i) {
       std::string token;
       if (!(words >> token)) fail("element '" + e.name + "' entry " + std::to_string(i) + " has too few values");
+      // assimp's number reader takes no '+' sign: "+3" as a face's corner count misaligned its
+      // faces and its triangulation aborted the process (found by tests/fuzz).
+      if (token[0] == '+') fail("element '" + e.name + "' entry " + std::to_string(i) + ": a '+' sign ('" + token.substr(0, 40) + "')");
       char* end = nullptr;
       const double v = std::strtod(token.c_str(), &end);
       if (end != token.c_str() + token.size() || !std::isfinite(v))

@@ -123,6 +123,13 @@ TEST(BadInputRegression, AsciiPlyEntriesMustHoldExactlyTheirNumbers) {
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "control or non-ASCII character");
   test::writeText(ply, header + "0 0 0\n100 0 0\n0 100 0\n3 0 1 2\n3 1 2 0\n");
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "goes on after the entries");
+  // And a '+' sign on a face's corner count (with a vertex property named "0030...y"): assimp
+  // misaligned its faces and its triangulation aborted the process (session 14).
+  const std::string plus = readFile(std::filesystem::path(LCHF_SOURCE_DIR) / "tests/fuzz/seeds/ply/found_assimp_abort_plus_sign.ply");
+  test::writeText(ply, plus);
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "no property y");
+  test::writeText(ply, header + "0 0 0\n100 0 0\n0 100 0\n+3 0 1 2\n");
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "a '+' sign");
   // end_header after a vertical tab on a property's line: assimp read on and looped.
   test::writeText(ply, header.substr(0, header.size() - 12 - 1) + "\vend_header\n0 0 0\n100 0 0\n0 100 0\n3 0 1 2\nend_header2 3\n");
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");
