@@ -41,14 +41,7 @@ std::vector<std::shared_ptr<const detector::Forest>> trainForests(const Dataset&
                                                                    const Intrinsics& camera) {
   std::vector<std::shared_ptr<const detector::Forest>> forests;
   for (int obj_id : obj_ids) {
-    detector::TrainRequest request;
-    request.obj_id = obj_id;
-    request.training.camera = camera;
-    request.training.viewpoints.level = 1;
-    request.training.patch_stride_px = 10;
-    request.forest.trees = 4;
-    request.background_frames = 8;
-    forests.push_back(std::make_shared<detector::Forest>(detector::trainObjectForest(*dataset.model(obj_id), request)));
+    forests.push_back(std::make_shared<detector::Forest>(test::annotationForest(*dataset.model(obj_id), obj_id, camera)));
   }
   return forests;
 }

@@ -52,15 +52,8 @@ Scene& scene() {
     scene.project_file = annotation::defaultProjectFile(scene.dataset->scene(0)->layout.dir);
     annotation::saveProject(scene.project_file, project);
     for (int obj_id : options.object_ids) {
-      detector::TrainRequest request;
-      request.obj_id = obj_id;
-      request.training.camera = options.intrinsics;
-      request.training.viewpoints.level = 1;
-      request.training.patch_stride_px = 10;
-      request.forest.trees = 4;
-      request.background_frames = 8;
       scene.forests.push_back(scene.dir / ("obj" + std::to_string(obj_id) + ".lchf"));
-      detector::saveForest(scene.forests.back(), detector::trainObjectForest(*scene.dataset->model(obj_id), request));
+      detector::saveForest(scene.forests.back(), test::annotationForest(*scene.dataset->model(obj_id), obj_id, options.intrinsics));
     }
     return scene;
   }();

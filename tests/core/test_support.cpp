@@ -72,4 +72,15 @@ detector::Forest smallForest(const ObjectModel& model, int obj_id) {
   return detector::trainObjectForest(model, request);
 }
 
+detector::Forest annotationForest(const ObjectModel& model, int obj_id, const Intrinsics& camera) {
+  detector::TrainRequest request;
+  request.obj_id = obj_id;
+  request.training.camera = camera;
+  request.training.viewpoints.level = 1;
+  request.training.patch_stride_px = 10;
+  request.forest.trees = 4;
+  request.background_frames = 8;
+  return detector::trainObjectForest(model, request);
+}
+
 }  // namespace lchf::test

@@ -46,6 +46,10 @@ Eigen::Matrix3d awkwardRotation();
 // frames): seconds to train, enough to find a lone or paired object in a rendered frame.
 detector::Forest smallForest(const ObjectModel& model, int obj_id);
 
+// A forest as a user trains one for annotation work (4 trees from level-1 views, patches every
+// 10 px, 8 background frames; about 3 s per object): what the proposal flows detect with.
+detector::Forest annotationForest(const ObjectModel& model, int obj_id, const Intrinsics& camera);
+
 }  // namespace lchf::test
 
 // Expects `statement` to throw DataError of `expected_kind` whose message names `file_part`.

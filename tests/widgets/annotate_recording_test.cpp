@@ -167,15 +167,8 @@ TEST(ProposeInstancesInTheStudio, TheFiveInstanceSequenceAnnotatedWithProposalsI
   fs::copy(dir / "truth" / "models", dir / "mine" / "models");
   std::vector<QString> forest_files;
   for (int obj_id : scene.object_ids) {
-    detector::TrainRequest request;
-    request.obj_id = obj_id;
-    request.training.camera = recording.intrinsics;
-    request.training.viewpoints.level = 1;
-    request.training.patch_stride_px = 10;
-    request.forest.trees = 4;
-    request.background_frames = 8;
     const fs::path file = dir / ("obj" + std::to_string(obj_id) + ".lchf");
-    detector::saveForest(file, detector::trainObjectForest(*truth->model(obj_id), request));
+    detector::saveForest(file, test::annotationForest(*truth->model(obj_id), obj_id, recording.intrinsics));
     forest_files.push_back(QString::fromStdString(file.string()));
   }
 
