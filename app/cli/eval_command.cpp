@@ -78,12 +78,11 @@ int runEval(EvalOptions& o) {
       return 2;
     }
     std::vector<std::filesystem::path> files(o.merge.begin(), o.merge.end());
-    const std::vector<eval::ImageMatches> images = eval::mergeMatchParts(files);
-    const eval::MatchPart first = eval::readMatchPart(files.front());
-    o.match = first.options;  // the shards' criteria, which the merge checked are the same
-    const eval::EvaluationReport report = eval::aggregate(images, dataset->modelsInfo());
-    const std::string name = o.names.empty() ? std::filesystem::path(first.results_file).stem().string() : o.names.front();
-    printReport(first.results_file + " (" + std::to_string(files.size()) + " shards merged)", report, o.match);
+    const eval::MatchPart whole = eval::mergeMatchParts(files);
+    o.match = whole.options;  // the shards' criteria, which the merge checked are the same
+    const eval::EvaluationReport report = eval::aggregate(whole.images, dataset->modelsInfo());
+    const std::string name = o.names.empty() ? std::filesystem::path(whole.results_file).stem().string() : o.names.front();
+    printReport(whole.results_file + " (" + std::to_string(files.size()) + " shards merged)", report, o.match);
     if (!o.out.empty()) {
       eval::writeComparisonReport(o.out, {{name, report}}, o.match, std::filesystem::path(o.dataset).filename().string());
       std::printf("report (Markdown, CSV, JSON, PR curves, F1 bars) written to %s\n", o.out.c_str());

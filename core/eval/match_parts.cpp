@@ -135,7 +135,7 @@ MatchPart readMatchPart(const fs::path& path) {
   return part;
 }
 
-std::vector<ImageMatches> mergeMatchParts(const std::vector<fs::path>& files) {
+MatchPart mergeMatchParts(const std::vector<fs::path>& files) {
   if (files.empty()) throw std::invalid_argument("no part to merge");
   std::vector<MatchPart> parts;
   for (const fs::path& f : files) parts.push_back(readMatchPart(f));
@@ -177,7 +177,10 @@ std::vector<ImageMatches> mergeMatchParts(const std::vector<fs::path>& files) {
   std::sort(images.begin(), images.end(), [](const ImageMatches& a, const ImageMatches& b) {
     return std::pair(a.scene_id, a.im_id) < std::pair(b.scene_id, b.im_id);
   });
-  return images;
+  MatchPart whole = first;
+  whole.shard_index = whole.shard_count = 1;
+  whole.images = std::move(images);
+  return whole;
 }
 
 }  // namespace lchf::eval

@@ -25,9 +25,10 @@ void writeMatchPart(const std::filesystem::path& path, const MatchPart& part);
 // Throws DataError naming the file and the entry.
 MatchPart readMatchPart(const std::filesystem::path& path);
 
-// The whole run's matches in (scene, image) order. Throws DataError naming the part: a shard
-// missing or given twice, parts of different runs (N, options, results, image count), an image
-// judged by two parts, fewer images than the run judges.
-std::vector<ImageMatches> mergeMatchParts(const std::vector<std::filesystem::path>& files);
+// The whole run as one part (shard 1 of 1; the parts' options and results file; every image, in
+// (scene, image) order), each file read once. Throws DataError naming the part: a shard missing or
+// given twice, parts of different runs (N, options, results, image count), an image judged by two
+// parts, fewer images than the run judges.
+MatchPart mergeMatchParts(const std::vector<std::filesystem::path>& files);
 
 }  // namespace lchf::eval

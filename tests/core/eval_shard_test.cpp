@@ -95,8 +95,10 @@ TEST(EvalShards, MergedShardsGiveTheUnsplitReportExactly) {
   EXPECT_LT(whole.meanF1(), 1.0);  // some misses and false detections: a report worth comparing
   for (int n : {1, 2, 3}) {
     test::TempDir dir;
-    const std::vector<ImageMatches> merged = mergeMatchParts(writeParts(dir.path(), n));
-    expectSameReport(aggregate(merged, r.dataset->modelsInfo()), whole, std::to_string(n) + " shards");
+    const MatchPart merged = mergeMatchParts(writeParts(dir.path(), n));
+    EXPECT_EQ(merged.shard_count, 1);
+    EXPECT_EQ(static_cast<int>(merged.images.size()), merged.total_images);
+    expectSameReport(aggregate(merged.images, r.dataset->modelsInfo()), whole, std::to_string(n) + " shards");
   }
 }
 
