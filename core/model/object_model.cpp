@@ -92,9 +92,12 @@ ObjectModel loadObjectModel(const fs::path& path, int obj_id) {
   checkPlyStructure(path);
   Assimp::Importer importer;
   // No JoinIdenticalVertices: the vertex list must stay the file's own (diameter, BOP tools).
-  // ValidateDataStructure runs before the triangulation and refuses faces with indices out of
-  // range or absurd vertex counts, on which the triangulation itself crashed.
-  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate);
+  // ValidateDataStructure refuses faces with indices out of range or absurd vertex counts.
+  // No aiProcess_Triangulate: on faces a malformed file had misaligned, its internal assertion
+  // aborted the process (four inputs found by tests/fuzz, each a different misalignment), so
+  // polygons are fanned below, which is exact for the convex faces of scanned and CAD meshes
+  // (BOP's are all triangles); points and lines are skipped.
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
   if (scene == nullptr) {
     throw DataError(ErrorKind::kBadModel, path, "", std::string("cannot read mesh: ") +
                                                          importer.GetErrorString());
@@ -131,16 +134,16 @@ ObjectModel loadObjectModel(const fs::path& path, int obj_id) {
     }
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines left after triangulation
-      std::array<int, 3> tri{};
-      for (int k = 0; k < 3; ++k) {
+      for (unsigned k = 0; k < face.mNumIndices; ++k) {
         if (face.mIndices[k] >= mesh->mNumVertices) {
           throw DataError(ErrorKind::kBadModel, path, "face " + std::to_string(f),
                           "vertex index out of range");
         }
-        tri[k] = base + static_cast<int>(face.mIndices[k]);
       }
-      model.faces.push_back(tri);
+      for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
+        model.faces.push_back({base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[k]),
+                               base + static_cast<int>(face.mIndices[k + 1])});
+      }
     }
   }
   if (model.vertices.empty()) throw DataError(ErrorKind::kBadModel, path, "", "mesh has no vertices");

@@ -142,6 +142,10 @@ void checkPlyStructure(const std::filesystem::path& path) {
       const unsigned char c = static_cast<unsigned char>(bytes[i]);
       if ((c < 0x20 && c != '\n' && c != '\r' && c != '\t') || c > 0x7e)
         fail("ASCII PLY data holds a control or non-ASCII character at byte " + std::to_string(i));
+      // A carriage return only as a CRLF line end: assimp ends a line at a lone one, which
+      // splits an entry in two and misaligns the rest (found by tests/fuzz).
+      if (c == '\r' && (i + 1 == bytes.size() || bytes[i + 1] != '\n'))
+        fail("ASCII PLY data holds a carriage return that does not end a line at byte " + std::to_string(i));
     }
     std::istringstream data(bytes.substr(body));
     auto nextLine = [&](const Element& e, long i) {

@@ -130,6 +130,13 @@ TEST(BadInputRegression, AsciiPlyEntriesMustHoldExactlyTheirNumbers) {
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "no property y");
   test::writeText(ply, header + "0 0 0\n100 0 0\n0 100 0\n+3 0 1 2\n");
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "a '+' sign");
+  // And (session 15) a carriage return inside a vertex line: assimp ended the line there and
+  // its triangulation aborted on the faces that followed. CRLF line ends stay readable.
+  const std::string cr = readFile(std::filesystem::path(LCHF_SOURCE_DIR) / "tests/fuzz/seeds/ply/found_assimp_abort_lone_cr.ply");
+  test::writeText(ply, cr);
+  EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "carriage return that does not end a line");
+  test::writeText(ply, header + "0 0 0\r\n100 0 0\r\n0 100 0\r\n3 0 1 2\r\n");
+  EXPECT_EQ(loadObjectModel(ply).faces.size(), 1u);
   // end_header after a vertical tab on a property's line: assimp read on and looped.
   test::writeText(ply, header.substr(0, header.size() - 12 - 1) + "\vend_header\n0 0 0\n100 0 0\n0 100 0\n3 0 1 2\nend_header2 3\n");
   EXPECT_DATA_ERROR(loadObjectModel(ply), ErrorKind::kBadModel, "obj.ply");

@@ -63,6 +63,28 @@ TEST(ObjectModel, LoadsObjAndStl) {
   EXPECT_EQ(stl.faces.size(), 1u);
 }
 
+// Polygons are fanned into triangles by the loader itself (not by assimp's triangulation,
+// which aborted on malformed files): a quad becomes two triangles covering it, and points and
+// lines give none.
+TEST(ObjectModel, PolygonsBecomeTrianglesPointsAndLinesNone) {
+  test::TempDir dir;
+  test::writeText(dir / "quad.obj", "v 0 0 0\nv 10 0 0\nv 10 10 0\nv 0 10 0\nf 1 2 3 4\nl 1 3\n");
+  const ObjectModel obj = loadObjectModel(dir / "quad.obj");
+  ASSERT_EQ(obj.faces.size(), 2u);
+  double area = 0.0;
+  for (const auto& f : obj.faces) {
+    area += 0.5 * (obj.vertices[f[1]] - obj.vertices[f[0]]).cross(obj.vertices[f[2]] - obj.vertices[f[0]]).norm();
+  }
+  EXPECT_NEAR(area, 100.0, 1e-4);
+  test::writeText(dir / "pentagon.ply",
+                  "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                  "0 0 0\n2 0 0\n3 1 0\n1 2 0\n-1 1 0\n5 0 1 2 3 4\n");
+  const ObjectModel ply = loadObjectModel(dir / "pentagon.ply");
+  EXPECT_EQ(ply.faces.size(), 3u);
+  EXPECT_EQ(ply.vertices.size(), 5u);
+}
+
 TEST(ObjectModel, BadFilesGiveClearErrors) {
   test::TempDir dir;
   EXPECT_DATA_ERROR(loadObjectModel(dir / "none.ply"), ErrorKind::kMissingFile, "none.ply");
