@@ -82,8 +82,10 @@ double since(const std::chrono::steady_clock::time_point& start) {
 // Each stage's per object-frame times, and the whole.
 struct StageSamples {
   std::vector<double> total, descent, voting, localisation, verification, labelling, refinement;
+  long searches = 0, depth_renders = 0, scored_renders = 0;  // summed over the object-frames
   void add(const DetectionResult& r) {
     total.push_back(r.seconds);
+    searches += r.work.pose_searches, depth_renders += r.work.depth_renders, scored_renders += r.work.scored_renders;
     descent.push_back(r.stages.descent), voting.push_back(r.stages.voting), localisation.push_back(r.stages.localisation);
     verification.push_back(r.stages.verification), labelling.push_back(r.stages.labelling), refinement.push_back(r.stages.refinement);
   }
@@ -97,6 +99,10 @@ void printStages(const StageSamples& s) {
   };
   row("descent", s.descent), row("voting", s.voting), row("localisation", s.localisation);
   row("verification", s.verification), row("labelling", s.labelling), row("segmentation", s.refinement);
+  // The work itself, which no noisy neighbour changes: the savings of the speed work show here.
+  const double n = s.total.empty() ? 1.0 : static_cast<double>(s.total.size());
+  std::printf("      work per object and frame (mean): %.1f pose searches, %.0f depth renders, %.0f scored renders\n",
+              s.searches / n, s.depth_renders / n, s.scored_renders / n);
 }
 
 }  // namespace

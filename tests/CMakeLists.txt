@@ -64,6 +64,7 @@ add_executable(core_tests
   core/background_prior_test.cpp
   core/near_symmetry_test.cpp
   core/explain_away_test.cpp
+  core/detector_savings_test.cpp
   core/silhouette_evidence_test.cpp
   core/mesh_decimation_test.cpp
   core/pose_search_cache_test.cpp

@@ -27,7 +27,24 @@ Rigid3d CandidateVerifier::poseOf(const Eigen::Quaternionf& rotation, const Eige
   return poseAtCentre(rotation, centre, centre_in_model_);
 }
 
-void CandidateVerifier::addSearchedPoses(const PoseSearchTable& table, int returned, const std::vector<PeakCandidates*>& peaks) {
+void mergeNearPeaks(double radius, const std::vector<PeakCandidates*>& peaks) {
+  if (!(radius > 0.0)) return;
+  for (size_t b = 0; b < peaks.size(); ++b) {
+    PeakCandidates& weaker = *peaks[b];
+    if (!weaker.found) continue;
+    for (size_t a = 0; a < b; ++a) {
+      PeakCandidates& stronger = *peaks[a];
+      if (!stronger.found || (stronger.centre - weaker.centre).norm() >= radius) continue;
+      stronger.candidates.insert(stronger.candidates.end(), weaker.candidates.begin(), weaker.candidates.end());
+      weaker.candidates.clear();
+      weaker.found = false;
+      break;
+    }
+  }
+}
+
+void CandidateVerifier::addSearchedPoses(const PoseSearchTable& table, int returned, double reuse_within,
+                                         const std::vector<PeakCandidates*>& peaks) {
   if (!search_image_) search_image_.emplace(image_);
   PoseSearchOptions search;
   search.returned = returned;
@@ -35,20 +52,67 @@ void CandidateVerifier::addSearchedPoses(const PoseSearchTable& table, int retur
   // invalid peaks again.
   std::vector<PeakCandidates*> to_search;
   std::map<CentreKey, size_t> in_batch;
+  // And a peak near one searched in an earlier call (explaining away's next pass) takes that
+  // search's poses: they were refined from a 3 x 3 x 3 grid of centres around a point this close.
+  const double reuse = reuse_within * table.diameter_mm;
   for (PeakCandidates* p : peaks) {
     const CentreKey key = centreKey(p->centre);
+    if (p->found && !memo_.searched.count(key) && reuse > 0.0) {
+      for (const auto& [centre, earlier] : searched_centres_) {
+        if ((centre - p->centre).norm() >= reuse) continue;
+        memo_.searched[key] = memo_.searched.at(earlier);
+        break;
+      }
+    }
     if (p->found && !memo_.searched.count(key) && in_batch.emplace(key, to_search.size()).second) to_search.push_back(p);
   }
+  work_.pose_searches += static_cast<long>(to_search.size());
   std::vector<std::vector<SearchedPose>> found(to_search.size());
   tbb::parallel_for(size_t(0), to_search.size(), [&](size_t i) {
     found[i] = searchPoses(table, to_search[i]->centre, *search_image_, k_, search);
   });
-  for (size_t i = 0; i < to_search.size(); ++i) memo_.searched[centreKey(to_search[i]->centre)] = std::move(found[i]);
+  for (size_t i = 0; i < to_search.size(); ++i) {
+    memo_.searched[centreKey(to_search[i]->centre)] = std::move(found[i]);
+    searched_centres_.emplace_back(to_search[i]->centre, centreKey(to_search[i]->centre));
+  }
   for (PeakCandidates* p : peaks) {
     if (!p->found) continue;
     for (const SearchedPose& s : memo_.searched.at(centreKey(p->centre)))
       p->candidates.push_back({s.cam_from_model_rotation, s.centre_in_cam, true});
   }
+}
+
+void CandidateVerifier::screenVoteCandidates(const PoseSearchTable& table, size_t keep, const std::vector<PeakCandidates*>& peaks) {
+  if (keep == 0) return;
+  if (!search_image_) search_image_.emplace(image_);
+  // The fine tolerance of the search's refinement, on a third of the view's points (its coarse
+  // scales'): these candidates sit at a mean-shift centre, not on a search grid.
+  const auto tolerance = static_cast<float>(PoseSearchOptions{}.fine_tolerance_mm);
+  tbb::parallel_for(size_t(0), peaks.size(), [&](size_t n) {
+    PeakCandidates& p = *peaks[n];
+    if (!p.found || p.candidates.size() <= keep) return;
+    std::vector<std::pair<double, size_t>> order;
+    for (size_t c = p.agreement.size(); c < p.candidates.size(); ++c) {
+      const PeakCandidates::Candidate& candidate = p.candidates[c];
+      if (candidate.searched) continue;
+      // The table's points are relative to the bounding-box centre, the candidate's centre is the forest's.
+      const Eigen::Matrix3f r = candidate.rotation.toRotationMatrix();
+      const Eigen::Vector3f centre = candidate.centre.cast<float>() + r * (table.centre_in_model - centre_in_model_);
+      const int v = nearestView(table, r, centre);
+      const PoseSearchTable::View& view = table.views[v];
+      const double score = poseAgreement(view, view.points.size() / 3, r * view.cam_from_model.transpose(), centre,
+                                         *search_image_, k_, tolerance);
+      order.emplace_back(score, c);
+    }
+    if (order.size() <= keep) return;
+    std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<char> drop(p.candidates.size(), 0);
+    for (size_t i = keep; i < order.size(); ++i) drop[order[i].second] = 1;
+    std::vector<PeakCandidates::Candidate> kept;
+    for (size_t c = 0; c < p.candidates.size(); ++c)
+      if (!drop[c]) kept.push_back(p.candidates[c]);
+    p.candidates = std::move(kept);
+  });
 }
 
 void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
@@ -59,6 +123,7 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
     first_new[n] = p.agreement.size();
     p.agreement.resize(p.candidates.size(), -1.0);
     p.explained.resize(p.candidates.size(), 0);
+    p.depth_fraction.resize(p.candidates.size(), 0.0);
     for (size_t c = first_new[n]; c < p.candidates.size(); ++c) jobs.emplace_back(n, c);
   }
   // The poses met before in this detection are not rendered again.
@@ -70,6 +135,7 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
     keys[j] = poseKey(c.rotation, c.centre);
     if (auto it = memo_.verified.find(keys[j]); it != memo_.verified.end()) known[j] = it->second, is_known[j] = 1;
   }
+  work_.depth_renders += static_cast<long>(std::count(is_known.begin(), is_known.end(), 0));
   tbb::enumerable_thread_specific<RenderResult> buffers;
   std::vector<double> bound(jobs.size());
   tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
@@ -78,6 +144,7 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
     if (!is_known[j]) known[j].depth = depthAgreement(mesh_, poseOf(c.rotation, c.centre), image_.depth_mm, k_, tolerance_mm_, &buffers.local());
     bound[j] = known[j].depth.fraction * std::sqrt(static_cast<double>(known[j].depth.explained));
     p.explained[jobs[j].second] = known[j].depth.explained;
+    p.depth_fraction[jobs[j].second] = known[j].depth.fraction;
   });
   tbb::parallel_for(size_t(0), peaks.size(), [&](size_t n) {
     PeakCandidates& p = *peaks[n];
@@ -101,14 +168,18 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
     }
   });
   for (size_t j = 0; j < jobs.size(); ++j) {
+    work_.scored_renders += known[j].score >= 0.0 && !(is_known[j] && memo_.verified[keys[j]].score >= 0.0);
     VerifiedPose& slot = memo_.verified[keys[j]];
     if (slot.score < 0.0) slot = known[j];
   }
 }
 
-void CandidateVerifier::addTurnsOfChosen(const std::vector<Rigid3d>& turns, const std::vector<PeakCandidates*>& peaks) const {
+void CandidateVerifier::addTurnsOfChosen(const std::vector<Rigid3d>& turns, const std::vector<PeakCandidates*>& peaks,
+                                         double min_depth_agreement) const {
   for (PeakCandidates* p : peaks) {
     if (!p->found) continue;
+    const auto& depth = p->depth_fraction;
+    if (depth.empty() || *std::max_element(depth.begin(), depth.end()) < min_depth_agreement) continue;
     const PeakCandidates::Candidate base = p->candidates[chosen(*p)];
     const Rigid3d cam_from_model = poseOf(base.rotation, base.centre);
     for (const Rigid3d& turn : turns) {

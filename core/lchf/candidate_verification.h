@@ -36,7 +36,14 @@ struct PeakCandidates {
   std::vector<Candidate> candidates;
   std::vector<double> agreement;  // verification score of each candidate (-1: could not be chosen, not scored)
   std::vector<long> explained;    // and the rendered pixels the measured depth agrees with
+  std::vector<double> depth_fraction;  // the depth part of each candidate's score: a bound of it
 };
+
+// Peaks (strongest first) whose centres lie within `radius` (mm) of a stronger found one's are
+// verified with it: their candidates join the stronger's, and they are no longer found. One pose
+// search and one set of turns then serve both; the suppression after the verification
+// (strongestApart, half a diameter) kept only one of them anyway. 0: off.
+void mergeNearPeaks(double radius, const std::vector<PeakCandidates*>& peaks);
 
 class CandidateVerifier {
  public:
@@ -48,8 +55,16 @@ class CandidateVerifier {
   Rigid3d poseOf(const Eigen::Quaternionf& rotation, const Eigen::Vector3d& centre) const;
 
   // The best `returned` poses of the pose search around each found peak's centre join its
-  // candidates (one search per centre and detection).
-  void addSearchedPoses(const PoseSearchTable& table, int returned, const std::vector<PeakCandidates*>& peaks);
+  // candidates (one search per centre and detection; a peak within `reuse_within` x diameter
+  // of a centre searched in an earlier call takes that search's poses).
+  void addSearchedPoses(const PoseSearchTable& table, int returned, double reuse_within,
+                        const std::vector<PeakCandidates*>& peaks);
+
+  // Early rejection without rendering: of each found peak's new candidates from the votes (not
+  // searched), only the best `keep` by the pose search's point score (lchf/pose_search.h,
+  // poseAgreement on the table's view nearest each) stay to be rendered. The point score reads
+  // about a hundred pixels where a render fills thousands. 0: all stay.
+  void screenVoteCandidates(const PoseSearchTable& table, size_t keep, const std::vector<PeakCandidates*>& peaks);
 
   // Scores every candidate not scored yet, in two phases. First the depth agreement of each (in
   // parallel): an upper bound of its score. Then per peak (peaks in parallel), the new candidates
@@ -59,8 +74,10 @@ class CandidateVerifier {
   void verify(const std::vector<PeakCandidates*>& peaks);
 
   // The chosen candidate of each found peak turned by each of `turns` (model_from_model) joins
-  // its candidates, marked as searched.
-  void addTurnsOfChosen(const std::vector<Rigid3d>& turns, const std::vector<PeakCandidates*>& peaks) const;
+  // its candidates, marked as searched; only at peaks where some candidate's depth agreement (the
+  // bound of its verification score) reaches `min_depth_agreement`.
+  void addTurnsOfChosen(const std::vector<Rigid3d>& turns, const std::vector<PeakCandidates*>& peaks,
+                        double min_depth_agreement) const;
 
   // The candidate that explains the image best and most of it: verification score x
   // sqrt(pixels it explains); the first of equals. The score alone is a fraction of the
@@ -68,6 +85,9 @@ class CandidateVerifier {
   // which also explains the handle's pixels (the square root chose the true pose more often
   // than the score alone or the count itself: docs/detector.md, "Tried and measured").
   static size_t chosen(const PeakCandidates& p);
+
+  // The searches and renders done so far (the memo's look-ups not counted).
+  const VerificationWork& work() const { return work_; }
 
   // Silhouette scoring (DetectorOptions::silhouette_scoring): each hypothesis' score times its
   // silhouette contrast and the share of its rendered pixels the depth confirms
@@ -85,6 +105,8 @@ class CandidateVerifier {
   Eigen::Vector3f centre_in_model_;
   std::optional<PoseSearchImage> search_image_;  // built at the first pose search
   DetectionMemo memo_;
+  VerificationWork work_;
+  std::vector<std::pair<Eigen::Vector3d, CentreKey>> searched_centres_;  // in the order searched
 };
 
 }  // namespace lchf::detector::detail

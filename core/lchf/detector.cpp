@@ -128,6 +128,7 @@ class Inference {
       previous = hypotheses;
       if (final_round) result.hypotheses = std::move(hypotheses);
     }
+    if (verifier_) result.work = verifier_->work();
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
   }
@@ -408,12 +409,14 @@ class Inference {
       Stopwatch verifying;
       std::vector<PeakCandidates*> places;
       for (Peak& p : peaks) places.push_back(&p);
-      if (search_table_) verifier_->addSearchedPoses(*search_table_, options_.pose_search, places);
+      mergeNearPeaks(options_.merge_peaks_within * forest_.diameter_mm, places);
+      if (search_table_) verifier_->addSearchedPoses(*search_table_, options_.pose_search, options_.reuse_search_within, places);
+      if (search_table_) verifier_->screenVoteCandidates(*search_table_, options_.vote_candidates_rendered, places);
       verifier_->verify(places);
       if (!candidate_turns_.empty()) {
         // The chosen candidate's turns about the model's near-symmetries; ties keep the
         // earlier candidate.
-        verifier_->addTurnsOfChosen(candidate_turns_, places);
+        verifier_->addTurnsOfChosen(candidate_turns_, places, options_.turn_min_depth_agreement);
         verifier_->verify(places);
       }
       verification_seconds_ += verifying.lap();

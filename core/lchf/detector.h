@@ -75,6 +75,10 @@ struct DetectorOptions {
   // `axis_turns` even steps joins the candidates: votes and pose search get a cup's place and
   // tilt right far more often than its turn, which only the handle shows. 0 or 1: off.
   int axis_turns = 36;
+  // ... and only at a peak where some candidate's depth agreement (the part of its verification
+  // score that bounds it) reaches this: turning a pose moves its appearance, hardly its depth,
+  // and below this the appearance would have to be near perfect to reach min_verification.
+  double turn_min_depth_agreement = 0.6;
   // Beyond the paper, with the verification: likewise the chosen candidate's quarter, half and
   // three-quarter turns about the model's principal axes (a carton's square section).
   bool quarter_turns = true;
@@ -85,6 +89,17 @@ struct DetectorOptions {
   // side lie closer than the suppression disc and the stronger hid the other.
   int explain_away_passes = 1;
   double explained_overlap = 0.5;
+  // Doing less work, with the verification: a peak within `merge_peaks_within` x diameter of a
+  // stronger one is verified with it (one pose search and one set of turns for both; the
+  // suppression after the verification kept one of them anyway), and a later explaining-away
+  // pass's peak within `reuse_search_within` x diameter of one searched before takes its poses.
+  // 0: off.
+  double merge_peaks_within = 0.1;
+  double reuse_search_within = 0.05;
+  // ... and with the pose search, of each peak's rotation modes and their half turns only the
+  // best `vote_candidates_rendered` by the search's point score (no render) are rendered.
+  // 0: all of them.
+  int vote_candidates_rendered = 4;
   // With verification, a final hypothesis is valid when its verification score reaches
   // min_verification and its vote score reaches min_vote_score (the votes then only need to say
   // "something is here").
@@ -153,12 +168,21 @@ struct StageSeconds {
   double refinement = 0.0;    // final round: segmentation and ICP
 };
 
+// What the verification did in one detection: counts that do not depend on the machine, so
+// the savings of the speed work can be shown exactly (the bench prints them beside the times).
+struct VerificationWork {
+  long pose_searches = 0;   // peak centres searched (lchf/pose_search.h)
+  long depth_renders = 0;   // candidates rendered for their depth agreement (the bound)
+  long scored_renders = 0;  // of those, rendered again for the whole score (appearance, colour)
+};
+
 struct DetectionResult {
   std::vector<Hypothesis> hypotheses;  // final, sorted by score (valid and not)
   std::vector<IterationTrace> trace;   // iterations 0..K (K = the final vote), when kept
   int patches = 0;
   double seconds = 0.0;
   StageSeconds stages;
+  VerificationWork work;
 };
 
 // Eq. 9 for one tree: each leaf reached by at least one patch gets the fraction of those

@@ -105,6 +105,22 @@ const std::vector<DetectorOptionSpec>& detectorOptionTable() {
        .help = "With verification: the renders use the mesh with its vertices clustered in cells of this fraction "
                "of the diameter, when it has more than 5,000 (0: the full mesh)",
        .field = &O::render_cell, .low = 0, .high = 0.2, .step = 0.01, .decimals = 3, .advanced = true},
+      {.member = "turn_min_depth_agreement", .flag = "turn-min-depth", .label = "Turns need depth agreement",
+       .help = "With turns: the chosen pose is turned only at a peak where some candidate's depth agreement (the "
+               "bound of its verification score) reaches this (0: at every peak)",
+       .field = &O::turn_min_depth_agreement, .low = 0, .high = 1, .step = 0.05, .decimals = 2, .advanced = true},
+      {.member = "merge_peaks_within", .flag = "merge-peaks-within", .label = "Merge peaks within",
+       .help = "With verification: a peak whose centre lies within this fraction of the diameter of a stronger "
+               "one's is verified with it (one pose search and one set of turns; 0: off)",
+       .field = &O::merge_peaks_within, .low = 0, .high = 0.5, .step = 0.01, .decimals = 3, .advanced = true},
+      {.member = "reuse_search_within", .flag = "reuse-search-within", .label = "Reuse pose search within",
+       .help = "With explaining away: a later pass's peak within this fraction of the diameter of one searched "
+               "before takes that search's poses (0: off)",
+       .field = &O::reuse_search_within, .low = 0, .high = 0.5, .step = 0.01, .decimals = 3, .advanced = true},
+      {.member = "vote_candidates_rendered", .flag = "vote-candidates-rendered", .label = "Vote candidates rendered",
+       .help = "With the pose search: of each peak's rotation modes and their half turns, only the best n by the "
+               "search's point score are rendered (0: all)",
+       .field = &O::vote_candidates_rendered, .low = 0, .high = 100, .advanced = true},
       {.member = "vote_sigma_px", .flag = "vote-sigma", .label = "Vote map sigma (px)",
        .help = "Gaussian smoothing of the 2D vote map before its peaks are taken (0: none)",
        .field = &O::vote_sigma_px, .low = 0, .high = 20, .step = 0.5, .decimals = 1, .advanced = true},

@@ -51,7 +51,7 @@ TEST(DetectorOptionTable, DefaultsAndPresetsValidateAndEveryMemberAppearsOnce) {
     }
   }
   // Every member a user sets (all but keep_trace, which the studio and --trace decide).
-  EXPECT_EQ(members.size(), 27u);  // a member added to DetectorOptions joins the table
+  EXPECT_EQ(members.size(), 31u);  // a member added to DetectorOptions joins the table
 }
 
 TEST(DetectorOptionTable, ValidateEnforcesEveryLimitAndNamesTheMember) {
