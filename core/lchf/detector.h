@@ -90,11 +90,11 @@ struct DetectorOptions {
   int explain_away_passes = 1;
   double explained_overlap = 0.5;
   // Doing less work, with the verification: a peak within `merge_peaks_within` x diameter of a
-  // stronger one is verified with it (one pose search and one set of turns for both; the
-  // suppression after the verification kept one of them anyway), and a later explaining-away
-  // pass's peak within `reuse_search_within` x diameter of one searched before takes its poses.
-  // 0: off.
-  double merge_peaks_within = 0.1;
+  // stronger one is verified with it (one pose search and one set of turns for both); off by
+  // default, as it lost detections on the real-like set (docs/detector.md). A later
+  // explaining-away pass's peak within `reuse_search_within` x diameter of one searched before
+  // takes its poses. 0: off.
+  double merge_peaks_within = 0.0;
   double reuse_search_within = 0.05;
   // ... and with the pose search, of each peak's rotation modes and their half turns only the
   // best `vote_candidates_rendered` by the search's point score (no render) are rendered.

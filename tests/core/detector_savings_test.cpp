@@ -77,6 +77,7 @@ TEST(DetectorSavings, FindTheSameAsTheFullSearch) {
                                     render_options);
   const Modalities scene = computeModalities(frame.colour, frame.depth_mm, camera);
   DetectorOptions saving;
+  saving.merge_peaks_within = 0.1;  // off by default; the search it saves must not change the cups found either
   saving.in_plane_search = 4;
   saving.max_hypotheses = 12;
   saving.keep_trace = false;
