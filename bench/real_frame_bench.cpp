@@ -39,6 +39,9 @@ using namespace lchf;
 using namespace lchf::detector;
 using lchf::bench::median;
 
+// --presets also takes this name: the accurate preset without the savings of the speed work.
+const std::string kWithoutSavings = "accurate-without-savings";
+
 namespace {
 
 struct Args {
@@ -159,7 +162,13 @@ int main(int argc, char** argv) {
     }
 
     for (const std::string& preset : args.presets) {
-      DetectorOptions options = detectorPreset(preset);
+      DetectorOptions options = detectorPreset(preset == kWithoutSavings ? "accurate" : preset);
+      if (preset == kWithoutSavings) {
+        // The baseline of the speed work, in the same run: the accurate preset searching and
+        // rendering everything the savings skip (issue 18).
+        options.merge_peaks_within = options.reuse_search_within = options.turn_min_depth_agreement = 0.0;
+        options.vote_candidates_rendered = 0;
+      }
       options.keep_trace = false;  // as lchf detect runs it
       StageSamples stages;
       std::vector<double> per_frame, outside;
