@@ -90,7 +90,8 @@ echo "test_cluster: single-node Slurm up ($host, $(nproc) CPUs)"
 train_args="--trees 2 --level 1 --stride 12 --background-frames 0"
 detect_args="--preset fast"
 
-# The unsharded run, here.
+# The unsharded run, here (timed: the closing figure is the cluster's wall time against it).
+local_start=$(date +%s%3N)
 mkdir -p "$scratch/local/forests"
 for obj in 1 2; do
   # shellcheck disable=SC2086
@@ -101,7 +102,10 @@ done
   $detect_args --out "$scratch/local/results.csv" > /dev/null 2>&1
 "$lchf" eval --dataset "$scratch/set" --results "$scratch/local/results.csv" --out "$scratch/local/report" > "$scratch/local/eval.txt"
 
+local_ms=$(( $(date +%s%3N) - local_start ))
+
 # The same on the cluster, in three shards.
+cluster_start=$(date +%s%3N)
 mapfile -t jobs < <("$here/submit.sh" --lchf "$lchf" --train-set "$scratch/set" --dataset "$scratch/set" --objects "1 2" \
   --shards 3 --work "$scratch/cluster" --cpus 1 --train-args "$train_args" --detect-args "$detect_args")
 echo "test_cluster: submitted train ${jobs[0]}, detect ${jobs[1]}, merge ${jobs[2]}"
@@ -112,6 +116,9 @@ done
 if [ -n "$(squeue -h -j "${jobs[0]},${jobs[1]},${jobs[2]}" 2> /dev/null)" ]; then
   echo "test_cluster: the jobs did not finish in 10 minutes" >&2; squeue >&2; exit 1
 fi
+
+cluster_ms=$(( $(date +%s%3N) - cluster_start ))
+echo "test_cluster: wall time unsharded here $(( local_ms / 1000 )).$(( local_ms % 1000 / 100 )) s, on the cluster $(( cluster_ms / 1000 )).$(( cluster_ms % 1000 / 100 )) s (2 training tasks, 3 detection shards, the merge; 1 CPU each, polled every second)"
 
 fail=0
 for obj in 1 2; do
