@@ -138,6 +138,7 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
   work_.depth_renders += static_cast<long>(std::count(is_known.begin(), is_known.end(), 0));
   tbb::enumerable_thread_specific<RenderResult> buffers;
   std::vector<double> bound(jobs.size());
+  std::vector<char> scored_now(jobs.size(), 0);  // the whole score rendered in this call
   tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
     PeakCandidates& p = *peaks[jobs[j].first];
     const PeakCandidates::Candidate& c = p.candidates[jobs[j].second];
@@ -162,13 +163,14 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
         const PeakCandidates::Candidate& candidate = p.candidates[c];
         v.score = verificationScore(mesh_, poseOf(candidate.rotation, candidate.centre), image_, k_, modalities_, tolerance_mm_,
                                     &buffers.local(), &v.score_explained);
+        scored_now[j] = 1;
       }
       p.agreement[c] = v.score;
       best = std::max(best, v.score * std::sqrt(static_cast<double>(v.score_explained)));
     }
   });
+  work_.scored_renders += static_cast<long>(std::count(scored_now.begin(), scored_now.end(), 1));
   for (size_t j = 0; j < jobs.size(); ++j) {
-    work_.scored_renders += known[j].score >= 0.0 && !(is_known[j] && memo_.verified[keys[j]].score >= 0.0);
     VerifiedPose& slot = memo_.verified[keys[j]];
     if (slot.score < 0.0) slot = known[j];
   }
