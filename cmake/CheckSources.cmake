@@ -4,7 +4,9 @@
 #     "folder:dep,dep|folder:..." as core/CMakeLists.txt declares them, and a folder may include
 #     its DEPENDS and theirs, transitively;
 #  2. no source file (.h, .cpp) under core, widgets, app, tests or bench has more than MAX_LINES
-#     lines.
+#     lines;
+#  3. tests/core mirrors core: every test source lies in tests/core/<folder>/ for a library
+#     folder of core (so a folder's tests are found where its sources are).
 # Fails with every violation listed, so one build shows them all.
 cmake_minimum_required(VERSION 3.20)
 string(REPLACE "|" ";" entries "${LAYERS}")
@@ -74,6 +76,15 @@ foreach(top core widgets app tests bench)
       string(APPEND problems "\n  ${shown}: ${count} lines (at most ${MAX_LINES}: split it by purpose)")
     endif()
   endforeach()
+endforeach()
+
+file(GLOB_RECURSE core_tests RELATIVE "${ROOT}/tests/core" "${ROOT}/tests/core/*.h" "${ROOT}/tests/core/*.cpp")
+foreach(test ${core_tests})
+  string(REGEX MATCH "^[a-z_]+/[^/]+$" in_folder "${test}")
+  string(REGEX REPLACE "/.*" "" folder "${test}")
+  if(NOT in_folder OR NOT folder IN_LIST folders)
+    string(APPEND problems "\n  tests/core/${test}: not in tests/core/<folder>/ of a core library (tests mirror core/)")
+  endif()
 endforeach()
 
 if(problems)

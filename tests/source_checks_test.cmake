@@ -1,6 +1,6 @@
 # cmake -DCHECK=<cmake/CheckSources.cmake> -DWORK=<scratch folder> -P source_checks_test.cmake
 # The build's source checks on made-up trees: a clean one passes; an include from a folder above,
-# a folder no library declares and a file over the limit each fail, named in the message.
+# a folder no library declares, a file over the limit and a test outside tests/core/<folder>/ each fail, named in the message.
 cmake_minimum_required(VERSION 3.20)
 set(layers "|util:|geometry:|model:util|lchf:model")
 
@@ -10,6 +10,7 @@ function(make_tree root)
   file(WRITE "${root}/core/model/m.h" "#pragma once\n#include \"util/a.h\"\n#include <vector>\n")
   file(WRITE "${root}/core/lchf/d.cpp" "#include \"model/m.h\"\n#include \"util/a.h\"\n")
   file(WRITE "${root}/core/geometry/g.h" "#pragma once\n")
+  file(WRITE "${root}/tests/core/lchf/d_test.cpp" "#include \"lchf/d.h\"\n")
 endfunction()
 
 function(run_check root max_lines out_result out_text)
@@ -57,5 +58,12 @@ run_check("${tree}" 5 result text)
 if(NOT result EQUAL 0)
   message(FATAL_ERROR "a file at the limit failed:\n${text}")
 endif()
+# Tests that do not mirror core's folders.
+make_tree("${tree}")
+file(WRITE "${tree}/tests/core/loose_test.cpp" "int b;\n")
+expect_failure("${tree}" 600 "tests/core/loose_test.cpp: not in tests/core/<folder>/")
+make_tree("${tree}")
+file(WRITE "${tree}/tests/core/extra/x_test.cpp" "int b;\n")
+expect_failure("${tree}" 600 "tests/core/extra/x_test.cpp: not in tests/core/<folder>/")
 file(REMOVE_RECURSE "${WORK}")
 message(STATUS "source checks: all cases as expected")

@@ -1,69 +1,15 @@
 #include "detector_form.h"
 
-#include <QCheckBox>
 #include <QComboBox>
-#include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QSpinBox>
 #include <QToolButton>
 #include <QVBoxLayout>
-#include <algorithm>
-#include <cmath>
 
 #include "lchf/detector_option_table.h"
 #include "lchf/detector_presets.h"
 
 namespace lchf::widgets {
-namespace {
-
-using detector::DetectorOptionSpec;
-
-// The field of one option: a check box, a menu of the choices, or a spin box with the table's
-// limits (an open lower limit starts one step of the shown decimals above it).
-QWidget* makeField(const DetectorOptionSpec& spec) {
-  QWidget* field = nullptr;
-  if (spec.isSwitch()) {
-    field = new QCheckBox;
-  } else if (!spec.choices.empty()) {
-    auto* menu = new QComboBox;
-    for (size_t i = 0; i < spec.choices.size(); ++i) {
-      const QString name = i < spec.choice_names.size() ? QString::fromStdString(spec.choice_names[i])
-                                                         : QString::number(spec.choices[i]);
-      menu->addItem(name, spec.choices[i]);
-    }
-    field = menu;
-  } else if (spec.isInteger()) {
-    auto* box = new QSpinBox;
-    box->setRange(static_cast<int>(spec.low), static_cast<int>(spec.high));
-    field = box;
-  } else {
-    auto* box = new QDoubleSpinBox;
-    box->setDecimals(spec.decimals);
-    box->setRange(spec.low_open ? spec.low + std::pow(10.0, -spec.decimals) : spec.low, spec.high);
-    box->setSingleStep(spec.step);
-    field = box;
-  }
-  field->setObjectName(QString::fromStdString(spec.member));
-  field->setToolTip(QString::fromStdString(detector::describeOption(spec)));
-  return field;
-}
-
-double fieldValue(const QWidget* field) {
-  if (auto* box = qobject_cast<const QCheckBox*>(field)) return box->isChecked() ? 1.0 : 0.0;
-  if (auto* menu = qobject_cast<const QComboBox*>(field)) return menu->currentData().toInt();
-  if (auto* box = qobject_cast<const QSpinBox*>(field)) return box->value();
-  return qobject_cast<const QDoubleSpinBox*>(field)->value();
-}
-
-void setFieldValue(QWidget* field, double value) {
-  if (auto* box = qobject_cast<QCheckBox*>(field)) return box->setChecked(value != 0.0);
-  if (auto* menu = qobject_cast<QComboBox*>(field))
-    return menu->setCurrentIndex(std::max(0, menu->findData(static_cast<int>(value))));
-  if (auto* box = qobject_cast<QSpinBox*>(field)) return box->setValue(static_cast<int>(std::llround(value)));
-  qobject_cast<QDoubleSpinBox*>(field)->setValue(value);
-}
-
-}  // namespace
 
 DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
@@ -85,17 +31,9 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   trees_->setRange(0, 1000);
   trees_->setToolTip("Trees of each forest that vote: the first n (0 = all)");
   form->addRow("Trees", trees_);
-  for (const DetectorOptionSpec& spec : detector::detectorOptionTable()) {
-    QWidget* field = makeField(spec);
-    (spec.advanced ? more_form : form)->addRow(QString::fromStdString(spec.label), field);
-    fields_.push_back(field);
-    if (auto* box = qobject_cast<QCheckBox*>(field)) connect(box, &QCheckBox::toggled, this, &DetectorForm::changed);
-    if (auto* menu = qobject_cast<QComboBox*>(field))
-      connect(menu, &QComboBox::currentIndexChanged, this, &DetectorForm::changed);
-    if (auto* box = qobject_cast<QSpinBox*>(field)) connect(box, &QSpinBox::valueChanged, this, &DetectorForm::changed);
-    if (auto* box = qobject_cast<QDoubleSpinBox*>(field))
-      connect(box, &QDoubleSpinBox::valueChanged, this, &DetectorForm::changed);
-  }
+  fields_ = std::make_unique<OptionFields<detector::DetectorOptions>>(detector::detectorOptionTable(),
+                                                                      detector::describeOption, form, more_form);
+  fields_->onChange(this, [this] { emit changed(); });
   auto* toggle = new QToolButton;
   toggle->setObjectName("more_options");
   toggle->setText("More options");
@@ -125,25 +63,20 @@ void DetectorForm::applyPreset(const std::string& name) {
 }
 
 detector::DetectorOptions DetectorForm::options() const {
-  detector::DetectorOptions o = base_;  // the members without a field stay as set
-  const auto& table = detector::detectorOptionTable();
-  for (size_t i = 0; i < table.size(); ++i) table[i].set(&o, fieldValue(fields_[i]));
+  detector::DetectorOptions o = fields_->read(base_);  // the members without a field stay as set
   o.keep_trace = true;  // the inspector shows it
   return o;
 }
 
 void DetectorForm::setOptions(const detector::DetectorOptions& o) {
   base_ = o;
-  const auto& table = detector::detectorOptionTable();
-  for (size_t i = 0; i < table.size(); ++i) setFieldValue(fields_[i], table[i].get(o));
+  fields_->show(o);
 }
 
 int DetectorForm::maxTrees() const { return trees_->value(); }
 
 void DetectorForm::setIterations(int iterations) {
-  const auto& table = detector::detectorOptionTable();
-  for (size_t i = 0; i < table.size(); ++i)
-    if (table[i].member == "iterations") setFieldValue(fields_[i], iterations);
+  OptionFields<detector::DetectorOptions>::setValue(fields_->field("iterations"), iterations);
 }
 
 }  // namespace lchf::widgets

@@ -4,10 +4,11 @@
 // the default and the presets' values) as tooltip, its object name the member's; the rarely
 // changed ones under "More options". Validated by the core's own DetectorOptions::validate().
 #include <QWidget>
+#include <memory>
 #include <string>
-#include <vector>
 
 #include "lchf/detector.h"
+#include "option_fields.h"
 
 class QComboBox;
 class QSpinBox;
@@ -34,7 +35,7 @@ class DetectorForm : public QWidget {
   detector::DetectorOptions base_;  // the last options set, for the members without a field (keep_trace)
   QComboBox* preset_ = nullptr;
   QSpinBox* trees_ = nullptr;
-  std::vector<QWidget*> fields_;  // one per row of the option table, in its order
+  std::unique_ptr<OptionFields<detector::DetectorOptions>> fields_;  // one per row of the option table
 };
 
 }  // namespace lchf::widgets

@@ -1,17 +1,19 @@
 #pragma once
-// The Train Forest form: every TrainRequest field a user sets, with tooltips, and the output
+// The Train Forest form: the object, one field per row of the core's training option table
+// (lchf/train_option_table.h: its limits, its help with the default as tooltip, the member as
+// object name; the rarely changed ones under "More options"), the feature set and the output
 // file. Accepting validates with the core's TrainRequest::validate() and shows its message in
 // the dialog instead of closing.
 #include <QDialog>
+#include <memory>
 #include <vector>
 
 #include "lchf/train_object.h"
+#include "option_fields.h"
 
-class QCheckBox;
 class QComboBox;
 class QLabel;
 class QLineEdit;
-class QSpinBox;
 
 namespace lchf::widgets {
 
@@ -28,8 +30,8 @@ class TrainDialog : public QDialog {
 
   // For tests and scripted use.
   void setObject(int obj_id);
-  void setTrees(int trees);
-  void setViewpointLevel(int level);
+  // Shows every field of `request` (the object when it is one of the dialog's).
+  void setRequest(const detector::TrainRequest& request);
   void setOutputPath(const QString& path);
   QLabel* errorLabel() const { return error_; }
 
@@ -39,20 +41,10 @@ class TrainDialog : public QDialog {
   void updateDefaultPath();
 
   QString default_dir_;
+  detector::TrainRequest base_;  // the members without a field (radii, camera, background dataset)
   QComboBox* object_ = nullptr;
-  QSpinBox* trees_ = nullptr;
-  QComboBox* patch_fraction_ = nullptr;
-  QSpinBox* level_ = nullptr;
-  QSpinBox* in_plane_ = nullptr;
-  QCheckBox* upper_ = nullptr;
-  QCheckBox* sensor_ = nullptr;
-  QSpinBox* background_frames_ = nullptr;
-  QSpinBox* depth_ = nullptr;
-  QSpinBox* min_samples_ = nullptr;
-  QSpinBox* candidates_ = nullptr;
-  QSpinBox* stride_ = nullptr;
+  std::unique_ptr<OptionFields<detector::TrainRequest>> fields_;
   QComboBox* features_ = nullptr;
-  QSpinBox* seed_ = nullptr;
   QLineEdit* output_ = nullptr;
   QLabel* error_ = nullptr;
   bool output_edited_ = false;

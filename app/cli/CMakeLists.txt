@@ -1,7 +1,7 @@
 # The `lchf` command-line tool: core only, never Qt.
 # The flags made from the core's option tables, in a library of their own so the tests can walk
 # them (tests/cli).
-add_library(lchf_cli_flags STATIC detector_flags.cpp)
+add_library(lchf_cli_flags STATIC detector_flags.cpp train_flags.cpp)
 target_include_directories(lchf_cli_flags PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lchf_cli_flags PUBLIC lchf_core CLI11::CLI11 PRIVATE lchf_warnings)
 

@@ -7,7 +7,6 @@
 #include <functional>
 #include <string>
 #include <type_traits>
-#include <variant>
 #include <vector>
 
 #include "util/option_table.h"
@@ -19,16 +18,14 @@ void addOptionFlags(CLI::App* cmd, const std::vector<OptionSpec<Owner>>& table, 
                     const std::function<std::string(const OptionSpec<Owner>&)>& describe) {
   for (const OptionSpec<Owner>& spec : table) {
     const std::string help = describe(spec);
-    std::visit(
-        [&](auto member) {
-          using T = std::remove_reference_t<decltype(target->*member)>;
-          if constexpr (std::is_same_v<T, bool>) {
-            cmd->add_flag("--" + spec.flag + ",!--no-" + spec.flag, target->*member, help);
-          } else {
-            cmd->add_option("--" + spec.flag, target->*member, help);
-          }
-        },
-        spec.field);
+    spec.visitMember(*target, [&](auto& member) {
+      using T = std::remove_reference_t<decltype(member)>;
+      if constexpr (std::is_same_v<T, bool>) {
+        cmd->add_flag("--" + spec.flag + ",!--no-" + spec.flag, member, help);
+      } else {
+        cmd->add_option("--" + spec.flag, member, help);
+      }
+    });
   }
 }
 

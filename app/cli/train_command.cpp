@@ -12,6 +12,7 @@
 #include "lchf/train_object.h"
 #include "progress_bar.h"
 #include "synth/real_background.h"
+#include "train_flags.h"
 
 namespace lchf::cli {
 namespace {
@@ -120,30 +121,12 @@ std::function<int()> addTrainCommand(CLI::App& app) {
                   "with --all-objects, K/N: only the objects K, K+N, ... in id order (the N shards train each object "
                   "once); slurm: K and N from the Slurm job array");
   cmd->add_option("--out", o->out, "forest file to write (.lchf); with --all-objects, the folder")->required();
-  cmd->add_option("--trees", o->request.forest.trees, "number of trees")->capture_default_str();
-  cmd->add_option("--patch-fraction", o->request.patch_fraction, "patch side as a fraction of the object's largest bounding-box side (1/3, 1/2, 2/3, 4/5, 1)")->capture_default_str();
-  cmd->add_option("--level", o->request.training.viewpoints.level, "icosahedron subdivision level of the training views (0-4)")->capture_default_str();
-  cmd->add_option("--radius", o->request.training.viewpoints.radii_mm, "training view distance(s) in mm")->capture_default_str();
-  cmd->add_option("--in-plane", o->request.training.viewpoints.in_plane_rotations, "in-plane rotations per viewpoint (camera roll)")->capture_default_str();
-  cmd->add_flag("--upper-hemisphere", o->request.training.viewpoints.upper_hemisphere_only, "train on views from above only");
-  cmd->add_flag("--sensor-noise", o->request.training.simulate_sensor,
-                "pass the training renders through the depth-sensor model (noise, quantisation, dropout)");
-  cmd->add_option("--background-frames", o->request.background_frames,
-                  "generic background frames (bins, tables, clutter; no object) the leaves' background priors are learnt from (0: none, the paper's p_fg = 1)")
-      ->capture_default_str();
   cmd->add_option("--background-dataset", o->background_dataset,
                   "a BOP dataset of real RGB-D frames without the object whose patches the background priors also learn from")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--background-images", o->background_images,
                   "with --background-dataset: its frames to use, as SCENE:IMAGE (default: all; never the frames you evaluate on)");
-  cmd->add_option("--depth", o->request.forest.max_depth, "maximum tree depth")->capture_default_str();
-  cmd->add_option("--min-samples", o->request.forest.min_samples, "minimum patches to split a node")->capture_default_str();
-  cmd->add_option("--candidates", o->request.forest.candidate_templates, "candidate templates per node")->capture_default_str();
-  cmd->add_option("--stride", o->request.training.patch_stride_px, "training patch stride in pixels")->capture_default_str();
-  cmd->add_option("--features", o->feature_set, "rgbd, rgb (gradients only) or depth (normals only)")
-      ->check(CLI::IsMember({"rgbd", "rgb", "depth"}))->capture_default_str();
-  cmd->add_option("--seed", o->request.forest.seed, "random seed")->capture_default_str();
-  cmd->add_option("--threads", o->request.forest.threads, "threads (0: all cores)")->capture_default_str();
+  addTrainFlags(cmd, &o->request, &o->feature_set);
   return [cmd, o]() { return cmd->parsed() ? runTrain(*o) : -1; };
 }
 

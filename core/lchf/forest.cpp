@@ -11,21 +11,11 @@
 
 #include "geometry/quaternions.h"
 #include "lchf/patch_probe.h"
+#include "lchf/train_option_table.h"
 
 namespace lchf::detector {
 
-std::string ForestOptions::validate() const {
-  if (trees < 1 || trees > 64) return "trees: must be 1 to 64";
-  if (max_depth < 1 || max_depth > 30) return "max_depth: must be 1 to 30";
-  if (min_samples < 1) return "min_samples: must be at least 1";
-  if (candidate_templates < 1 || candidate_templates > 1000) return "candidate_templates: must be 1 to 1000";
-  if (thresholds_per_template < 1 || thresholds_per_template > 100) return "thresholds_per_template: must be 1 to 100";
-  if (!(tree_subset_fraction > 0.0 && tree_subset_fraction <= 1.0)) return "tree_subset_fraction: must be in (0, 1]";
-  if (!(mean_shift_bandwidth_mm > 0.0)) return "mean_shift_bandwidth_mm: must be positive";
-  if (max_modes_per_leaf < 1 || max_modes_per_leaf > 16) return "max_modes_per_leaf: must be 1 to 16";
-  if (threads < 0) return "threads: must be >= 0";
-  return "";
-}
+std::string ForestOptions::validate() const { return validateByTable(forestOptionTable(), *this); }
 
 namespace {
 

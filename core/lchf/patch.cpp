@@ -4,13 +4,13 @@
 #include <bit>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include "lchf/train_option_table.h"
 
 namespace lchf::detector {
 
 std::string PatchOptions::validate() const {
   if (!(side_mm > 0.0)) return "side_mm: must be positive";
-  if (gradient_features < 0 || gradient_features > 63) return "gradient_features: must be 0 to 63";
-  if (normal_features < 0 || normal_features > 63) return "normal_features: must be 0 to 63";
+  if (std::string e = validateByTable(patchOptionTable(), *this); !e.empty()) return e;
   if (gradient_features + normal_features == 0) return "gradient_features + normal_features: at least one feature";
   return "";
 }

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "lchf/background_prior.h"
+#include "lchf/train_option_table.h"
 #include "lchf/training_data.h"
 #include "synth/real_background.h"
 
@@ -11,10 +12,8 @@ namespace lchf::detector {
 
 std::string TrainRequest::validate() const {
   if (obj_id <= 0) return "obj_id must be a positive object id";
-  if (!std::isfinite(patch_fraction) || patch_fraction <= 0.0 || patch_fraction > 1.0) {
-    return "patch_fraction must be in (0, 1] (the paper uses 1/3, 1/2, 2/3, 4/5 or 1)";
-  }
-  if (background_frames < 0 || background_frames > 1000) return "background_frames must be 0 to 1000";
+  // The request's own rows; its parts' validate() check theirs, prefixed below.
+  if (std::string e = validateByTable(trainRequestOwnOptionTable(), *this); !e.empty()) return e;
   PatchOptions p = patch;
   p.side_mm = 1.0;  // set from the model later; only the other fields are the user's
   for (const auto& [prefix, e] : {std::pair<const char*, std::string>{"training.", training.validate()},

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "lchf/train_option_table.h"
 #include "render/rasterizer.h"
 #include "synth/sensor_model.h"
 
@@ -11,8 +12,8 @@ namespace lchf::detector {
 
 std::string TrainingDataOptions::validate() const {
   if (std::string e = viewpoints.validate(); !e.empty()) return "viewpoints." + e;
+  if (std::string e = validateByTable(trainingDataOptionTable(), *this); !e.empty()) return e;
   if (camera.width < 64 || camera.height < 64 || camera.fx <= 0) return "camera: at least 64x64, positive focal";
-  if (patch_stride_px < 1 || patch_stride_px > 64) return "patch_stride_px: must be 1 to 64";
   if (std::string e = modalities.validate(); !e.empty()) return "modalities." + e;
   return "";
 }

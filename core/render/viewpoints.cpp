@@ -1,5 +1,7 @@
 #include "render/viewpoints.h"
 
+#include "render/viewpoint_option_table.h"
+
 #include <array>
 #include <cmath>
 #include <map>
@@ -9,12 +11,12 @@
 namespace lchf {
 
 std::string ViewpointOptions::validate() const {
-  if (level < 0 || level > 4) return "level: must be 0 to 4";
+  if (std::string e = validateByTable(viewpointOptionTable(), *this); !e.empty()) return e;
+  // A list: not a row of the table (the CLI's --radius takes it directly).
   if (radii_mm.empty()) return "radii_mm: at least one radius";
   for (double r : radii_mm) {
     if (!(r > 0.0)) return "radii_mm: radii must be positive";
   }
-  if (in_plane_rotations < 1 || in_plane_rotations > 72) return "in_plane_rotations: must be 1 to 72";
   return "";
 }
 

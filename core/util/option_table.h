@@ -3,9 +3,13 @@
 // the command-line flags and the studio's forms are all made from this one declaration, so they
 // cannot disagree (the models: COLMAP's OptionManager, MeshLab's parameter lists). Defaults are
 // not repeated here: they are the struct's own initialisers, read through `get`.
+// A field is reached through an accessor, so a struct that holds others (a training request
+// holding the forest's options) declares its table as its parts' tables lifted into it
+// (liftOptions): each part's limits are still written once, in the part's own table.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <type_traits>
 #include <variant>
@@ -15,9 +19,12 @@ namespace lchf {
 
 template <class Owner>
 struct OptionSpec {
-  using Field = std::variant<int Owner::*, double Owner::*, bool Owner::*, uint64_t Owner::*>;
+  template <class T>
+  using Access = std::function<T&(Owner&)>;
+  // A member pointer (&Owner::trees) converts to its accessor.
+  using Field = std::variant<Access<int>, Access<double>, Access<bool>, Access<uint64_t>>;
 
-  std::string member;  // the struct member's name: validate()'s messages, the studio's object names
+  std::string member;  // the member's name, "part.member" when lifted: validate()'s messages, the studio's object names
   std::string flag;    // command-line flag without the dashes; a switch also gets --no-<flag>
   std::string label;   // the studio's field label
   std::string help;    // what it does, one sentence (the CLI's help, the studio's tooltip)
@@ -30,27 +37,33 @@ struct OptionSpec {
   int decimals = 2;   // the studio's decimals (reals)
   bool advanced = false;  // the studio shows it under "More options"
 
-  bool isSwitch() const { return std::holds_alternative<bool Owner::*>(field); }
-  bool isReal() const { return std::holds_alternative<double Owner::*>(field); }
+  bool isSwitch() const { return std::holds_alternative<Access<bool>>(field); }
+  bool isReal() const { return std::holds_alternative<Access<double>>(field); }
+  bool isUnsigned() const { return std::holds_alternative<Access<uint64_t>>(field); }
   bool isInteger() const { return !isSwitch() && !isReal(); }
 
+  // The member itself, as `f(T&)` sees it (the CLI binds its flags to it).
+  template <class F>
+  decltype(auto) visitMember(Owner& o, F&& f) const {
+    return std::visit([&](const auto& access) -> decltype(auto) { return f(access(o)); }, field);
+  }
+
   double get(const Owner& o) const {
-    return std::visit([&](auto m) { return static_cast<double>(o.*m); }, field);
+    // The accessors take the owner by reference to serve set() too; get() only reads.
+    return visitMember(const_cast<Owner&>(o), [](auto& m) { return static_cast<double>(m); });
   }
   // Integers are rounded; a switch is on for any value but 0.
   void set(Owner* o, double value) const {
-    std::visit(
-        [&](auto m) {
-          using T = std::remove_reference_t<decltype(o->*m)>;
-          if constexpr (std::is_same_v<T, bool>) {
-            o->*m = value != 0.0;
-          } else if constexpr (std::is_integral_v<T>) {
-            o->*m = static_cast<T>(std::llround(value));
-          } else {
-            o->*m = static_cast<T>(value);
-          }
-        },
-        field);
+    visitMember(*o, [&](auto& m) {
+      using T = std::remove_reference_t<decltype(m)>;
+      if constexpr (std::is_same_v<T, bool>) {
+        m = value != 0.0;
+      } else if constexpr (std::is_integral_v<T>) {
+        m = static_cast<T>(std::llround(value));
+      } else {
+        m = static_cast<T>(value);
+      }
+    });
   }
 
   std::string format(double value) const {
@@ -99,6 +112,31 @@ std::string validateByTable(const std::vector<OptionSpec<Owner>>& table, const O
     if (std::string e = spec.check(o); !e.empty()) return e;
   }
   return "";
+}
+
+// `part`'s table as rows of `Owner`'s: the members named "<prefix><member>" (prefix "forest."),
+// reached through `partOf`; flag, label, help and limits as the part declares them.
+template <class Owner, class Part>
+std::vector<OptionSpec<Owner>> liftOptions(const std::vector<OptionSpec<Part>>& part, const std::string& prefix,
+                                           Part& (*partOf)(Owner&)) {
+  std::vector<OptionSpec<Owner>> lifted;
+  for (const OptionSpec<Part>& spec : part) {
+    OptionSpec<Owner> row;
+    row.member = prefix + spec.member;
+    row.flag = spec.flag, row.label = spec.label, row.help = spec.help;
+    row.low = spec.low, row.high = spec.high, row.low_open = spec.low_open;
+    row.choices = spec.choices, row.choice_names = spec.choice_names;
+    row.step = spec.step, row.decimals = spec.decimals, row.advanced = spec.advanced;
+    std::visit(
+        [&](const auto& access) {
+          using T = std::remove_reference_t<decltype(access(std::declval<Part&>()))>;
+          row.field = typename OptionSpec<Owner>::template Access<T>(
+              [access, partOf](Owner& o) -> T& { return access(partOf(o)); });
+        },
+        spec.field);
+    lifted.push_back(std::move(row));
+  }
+  return lifted;
 }
 
 }  // namespace lchf

@@ -5,6 +5,7 @@ add_executable(widget_tests
   main_window_test.cpp
   inspector_test.cpp
   detector_form_test.cpp
+  train_dialog_test.cpp
   annotation_session_test.cpp
   annotation_panel_test.cpp
   annotate_recording_test.cpp

@@ -162,7 +162,7 @@ TEST(ProposeInstancesInTheStudio, TheFiveInstanceSequenceAnnotatedWithProposalsI
   const auto truth = Dataset::open(dir / "truth");
   const test::WrittenRecording recording = test::writePairedRecording(*truth, 0, dir / "recording");
   // The user's dataset holds the objects' models; the forests were trained from them before
-  // (as tests/core/proposal_e2e_test.cpp trains them; not part of the annotation).
+  // (as tests/core/proposals/proposal_e2e_test.cpp trains them; not part of the annotation).
   fs::create_directories(dir / "mine");
   fs::copy(dir / "truth" / "models", dir / "mine" / "models");
   std::vector<QString> forest_files;

@@ -5,7 +5,7 @@
 //   clicked); load the forests (trained by the project beforehand, not counted as annotation);
 //   Propose Instances; Accept All; each instance selected and refined by ICP on the fused cloud;
 //   export. The same flow clicked through in the real window: tests/widgets/annotate_recording_test.cpp. The exported BOP scene is compared with the generator's truth in every frame.
-// 291 actions did this by hand (tests/core/annotation_e2e_test.cpp, issue 7).
+// 291 actions did this by hand (tests/core/annotation/annotation_e2e_test.cpp, issue 7).
 #include <gtest/gtest.h>
 
 #include <chrono>
