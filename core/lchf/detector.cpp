@@ -14,10 +14,9 @@
 
 #include "geometry/quaternions.h"
 #include "lchf/candidate_verification.h"
+#include "lchf/descent.h"
 #include "lchf/detector_model.h"
 #include "lchf/hypothesis_finishing.h"
-#include "lchf/packed_tree.h"
-#include "lchf/patch_probe.h"
 #include "lchf/pose_search.h"
 #include "lchf/training_data.h"
 #include "lchf/verification.h"
@@ -64,8 +63,8 @@ class Inference {
     DetectionResult result;
     StageSeconds& times = result.stages;
     Stopwatch clock;
-    samplePatches();
-    descendOnce();
+    patches_ = samplePatches(image_, k_, options_.stride_px);
+    leaves_ = descendPatches(forest_, image_, k_, patches_, rotations_);
     times.descent += clock.lap();
     cacheVotes(VoteSources{forest_, patches_, leaves_, turns_, k_, image_.depth_mm.size(), options_.background_prior}, &cache_);
     initialiseLeafProbabilities();
@@ -154,39 +153,6 @@ class Inference {
       chosen = all;
     }
     return chosen;
-  }
-
-  void samplePatches() {
-    const cv::Mat& depth = image_.depth_mm;
-    for (int y = options_.stride_px / 2; y < depth.rows; y += options_.stride_px) {
-      for (int x = options_.stride_px / 2; x < depth.cols; x += options_.stride_px) {
-        const float z = depth.at<float>(y, x);
-        if (!(z > 0.0f)) continue;
-        TestPatch p;
-        p.pixel = {x, y};
-        p.point = k_.backProject(x, y, z).cast<float>();
-        p.ray = rayFrame(p.point);
-        if (!image_.colour.empty()) p.chroma_cell = chromaCell(image_.colour.at<cv::Vec3b>(y, x));
-        patches_.push_back(p);
-      }
-    }
-  }
-
-  void descendOnce() {
-    const size_t trees = forest_.trees.size();
-    const size_t count = patches_.size();
-    leaves_.assign(count * rotations_ * trees, 0);
-    const PatchProbe probe(image_, k_, forest_.patch);
-    // One tree (and turn) at a time over all patches (in image order): that tree's templates
-    // stay in cache while the patches go down it.
-    for (int r = 0; r < rotations_; ++r) {
-      for (size_t t = 0; t < trees; ++t) {
-        const PackedTree tree(forest_.trees[t], r * (8 / rotations_));
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 256), [&](const tbb::blocked_range<size_t>& range) {
-          for (size_t i = range.begin(); i != range.end(); ++i) leaves_[(r * count + i) * trees + t] = tree.leafOf(probe, patches_[i].pixel);
-        });
-      }
-    }
   }
 
   void initialiseLeafProbabilities() {
@@ -410,7 +376,8 @@ class Inference {
       std::vector<PeakCandidates*> places;
       for (Peak& p : peaks) places.push_back(&p);
       mergeNearPeaks(options_.merge_peaks_within * forest_.diameter_mm, places);
-      if (search_table_) verifier_->addSearchedPoses(*search_table_, options_.pose_search, options_.reuse_search_within, places);
+      if (search_table_) verifier_->addSearchedPoses(*search_table_, options_.pose_search, options_.pose_search_rolls,
+                                                      options_.reuse_search_within, places);
       if (search_table_) verifier_->screenVoteCandidates(*search_table_, options_.vote_candidates_rendered, places);
       verifier_->verify(places);
       if (!candidate_turns_.empty()) {

@@ -100,6 +100,10 @@ struct DetectorOptions {
   // best `vote_candidates_rendered` by the search's point score (no render) are rendered.
   // 0: all of them.
   int vote_candidates_rendered = 4;
+  // ... and the pose search's coarse pass tries each view at this many turns about the ray (its
+  // refinement then turns in steps of 6 degrees and less). 16 takes three quarters of the
+  // time of 24 but found a little less and more clutter on real frames (docs/detector.md).
+  int pose_search_rolls = 24;
   // With verification, a final hypothesis is valid when its verification score reaches
   // min_verification and its vote score reaches min_vote_score (the votes then only need to say
   // "something is here").
@@ -125,7 +129,7 @@ struct DetectorOptions {
   // are clustered in cells of this fraction of the diameter (model/mesh_decimation.h; 0: the
   // mesh itself), when it has more than 5,000. Scanned meshes have tens of thousands of
   // triangles, most below a pixel; the copy's renders agree with the full mesh's within a few
-  // millimetres (tests/core/mesh_decimation_test.cpp).
+  // millimetres (tests/core/model/mesh_decimation_test.cpp).
   double render_cell = 0.04;
   uint64_t seed = 1;
   // "" or the first member out of its limits (lchf/detector_option_table.h), as

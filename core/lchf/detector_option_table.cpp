@@ -121,6 +121,10 @@ const std::vector<DetectorOptionSpec>& detectorOptionTable() {
        .help = "With the pose search: of each peak's rotation modes and their half turns, only the best n by the "
                "search's point score are rendered (0: all)",
        .field = &O::vote_candidates_rendered, .low = 0, .high = 100, .advanced = true},
+      {.member = "pose_search_rolls", .flag = "pose-search-rolls", .label = "Pose search rolls",
+       .help = "With the pose search: turns about the viewing ray its coarse pass tries per view (the refinement "
+               "then turns in steps of 6 degrees and less)",
+       .field = &O::pose_search_rolls, .low = 4, .high = 72, .advanced = true},
       {.member = "vote_sigma_px", .flag = "vote-sigma", .label = "Vote map sigma (px)",
        .help = "Gaussian smoothing of the 2D vote map before its peaks are taken (0: none)",
        .field = &O::vote_sigma_px, .low = 0, .high = 20, .step = 0.5, .decimals = 1, .advanced = true},

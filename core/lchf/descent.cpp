@@ -1,0 +1,50 @@
+#include "lchf/descent.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "lchf/leaf_colour.h"
+#include "lchf/packed_tree.h"
+#include "lchf/patch_probe.h"
+#include "lchf/training_data.h"
+
+namespace lchf::detector::detail {
+
+std::vector<TestPatch> samplePatches(const Modalities& image, const Intrinsics& k, int stride) {
+  std::vector<TestPatch> patches;
+  const cv::Mat& depth = image.depth_mm;
+  for (int y = stride / 2; y < depth.rows; y += stride) {
+    for (int x = stride / 2; x < depth.cols; x += stride) {
+      const float z = depth.at<float>(y, x);
+      if (!(z > 0.0f)) continue;
+      TestPatch p;
+      p.pixel = {x, y};
+      p.point = k.backProject(x, y, z).cast<float>();
+      p.ray = rayFrame(p.point);
+      if (!image.colour.empty()) p.chroma_cell = chromaCell(image.colour.at<cv::Vec3b>(y, x));
+      patches.push_back(p);
+    }
+  }
+  return patches;
+}
+
+std::vector<int> descendPatches(const Forest& forest, const Modalities& image, const Intrinsics& k,
+                                const std::vector<TestPatch>& patches, int turns) {
+  const size_t trees = forest.trees.size();
+  const size_t count = patches.size();
+  std::vector<int> leaves(count * turns * trees, 0);
+  const PatchProbe probe(image, k, forest.patch);
+  // One tree (and turn) at a time over all patches (in image order): that tree's templates
+  // stay in cache while the patches go down it.
+  for (int r = 0; r < turns; ++r) {
+    for (size_t t = 0; t < trees; ++t) {
+      const PackedTree tree(forest.trees[t], r * (8 / turns));
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 256), [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t i = range.begin(); i != range.end(); ++i) leaves[(r * count + i) * trees + t] = tree.leafOf(probe, patches[i].pixel);
+      });
+    }
+  }
+  return leaves;
+}
+
+}  // namespace lchf::detector::detail
