@@ -7,6 +7,7 @@ add_library(lchf_widgets STATIC
   image_view.cpp
   main_window.cpp
   main_window_detection.cpp
+  detection_model.cpp
   main_window_presentation.cpp
   main_window_import.cpp
   import_recording_dialog.cpp

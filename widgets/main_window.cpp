@@ -25,6 +25,7 @@
 #include "render/gt_overlay.h"
 #include "render/overlay.h"
 #include "util/error.h"
+#include "detection_model.h"
 
 namespace lchf::widgets {
 namespace {
@@ -50,6 +51,8 @@ QImage turboBar(int height) {
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle("LCHF Studio");
   resize(1400, 900);
+  detection_model_ = new DetectionModel(this);
+  connect(detection_model_, &DetectionModel::forestsChanged, this, &MainWindow::onForestsChanged);
   colour_view_ = new ImageView;
   depth_view_ = new ImageView;
   view_3d_ = new FrameView3d;
@@ -194,7 +197,7 @@ bool MainWindow::openDataset(const QString& path) {
   rememberRecent(path);
   cloud_key_ = {-1, -1, -1, -1};
   cancelTask();  // a run on the old dataset must not fill the new one's cache
-  clearDetections();
+  detection_model_->clear();
   setWindowTitle("LCHF Studio - " + path);
   object_visible_.clear();
   object_list_->blockSignals(true);

@@ -36,6 +36,7 @@ namespace lchf::widgets {
 
 class AnnotationPanel;
 class BackgroundTask;
+class DetectionModel;
 class DetectorForm;
 class FrameView3d;
 class ImageView;
@@ -87,7 +88,9 @@ class MainWindow : public QMainWindow {
   // the dataset at the new scene in the Annotate tab. False when it could not start.
   bool importRecording(const std::vector<std::filesystem::path>& sources, const recording::ImportOptions& options,
                        double max_time_difference_s = 0.02);
-  int forestCount() const { return static_cast<int>(forests_.size()); }
+  int forestCount() const;
+  // The forests, the detections so far and the prepared objects (detection_model.h).
+  DetectionModel* detectionModel() const { return detection_model_; }
   // Cached detection of a frame of the current scene (nullptr when not detected yet).
   std::shared_ptr<const detector::FrameDetection> cachedDetection(int im_id) const;
   // Milliseconds from pressing Detect to the first drawn result, and of the last iteration
@@ -118,7 +121,7 @@ class MainWindow : public QMainWindow {
   // Detector side.
   void buildDetectorDock();
   void buildDetectorMenu();
-  void forestsChanged();
+  void onForestsChanged();  // the model's forests changed: the list and the inspector
   void chooseAndLoadForests();
   void updateFrameRange();  // the Detect Frames range: the whole scene
   void updateForestList();
@@ -161,25 +164,10 @@ class MainWindow : public QMainWindow {
   bool restored_layout_ = false;  // a remembered dock layout was applied
   bool shown_once_ = false;
 
-  // Detector side.
-  struct LoadedForest {
-    std::shared_ptr<const detector::Forest> forest;
-    QString path;
-  };
-  std::vector<LoadedForest> forests_;
-  std::map<std::pair<int, int>, std::shared_ptr<const detector::FrameDetection>> detections_;  // (scene, im)
-  // Bumped whenever detections_ is cleared: results of runs started before are dropped.
-  int cache_generation_ = 0;
-  // The forests' objects prepared for the current options (lchf/detector_model.h) by the first
-  // detection of a generation and kept for the next ones: a detection per frame change then
-  // loads no pose-search table.
-  std::shared_ptr<const std::vector<detector::DetectorModel>> prepared_;
-  int prepared_generation_ = -1;
-  // prepared_ when it is of the current generation, else null (the task prepares them).
-  std::shared_ptr<const std::vector<detector::DetectorModel>> currentPrepared() const;
-  // Called on the GUI thread with what a task of `generation` prepared.
-  void keepPrepared(std::shared_ptr<const std::vector<detector::DetectorModel>> objects, int generation);
-  void clearDetections();
+  // Detector side: the state in the model, the window shows it. The objects prepared for the
+  // current options by the first detection of a generation are kept for the next ones: a
+  // detection per frame change then loads no pose-search table.
+  DetectionModel* detection_model_ = nullptr;
   BackgroundTask* task_ = nullptr;
   InspectorView* inspector_ = nullptr;
   AnnotationPanel* annotation_ = nullptr;

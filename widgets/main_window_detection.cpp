@@ -42,6 +42,7 @@
 #include "render/heat_map.h"
 #include "render/overlay.h"
 #include "train_dialog.h"
+#include "detection_model.h"
 #include "util/error.h"
 
 namespace lchf::widgets {
@@ -148,10 +149,7 @@ void MainWindow::buildDetectorDock() {
   connect(load, &QPushButton::clicked, this, &MainWindow::chooseAndLoadForests);
   connect(train, &QPushButton::clicked, this, &MainWindow::showTrainDialog);
   connect(remove, &QPushButton::clicked, this, [this] {
-    const int row = forest_list_->currentRow();
-    if (row < 0 || row >= forestCount()) return;
-    forests_.erase(forests_.begin() + row);
-    forestsChanged();
+    detection_model_->removeForest(forest_list_->currentRow());
   });
   connect(detect, &QPushButton::clicked, this, &MainWindow::detectCurrentFrame);
   connect(detect_all, &QPushButton::clicked, this, [this] { detectFrames(range_from_->value(), range_to_->value()); });
@@ -163,7 +161,7 @@ void MainWindow::buildDetectorDock() {
   });
   connect(detector_form_, &DetectorForm::changed, this, [this] {
     // Cached results are of the old parameters.
-    clearDetections();
+    detection_model_->clear();
     showDetectionOfCurrentFrame();
   });
   connect(colour_by_foreground_, &QCheckBox::toggled, this, [this] { update3dMeshes(); });
@@ -222,38 +220,28 @@ void MainWindow::updateFrameRange() {
 
 void MainWindow::updateForestList() {
   forest_list_->clear();
-  for (const LoadedForest& f : forests_) {
+  for (const DetectionModel::LoadedForest& f : detection_model_->forests()) {
     auto* item = new QListWidgetItem(QString("obj %1  %2 trees  %3").arg(f.forest->obj_id).arg(f.forest->trees.size())
                                          .arg(QFileInfo(f.path).fileName()));
     item->setToolTip(f.path);
     forest_list_->addItem(item);
   }
-  if (forests_.empty()) forest_list_->addItem("(none: Train... or Load...)");
+  if (detection_model_->forests().empty()) forest_list_->addItem("(none: Train... or Load...)");
 }
 
-void MainWindow::clearDetections() {
-  detections_.clear();
-  prepared_.reset();
-  ++cache_generation_;
-}
-
-void MainWindow::forestsChanged() {
-  clearDetections();
+void MainWindow::onForestsChanged() {
   updateForestList();
   showDetectionOfCurrentFrame();
 }
 
 bool MainWindow::loadForest(const QString& path) {
   try {
-    auto forest = std::make_shared<const detector::Forest>(detector::loadForest(path.toStdString()));
     // One forest per object: a new one for the same object replaces the old.
-    std::erase_if(forests_, [&](const LoadedForest& f) { return f.forest->obj_id == forest->obj_id; });
-    forests_.push_back({forest, path});
+    detection_model_->setForest(std::make_shared<const detector::Forest>(detector::loadForest(path.toStdString())), path);
   } catch (const DataError& e) {
     showError(QString::fromStdString(e.what()));
     return false;
   }
-  forestsChanged();
   statusBar()->showMessage("Loaded forest " + path);
   return true;
 }
@@ -290,25 +278,12 @@ bool MainWindow::startTraining(const detector::TrainRequest& given, const QStrin
     detector::saveForest(out, *forest);  // atomic: a cancelled or failed run leaves no file
     *result = forest;
   }, [this, result, out_path] {
-    std::erase_if(forests_, [&](const LoadedForest& f) { return f.forest->obj_id == (*result)->obj_id; });
-    forests_.push_back({*result, out_path});
-    forestsChanged();
+    detection_model_->setForest(*result, out_path);
   });
 }
 
 std::vector<std::shared_ptr<const detector::Forest>> MainWindow::votingForests() const {
-  std::vector<std::shared_ptr<const detector::Forest>> out;
-  const int max_trees = detector_form_->maxTrees();
-  for (const LoadedForest& f : forests_) {
-    if (max_trees > 0 && max_trees < static_cast<int>(f.forest->trees.size())) {
-      auto fewer = std::make_shared<detector::Forest>(*f.forest);
-      fewer->trees.resize(max_trees);
-      out.push_back(fewer);
-    } else {
-      out.push_back(f.forest);
-    }
-  }
-  return out;
+  return detection_model_->votingForests(detector_form_->maxTrees());
 }
 
 detector::ModelLookup MainWindow::modelLookup() const {
@@ -335,7 +310,7 @@ bool MainWindow::detectFrames(int first_index, int last_index) {
     showError("Open a dataset first");
     return false;
   }
-  if (forests_.empty()) {
+  if (detection_model_->forests().empty()) {
     showError("No forest to detect with: train one (Ctrl+T) or load one (Ctrl+L)");
     return false;
   }
@@ -354,8 +329,8 @@ bool MainWindow::detectFrames(int first_index, int last_index) {
   auto clock = std::make_shared<QElapsedTimer>();
   clock->start();
   QPointer<MainWindow> self = this;
-  const int generation = cache_generation_;
-  const auto prepared = currentPrepared();
+  const int generation = detection_model_->generation();
+  const auto prepared = detection_model_->prepared();
   return startTask(im_ids.size() == 1 ? QString("Detecting image %1").arg(im_ids[0]) : QString("Detecting %1 frames").arg(im_ids.size()),
                    [=](ProgressSink* sink) {
     std::vector<FrameRef> frames;
@@ -363,7 +338,7 @@ bool MainWindow::detectFrames(int first_index, int last_index) {
     auto objects = prepared;
     if (!objects) {
       objects = std::make_shared<const std::vector<detector::DetectorModel>>(detector::prepareDetectorModels(forests, models, options));
-      QMetaObject::invokeMethod(self, [self, objects, generation] { if (self) self->keepPrepared(objects, generation); },
+      QMetaObject::invokeMethod(self, [self, objects, generation] { if (self) self->detection_model_->keepPrepared(objects, generation); },
                                 Qt::QueuedConnection);
     }
     // A frame that cannot be read ends the run with its error; the frames before it stay.
@@ -371,8 +346,8 @@ bool MainWindow::detectFrames(int first_index, int last_index) {
       auto detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(*objects, frame, options, inner));
       // Each frame appears as soon as it is done, not when the whole range is.
       QMetaObject::invokeMethod(self, [self, scene_id, im_id = frame.im_id, detection, clock, generation] {
-        if (!self || self->cache_generation_ != generation) return;  // parameters or data changed meanwhile
-        self->detections_[{scene_id, im_id}] = detection;
+        // Dropped when the parameters or the data changed meanwhile.
+        if (!self || !self->detection_model_->store(generation, scene_id, im_id, detection)) return;
         if (self->frame_ && self->frame_->scene_id == scene_id && self->frame_->im_id == im_id) {
           self->showDetectionOfCurrentFrame();
           if (self->detect_to_draw_ms_ < 0 || clock->isValid()) self->detect_to_draw_ms_ = clock->nsecsElapsed() / 1e6;
@@ -384,19 +359,10 @@ bool MainWindow::detectFrames(int first_index, int last_index) {
   }, {});
 }
 
-std::shared_ptr<const std::vector<detector::DetectorModel>> MainWindow::currentPrepared() const {
-  return prepared_generation_ == cache_generation_ ? prepared_ : nullptr;
-}
-
-void MainWindow::keepPrepared(std::shared_ptr<const std::vector<detector::DetectorModel>> objects, int generation) {
-  if (generation != cache_generation_) return;  // the forests or the options changed meanwhile
-  prepared_ = std::move(objects);
-  prepared_generation_ = generation;
-}
+int MainWindow::forestCount() const { return static_cast<int>(detection_model_->forests().size()); }
 
 std::shared_ptr<const detector::FrameDetection> MainWindow::cachedDetection(int im_id) const {
-  const auto it = detections_.find({scene_id_, im_id});
-  return it == detections_.end() ? nullptr : it->second;
+  return detection_model_->detection(scene_id_, im_id);
 }
 
 void MainWindow::showDetectionOfCurrentFrame() {
@@ -406,9 +372,9 @@ void MainWindow::showDetectionOfCurrentFrame() {
     inspector_->setDetection(*frame_, detection, dataset_);
     emit detectionShown(frame_->scene_id, frame_->im_id);
   } else {
-    inspector_->clear(forests_.empty() ? "Train (Ctrl+T) or load (Ctrl+L) a forest, then Detect (Ctrl+D)"
+    inspector_->clear(detection_model_->forests().empty() ? "Train (Ctrl+T) or load (Ctrl+L) a forest, then Detect (Ctrl+D)"
                                        : "Not detected yet: Detect (Ctrl+D)");
-    if (auto_detect_->isChecked() && !forests_.empty() && frame_->hasDepth() && !task_->isRunning()) detectCurrentFrame();
+    if (auto_detect_->isChecked() && !detection_model_->forests().empty() && frame_->hasDepth() && !task_->isRunning()) detectCurrentFrame();
   }
   update3dMeshes();
 }

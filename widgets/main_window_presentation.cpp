@@ -7,6 +7,7 @@
 
 #include "background_task.h"
 #include "dataset/frame_job.h"
+#include "detection_model.h"
 #include "detector_form.h"
 #include "lchf/detect_frame.h"
 #include "main_window.h"
@@ -34,7 +35,7 @@ struct MainWindow::SceneJob {
   std::vector<std::shared_ptr<const detector::Forest>> forests;
   detector::ModelLookup models;
   detector::DetectorOptions options;
-  QPointer<MainWindow> window;
+  QPointer<DetectionModel> model;  // where new detections go (if it is still of `generation`)
   int generation = 0;
   std::shared_ptr<const std::vector<detector::DetectorModel>> prepared;  // null: prepared on the first frame to detect
 
@@ -56,8 +57,8 @@ struct MainWindow::SceneJob {
                                        detector::prepareDetectorModels(forests, models, options));
             }
             detection = std::make_shared<const detector::FrameDetection>(detector::detectInFrame(*objects, frame, options, inner));
-            QMetaObject::invokeMethod(window, [w = window, key = std::make_pair(scene_id, frame.im_id), detection, g = generation] {
-              if (w && w->cache_generation_ == g) w->detections_[key] = detection;
+            QMetaObject::invokeMethod(model, [m = model, scene = scene_id, im = frame.im_id, detection, g = generation] {
+              if (m) m->store(g, scene, im, detection);
             }, Qt::QueuedConnection);
           }
           use(frame, detection);
@@ -68,12 +69,13 @@ struct MainWindow::SceneJob {
 };
 
 std::optional<MainWindow::SceneJob> MainWindow::sceneJob(const QString& purpose) {
-  if (!dataset_ || image_ids_.empty() || forests_.empty()) {
+  if (!dataset_ || image_ids_.empty() || detection_model_->forests().empty()) {
     showError(purpose + " needs a dataset and at least one forest");
     return std::nullopt;
   }
-  return SceneJob{dataset_, scene_id_, image_ids_, detections_, votingForests(), modelLookup(), detector_form_->options(), this,
-                  cache_generation_, currentPrepared()};
+  return SceneJob{dataset_,       scene_id_,         image_ids_,
+                  detection_model_->detections(), votingForests(), modelLookup(), detector_form_->options(),
+                  detection_model_, detection_model_->generation(), detection_model_->prepared()};
 }
 
 bool MainWindow::startPresentation() {

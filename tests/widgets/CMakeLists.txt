@@ -6,6 +6,7 @@ add_executable(widget_tests
   inspector_test.cpp
   detector_form_test.cpp
   train_dialog_test.cpp
+  detection_model_test.cpp
   annotation_session_test.cpp
   annotation_panel_test.cpp
   annotate_recording_test.cpp
