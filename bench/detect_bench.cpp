@@ -77,12 +77,12 @@ int main() {
   };
   auto run = [&](const Forest& forest, int iterations, int verify, int in_plane_search = 1, int pose_search = 0) {
     DetectorOptions options;
-    options.in_plane_search = 1;  // the paper's single roll: what this test was written for
-    options.max_hypotheses = 10;
-    options.iterations = iterations;
-    options.verify_rotations = verify;
-    options.in_plane_search = in_plane_search;
-    options.pose_search = pose_search;
+    options.descent.in_plane_search = 1;  // the paper's single roll: what this test was written for
+    options.localisation.max_hypotheses = 10;
+    options.latent.iterations = iterations;
+    options.verification.verify_rotations = verify;
+    options.descent.in_plane_search = in_plane_search;
+    options.search.pose_search = pose_search;
     options.keep_trace = false;
     std::vector<double> times, descent, voting, localisation, verification, labelling, refinement;
     const auto shared_forest = std::shared_ptr<const Forest>(std::shared_ptr<const Forest>(), &forest);  // not owned

@@ -215,7 +215,7 @@ int main(int argc, char** argv) {
   std::printf("iterations (10 trees, 2/3 patch):\n");
   for (int n : {0, 1, 2, 5, 10, 15, 20}) {
     detector::DetectorOptions o = defaults;
-    o.iterations = n;
+    o.latent.iterations = n;
     iterations.points.push_back(runner.measure(n, std::to_string(n), runner.forests(2.0 / 3), o));
   }
   studies.push_back(iterations);
@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
   std::printf("trees per bagging round (10 trees, 2/3 patch, 10 iterations):\n");
   for (int n : {0, 1, 2, 4, 6, 8}) {
     detector::DetectorOptions o = defaults;
-    o.trees_per_iteration = n;
+    o.latent.trees_per_iteration = n;
     bagging.points.push_back(runner.measure(n, n == 0 ? "halves" : std::to_string(n), runner.forests(2.0 / 3), o));
   }
   studies.push_back(bagging);
@@ -240,7 +240,7 @@ int main(int argc, char** argv) {
                   {"+ verification + ICP", 5, true}};
   for (const auto& v : variants) {
     detector::DetectorOptions o = defaults;
-    o.verify_rotations = v.verify;
+    o.verification.verify_rotations = v.verify;
     o.icp_refine = v.icp;
     stages.push_back(runner.measure(0, v.name, runner.forests(2.0 / 3), o));
   }

@@ -166,8 +166,8 @@ int main(int argc, char** argv) {
       if (preset == kWithoutSavings) {
         // The baseline of the speed work, in the same run: the accurate preset searching and
         // rendering everything the savings skip (issue 18).
-        options.merge_peaks_within = options.reuse_search_within = options.turn_min_depth_agreement = 0.0;
-        options.vote_candidates_rendered = 0;
+        options.search.merge_peaks_within = options.search.reuse_search_within = options.turns.turn_min_depth_agreement = 0.0;
+        options.verification.vote_candidates_rendered = 0;
       }
       options.keep_trace = false;  // as lchf detect runs it
       StageSamples stages;

@@ -46,17 +46,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   detector::DetectorOptions options;
-  options.iterations = 0;
-  options.verify_rotations = 0;
+  options.latent.iterations = 0;
+  options.verification.verify_rotations = 0;
   options.keep_trace = true;
   int max_frames = 0;
   std::vector<std::shared_ptr<const detector::Forest>> forests;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--in-plane" && i + 1 < argc) options.in_plane_search = std::atoi(argv[++i]);
-    else if (a == "--hypotheses" && i + 1 < argc) options.max_hypotheses = std::atoi(argv[++i]);
+    if (a == "--in-plane" && i + 1 < argc) options.descent.in_plane_search = std::atoi(argv[++i]);
+    else if (a == "--hypotheses" && i + 1 < argc) options.localisation.max_hypotheses = std::atoi(argv[++i]);
     else if (a == "--frames" && i + 1 < argc) max_frames = std::atoi(argv[++i]);
-    else if (a == "--no-prior") options.background_prior = false;
+    else if (a == "--no-prior") options.latent.background_prior = false;
     else forests.push_back(std::make_shared<detector::Forest>(detector::loadForest(a)));
   }
   try {

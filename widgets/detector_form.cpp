@@ -76,7 +76,7 @@ void DetectorForm::setOptions(const detector::DetectorOptions& o) {
 int DetectorForm::maxTrees() const { return trees_->value(); }
 
 void DetectorForm::setIterations(int iterations) {
-  OptionFields<detector::DetectorOptions>::setValue(fields_->field("iterations"), iterations);
+  OptionFields<detector::DetectorOptions>::setValue(fields_->field("latent.iterations"), iterations);
 }
 
 }  // namespace lchf::widgets

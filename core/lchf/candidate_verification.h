@@ -1,5 +1,5 @@
 #pragma once
-// The detector's verification stage (beyond the paper; DetectorOptions::verify_rotations and
+// The detector's verification stage (beyond the paper; DetectorOptions::verification.verify_rotations and
 // what builds on it): the candidate poses of each vote peak, rendered and scored against the
 // frame, and the choice among them. A peak's candidates come from its rotation modes (and their
 // half turns), from the pose search around it (lchf/pose_search.h) and from the chosen pose's
@@ -90,7 +90,7 @@ class CandidateVerifier {
   // The searches and renders done so far (the memo's look-ups not counted).
   const VerificationWork& work() const { return work_; }
 
-  // Silhouette scoring (DetectorOptions::silhouette_scoring): each hypothesis' score times its
+  // Silhouette scoring (DetectorOptions::verification.silhouette_scoring): each hypothesis' score times its
   // silhouette contrast and the share of its rendered pixels the depth confirms
   // (lchf/verification.h, silhouetteEvidence); one standing out by less than `min_contrast` is
   // not valid. When the ring cannot be judged (no depth around it) the contrast counts as just

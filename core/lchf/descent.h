@@ -1,7 +1,7 @@
 #pragma once
 // The first stage of inference (LCHF Sec. 3.2): patch centres sampled on the frame's pixels
 // with depth, and each patch passed down every tree once, at each in-plane turn of the
-// templates (DetectorOptions::in_plane_search); the leaves reached are what every later
+// templates (DetectorOptions::descent.in_plane_search); the leaves reached are what every later
 // round votes from.
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
 // What one detection has already computed, by its exact inputs. Explaining away (the second
-// pass of DetectorOptions::explain_away_passes) finds again every peak the first pass left
+// pass of DetectorOptions::explain_away.explain_away_passes) finds again every peak the first pass left
 // invalid, with the same votes: the same mean-shift centre, the same candidates. Their pose
 // searches and renders are looked up here instead of being repeated. The keys are the inputs'
 // bits, so a detection gives exactly what it gave without the memo.

@@ -16,6 +16,7 @@
 #include "lchf/candidate_verification.h"
 #include "lchf/descent.h"
 #include "lchf/detector_model.h"
+#include "lchf/explaining_away.h"
 #include "lchf/hypothesis_finishing.h"
 #include "lchf/pose_search.h"
 #include "lchf/training_data.h"
@@ -39,7 +40,7 @@ class Inference {
       : forest_(*prepared.forest), image_(image), k_(k), options_(options), model_(prepared.mesh.get()),
         render_mesh_(prepared.render_mesh.get()), search_table_(prepared.search_table),
         candidate_turns_(prepared.candidate_turns), rng_(options.seed),
-        rotation_kernel_(options.rotation_bandwidth_deg * M_PI / 180.0), rotations_(options.in_plane_search) {
+        rotation_kernel_(options.localisation.rotation_bandwidth_deg * M_PI / 180.0), rotations_(options.descent.in_plane_search) {
     // The ray frame's x and y are the image's (x right, y down, z along the ray): the turn by
     // +angle about z is the image turn PackedTemplate applies.
     for (int r = 0; r < rotations_; ++r)
@@ -47,7 +48,7 @@ class Inference {
     Workspace& w = threadWorkspace();
     std::swap(cache_, w.cache), std::swap(maps_, w.maps);
     if (prepared.verification) {
-      verifier_.emplace(*render_mesh_, image_, k_, forest_.modalities, options_.verify_tolerance_mm, forest_.centre_in_model);
+      verifier_.emplace(*render_mesh_, image_, k_, forest_.modalities, options_.verification.verify_tolerance_mm, forest_.centre_in_model);
     }
   }
   ~Inference() {
@@ -63,19 +64,19 @@ class Inference {
     DetectionResult result;
     StageSeconds& times = result.stages;
     Stopwatch clock;
-    patches_ = samplePatches(image_, k_, options_.stride_px);
+    patches_ = samplePatches(image_, k_, options_.descent.stride_px);
     leaves_ = descendPatches(forest_, image_, k_, patches_, rotations_);
     times.descent += clock.lap();
-    cacheVotes(VoteSources{forest_, patches_, leaves_, turns_, k_, image_.depth_mm.size(), options_.background_prior}, &cache_);
+    cacheVotes(VoteSources{forest_, patches_, leaves_, turns_, k_, image_.depth_mm.size(), options_.latent.background_prior}, &cache_);
     initialiseLeafProbabilities();
     times.voting += clock.lap();
     result.patches = static_cast<int>(patches_.size());
     const int trees = static_cast<int>(forest_.trees.size());
     std::vector<Hypothesis> previous;
-    for (int it = 0; it <= options_.iterations; ++it) {
+    for (int it = 0; it <= options_.latent.iterations; ++it) {
       // Cancel between rounds, so a studio's Cancel (or closing it) waits one round at most.
-      reportProgress(progress_, "latent-class iterations", it, options_.iterations + 1);
-      const bool final_round = it == options_.iterations;
+      reportProgress(progress_, "latent-class iterations", it, options_.latent.iterations + 1);
+      const bool final_round = it == options_.latent.iterations;
       const std::vector<int> voting = final_round ? allTrees() : treesForIteration(it);
       VoteMaps& maps = maps_;
       castVotes(p_fg_, voting, voteLayout(), &cache_, &maps);
@@ -84,7 +85,7 @@ class Inference {
       times.voting += clock.lap();
       // Rendering-based verification for the final answer, and with verify_iterations for
       // every round's validity too (see DetectorOptions).
-      verify_now_ = final_round || options_.verify_iterations;
+      verify_now_ = final_round || options_.latent.verify_iterations;
       verification_seconds_ = 0.0;
       std::vector<Hypothesis> hypotheses = localise(voting, it, &maps);
       times.verification += verification_seconds_;
@@ -143,12 +144,12 @@ class Inference {
     const int n = static_cast<int>(forest_.trees.size());
     if (n == 1) return {0};
     std::vector<int> chosen;
-    if (options_.trees_per_iteration == 0) {
+    if (options_.latent.trees_per_iteration == 0) {
       for (int t = it % 2; t < n; t += 2) chosen.push_back(t);  // alternate halves
     } else {
       std::vector<int> all = allTrees();
       std::shuffle(all.begin(), all.end(), rng_);
-      all.resize(std::min(n, options_.trees_per_iteration));
+      all.resize(std::min(n, options_.latent.trees_per_iteration));
       std::sort(all.begin(), all.end());
       chosen = all;
     }
@@ -160,18 +161,18 @@ class Inference {
     for (size_t t = 0; t < forest_.trees.size(); ++t) {
       const std::vector<Leaf>& leaves = forest_.trees[t].leaves;
       p_fg_[t].resize(leaves.size());
-      for (size_t l = 0; l < leaves.size(); ++l) p_fg_[t][l] = options_.background_prior ? leaves[l].background_prior : 1.0f;
+      for (size_t l = 0; l < leaves.size(); ++l) p_fg_[t][l] = options_.latent.background_prior ? leaves[l].background_prior : 1.0f;
     }
   }
 
   VoteLayout voteLayout() const {
-    return {patches_.size(), rotations_, image_.depth_mm.size(), options_.vote_sigma_px};
+    return {patches_.size(), rotations_, image_.depth_mm.size(), options_.localisation.vote_sigma_px};
   }
 
   // Number of stride cells the object's silhouette covers at depth z (a disc of 0.6 x diameter).
   double expectedPatches(double z) const {
     const double r_px = 0.3 * forest_.diameter_mm * k_.fx / z;
-    return std::max(1.0, M_PI * r_px * r_px / (options_.stride_px * options_.stride_px));
+    return std::max(1.0, M_PI * r_px * r_px / (options_.descent.stride_px * options_.descent.stride_px));
   }
 
   // One vote peak on its way to a hypothesis: where it is, its votes, and (as PeakCandidates,
@@ -187,8 +188,8 @@ class Inference {
   // Stage 1 (lchf/vote_peaks.h) on one turn's map.
   std::vector<Peak> findPeaks(const cv::Mat& vote_map, const cv::Mat& raw_mass, const cv::Mat& z_map, int turn) {
     std::vector<Peak> peaks;
-    for (const MapPeak& m : mapPeaks(vote_map, raw_mass, z_map, options_.max_hypotheses, 0.5 * forest_.diameter_mm, k_.fx,
-                                     options_.vote_sigma_px, &peak_scratch_)) {
+    for (const MapPeak& m : mapPeaks(vote_map, raw_mass, z_map, options_.localisation.max_hypotheses, 0.5 * forest_.diameter_mm, k_.fx,
+                                     options_.localisation.vote_sigma_px, &peak_scratch_)) {
       Peak p;
       p.turn = turn, p.mass = m.mass, p.pixel = m.pixel, p.radius_px = m.radius_px;
       peaks.push_back(std::move(p));
@@ -200,8 +201,8 @@ class Inference {
   // the rotation modes given the translation (kernel density over the supporting votes'
   // rotations, the densest first; `wanted` of them, plus their half turns when verifying).
   void shiftToMode(const std::vector<int>& voting, int wanted, bool with_half_turns, std::mt19937_64& rng, Peak* p) const {
-    const double h = options_.translation_bandwidth * forest_.diameter_mm;
-    const double rot_sigma = options_.rotation_bandwidth_deg * M_PI / 180.0;
+    const double h = options_.localisation.translation_bandwidth * forest_.diameter_mm;
+    const double rot_sigma = options_.localisation.rotation_bandwidth_deg * M_PI / 180.0;
     const double cos_half_sigma = std::cos(0.5 * std::min(rot_sigma, M_PI));
     std::vector<VoteRef> near;
     const double r2 = p->radius_px * p->radius_px;
@@ -270,44 +271,46 @@ class Inference {
   // The peaks are independent once found: their mean shifts, and then every verification
   // render, run in parallel (each peak its own random stream, so results do not depend on
   // the scheduling).
+  // Stages 3-5 (hypothesesAt) inside explaining away's passes (stage 6, beyond the paper,
+  // DetectorOptions::explain_away; lchf/explaining_away.h): pass 0 takes the strongest
+  // hypotheses apart from each other; each later pass silences the patches on the pixels the
+  // valid ones explain, builds the maps again from the rest and keeps a new valid hypothesis
+  // when most of what it explains was not explained yet (each new one then counts as explained
+  // for the next). Needs the verification's renders; without them, pass 0 alone.
   std::vector<Hypothesis> localise(const std::vector<int>& voting, int round, VoteMaps* maps) {
-    const bool verify = verify_now_ && model_ != nullptr && options_.verify_rotations > 0;
+    const bool verify = verify_now_ && model_ != nullptr && options_.verification.verify_rotations > 0;
+    const int passes = verify ? options_.explain_away.explain_away_passes : 0;
+    std::vector<Hypothesis> kept;
     std::vector<std::vector<int>> supports;  // patches supporting each hypothesis
-    std::vector<Hypothesis> kept = strongestApart(hypothesesAt(voting, round, 0, verify, *maps, &supports), &supports);
-    if (verify && options_.explain_away_passes > 0) {
-      // Beyond the paper: explaining away. Side by side in a pile, two instances' peaks lie
-      // closer than the suppression disc, and the stronger hides the other. The pixels the
-      // valid hypotheses explain lose their patches' votes, the maps are built again from the
-      // rest and their peaks verified; a new hypothesis is kept when most of what it explains
-      // was not explained yet (each new one then counts as explained for the next).
-      Stopwatch marking;
-      cv::Mat explained = cv::Mat::zeros(image_.depth_mm.size(), CV_8U);
-      RenderResult buffer;
-      for (const Hypothesis& h : kept)
-        if (h.valid) markExplainedPixels(*render_mesh_, h.cam_from_model, image_.depth_mm, k_, options_.verify_tolerance_mm, &buffer, &explained);
-      verification_seconds_ += marking.lap();
-      for (int pass = 1; pass <= options_.explain_away_passes; ++pass) {
-        if (!silenceExplainedPatches(voting, explained)) break;
+    std::optional<ExplainedPixels> explained;
+    for (int pass = 0; pass <= passes; ++pass) {
+      if (pass > 0) {
+        if (!silenceExplainedPatches(voting, explained->mask())) break;
         accumulateVotes(cache_, voting, voteLayout(), maps);  // the round's maps are not read again
-        std::vector<std::vector<int>> more_supports;
-        std::vector<Hypothesis> more = hypothesesAt(voting, round, pass, verify, *maps, &more_supports);
-        bool added = false;
-        marking.lap();
-        for (size_t i : byScore(more)) {
-          if (!more[i].valid) continue;
-          cv::Mat trial = explained.clone();
-          long already = 0;
-          const long count = markExplainedPixels(*render_mesh_, more[i].cam_from_model, image_.depth_mm, k_, options_.verify_tolerance_mm,
-                                                 &buffer, &trial, &already);
-          if (count == 0 || already > options_.explained_overlap * count) continue;
-          explained = trial;
-          kept.push_back(more[i]);
-          supports.push_back(std::move(more_supports[i]));
+      }
+      std::vector<std::vector<int>> found_supports;
+      std::vector<Hypothesis> found = hypothesesAt(voting, round, pass, verify, *maps, &found_supports);
+      Stopwatch marking;  // rendering what hypotheses explain counts as verification
+      bool added = false;
+      if (pass == 0) {
+        kept = strongestApart(std::move(found), &found_supports);
+        supports = std::move(found_supports);
+        if (passes > 0) {
+          explained.emplace(*render_mesh_, image_.depth_mm, k_, options_.verification.verify_tolerance_mm);
+          for (const Hypothesis& h : kept)
+            if (h.valid) explained->add(h.cam_from_model);
+        }
+      } else {
+        for (size_t i : byScore(found)) {
+          if (!found[i].valid || !explained->addIfMostlyNew(found[i].cam_from_model, options_.explain_away.explained_overlap))
+            continue;
+          kept.push_back(found[i]);
+          supports.push_back(std::move(found_supports[i]));
           added = true;
         }
-        verification_seconds_ += marking.lap();
-        if (!added) break;
       }
+      verification_seconds_ += marking.lap();
+      if (pass > 0 && !added) break;
     }
     // Sorted by score, with their supports.
     std::vector<Hypothesis> sorted;
@@ -365,8 +368,8 @@ class Inference {
       peaks.insert(peaks.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
     }
     std::stable_sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.mass > b.mass; });
-    if (static_cast<int>(peaks.size()) > options_.max_hypotheses) peaks.resize(options_.max_hypotheses);
-    const int wanted = verify ? options_.verify_rotations : 1;
+    if (static_cast<int>(peaks.size()) > options_.localisation.max_hypotheses) peaks.resize(options_.localisation.max_hypotheses);
+    const int wanted = verify ? options_.verification.verify_rotations : 1;
     tbb::parallel_for(size_t(0), peaks.size(), [&](size_t n) {
       std::mt19937_64 rng(options_.seed * 1000003u + static_cast<uint64_t>(round) * 1009u + static_cast<uint64_t>(pass) * 100003u + n);
       shiftToMode(voting, wanted, verify, rng, &peaks[n]);
@@ -375,20 +378,20 @@ class Inference {
       Stopwatch verifying;
       std::vector<PeakCandidates*> places;
       for (Peak& p : peaks) places.push_back(&p);
-      mergeNearPeaks(options_.merge_peaks_within * forest_.diameter_mm, places);
-      if (search_table_) verifier_->addSearchedPoses(*search_table_, options_.pose_search, options_.pose_search_rolls,
-                                                      options_.reuse_search_within, places);
-      if (search_table_) verifier_->screenVoteCandidates(*search_table_, options_.vote_candidates_rendered, places);
+      mergeNearPeaks(options_.search.merge_peaks_within * forest_.diameter_mm, places);
+      if (search_table_) verifier_->addSearchedPoses(*search_table_, options_.search.pose_search, options_.search.pose_search_rolls,
+                                                      options_.search.reuse_search_within, places);
+      if (search_table_) verifier_->screenVoteCandidates(*search_table_, options_.verification.vote_candidates_rendered, places);
       verifier_->verify(places);
       if (!candidate_turns_.empty()) {
         // The chosen candidate's turns about the model's near-symmetries; ties keep the
         // earlier candidate.
-        verifier_->addTurnsOfChosen(candidate_turns_, places, options_.turn_min_depth_agreement);
+        verifier_->addTurnsOfChosen(candidate_turns_, places, options_.turns.turn_min_depth_agreement);
         verifier_->verify(places);
       }
       verification_seconds_ += verifying.lap();
     }
-    const double rot_sigma = options_.rotation_bandwidth_deg * M_PI / 180.0;
+    const double rot_sigma = options_.localisation.rotation_bandwidth_deg * M_PI / 180.0;
     const double cos_half_agreeing = std::cos(0.5 * std::min(1.5 * rot_sigma, M_PI));
     std::vector<Hypothesis> out;
     supports->clear();
@@ -418,14 +421,14 @@ class Inference {
       hyp.vote_score = mass / expectedPatches(p.centre.z());
       hyp.depth_agreement = agreement;
       hyp.score = hyp.vote_score * agreement;
-      hyp.valid = verify ? agreement >= options_.min_verification && hyp.vote_score >= options_.min_vote_score
-                         : hyp.vote_score >= options_.min_score;
+      hyp.valid = verify ? agreement >= options_.verification.min_verification && hyp.vote_score >= options_.verification.min_vote_score
+                         : hyp.vote_score >= options_.localisation.min_score;
       out.push_back(hyp);
       supports->push_back(std::move(agreeing));  // remembered for Eq. 8
     }
-    if (verify && options_.silhouette_scoring) {
+    if (verify && options_.verification.silhouette_scoring) {
       Stopwatch judging;
-      verifier_->scoreSilhouettes(options_.min_silhouette_contrast, &out);
+      verifier_->scoreSilhouettes(options_.verification.min_silhouette_contrast, &out);
       verification_seconds_ += judging.lap();
     }
     return out;
@@ -436,8 +439,8 @@ class Inference {
   // The masks are painted only when someone will look at them (the trace, the final answer).
   void labelForeground(std::vector<Hypothesis>& hypotheses, bool paint_masks, std::vector<uint8_t>* fg) {
     fg->assign(virtualPatches(), 0);
-    const double radius = options_.foreground_radius * forest_.diameter_mm;
-    const int half = options_.stride_px / 2;
+    const double radius = options_.latent.foreground_radius * forest_.diameter_mm;
+    const int half = options_.descent.stride_px / 2;
     for (size_t h = 0; h < hypotheses.size(); ++h) {
       Hypothesis& hyp = hypotheses[h];
       if (paint_masks) hyp.consensus_mask = cv::Mat::zeros(image_.depth_mm.size(), CV_8U);
@@ -446,7 +449,7 @@ class Inference {
         if ((patch.point.cast<double>() - hyp.centre_in_cam).norm() > radius) continue;
         if (hyp.valid) (*fg)[p] = 1;
         if (!paint_masks) continue;
-        const cv::Rect cell(patch.pixel.x - half, patch.pixel.y - half, options_.stride_px, options_.stride_px);
+        const cv::Rect cell(patch.pixel.x - half, patch.pixel.y - half, options_.descent.stride_px, options_.descent.stride_px);
         hyp.consensus_mask(cell & cv::Rect(0, 0, hyp.consensus_mask.cols, hyp.consensus_mask.rows)).setTo(255);
       }
     }
@@ -457,14 +460,14 @@ class Inference {
     std::vector<int> leaf_of_patch(virtualPatches());
     for (int t : trees_to_update) {
       for (size_t i = 0; i < leaf_of_patch.size(); ++i) leaf_of_patch[i] = leaves_[i * trees + t];
-      updateLeafForegroundProbabilities(leaf_of_patch, fg, &p_fg_[t], options_.foreground_update_rate);
+      updateLeafForegroundProbabilities(leaf_of_patch, fg, &p_fg_[t], options_.latent.foreground_update_rate);
     }
   }
 
   cv::Mat foregroundMap() const {
     cv::Mat map = cv::Mat::zeros(image_.depth_mm.size(), CV_32F);
     const size_t trees = forest_.trees.size();
-    const int half = options_.stride_px / 2;
+    const int half = options_.descent.stride_px / 2;
     for (size_t i = 0; i < patches_.size(); ++i) {
       // With the in-plane search: the turn whose leaves say foreground most.
       float best = 0.0f;
@@ -474,7 +477,7 @@ class Inference {
         for (size_t t = 0; t < trees; ++t) sum += p_fg_[t][leaves_[v * trees + t]];
         best = std::max(best, sum / static_cast<float>(trees));
       }
-      const cv::Rect cell(patches_[i].pixel.x - half, patches_[i].pixel.y - half, options_.stride_px, options_.stride_px);
+      const cv::Rect cell(patches_[i].pixel.x - half, patches_[i].pixel.y - half, options_.descent.stride_px, options_.descent.stride_px);
       map(cell & cv::Rect(0, 0, map.cols, map.rows)).setTo(best);
     }
     return map;
@@ -485,10 +488,10 @@ class Inference {
   const Intrinsics& k_;
   const DetectorOptions& options_;
   const ObjectModel* model_;
-  // What the verification renders: the mesh, or with DetectorOptions::render_cell its coarse copy.
+  // What the verification renders: the mesh, or with DetectorOptions::verification.render_cell its coarse copy.
   const ObjectModel* render_mesh_ = nullptr;
-  std::shared_ptr<const PoseSearchTable> search_table_;  // with DetectorOptions::pose_search
-  const std::vector<Rigid3d>& candidate_turns_;  // model_from_model: DetectorOptions::axis_turns, quarter_turns
+  std::shared_ptr<const PoseSearchTable> search_table_;  // with DetectorOptions::search.pose_search
+  const std::vector<Rigid3d>& candidate_turns_;  // model_from_model: DetectorOptions::turns.axis_turns, quarter_turns
   std::optional<CandidateVerifier> verifier_;  // with the verification
   bool verify_now_ = false;
   std::mt19937_64 rng_;
@@ -501,7 +504,7 @@ class Inference {
   int turnOf(size_t v) const { return static_cast<int>(v / patches_.size()); }
 
   std::vector<TestPatch> patches_;
-  int rotations_ = 1;                       // DetectorOptions::in_plane_search
+  int rotations_ = 1;                       // DetectorOptions::descent.in_plane_search
   std::vector<Eigen::Quaternionf> turns_;   // [turn]: about the ray, by 360 / rotations_ each
   std::vector<int> leaves_;                // [virtual patch * trees + tree]
   VoteMaps maps_;                          // of the current round

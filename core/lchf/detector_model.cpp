@@ -14,17 +14,17 @@ namespace {
 // them to the clustering).
 constexpr size_t kCoarseMeshFaces = 5000;
 
-bool verifies(const ObjectModel* mesh, const DetectorOptions& o) { return mesh != nullptr && o.verify_rotations > 0; }
+bool verifies(const ObjectModel* mesh, const DetectorOptions& o) { return mesh != nullptr && o.verification.verify_rotations > 0; }
 
 }  // namespace
 
 std::string DetectorModel::mismatch(const DetectorOptions& o) const {
-  if (verification != verifies(mesh.get(), o)) return "verification (verify_rotations)";
+  if (verification != verifies(mesh.get(), o)) return "verification (verification.verify_rotations)";
   if (!verification) return "";
-  if (pose_search != (o.pose_search > 0)) return "pose_search";
-  if (render_cell != o.render_cell) return "render_cell";
-  if (axis_turns != (o.axis_turns > 1 ? o.axis_turns : 0)) return "axis_turns";
-  if (quarter_turns != o.quarter_turns) return "quarter_turns";
+  if (pose_search != (o.search.pose_search > 0)) return "search.pose_search";
+  if (render_cell != o.verification.render_cell) return "verification.render_cell";
+  if (axis_turns != (o.turns.axis_turns > 1 ? o.turns.axis_turns : 0)) return "turns.axis_turns";
+  if (quarter_turns != o.turns.quarter_turns) return "turns.quarter_turns";
   return "";
 }
 
@@ -38,13 +38,13 @@ DetectorModel prepareDetectorModel(std::shared_ptr<const Forest> forest, std::sh
   m.verification = verifies(m.mesh.get(), options);
   if (!m.verification) return m;
   const ObjectModel& model = *m.mesh;
-  m.pose_search = options.pose_search > 0;
-  m.render_cell = options.render_cell;
-  m.axis_turns = options.axis_turns > 1 ? options.axis_turns : 0;
-  m.quarter_turns = options.quarter_turns;
+  m.pose_search = options.search.pose_search > 0;
+  m.render_cell = options.verification.render_cell;
+  m.axis_turns = options.turns.axis_turns > 1 ? options.turns.axis_turns : 0;
+  m.quarter_turns = options.turns.quarter_turns;
   if (m.pose_search) m.search_table = loadOrBuildPoseSearchTable(model);
-  if (options.render_cell > 0.0 && model.faces.size() > kCoarseMeshFaces) {
-    m.render_mesh = std::make_shared<const ObjectModel>(clusterVertices(model, options.render_cell * m.forest->diameter_mm));
+  if (options.verification.render_cell > 0.0 && model.faces.size() > kCoarseMeshFaces) {
+    m.render_mesh = std::make_shared<const ObjectModel>(clusterVertices(model, options.verification.render_cell * m.forest->diameter_mm));
   } else {
     m.render_mesh = m.mesh;
   }

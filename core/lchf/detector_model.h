@@ -20,9 +20,9 @@ namespace lchf::detector {
 struct DetectorModel {
   std::shared_ptr<const Forest> forest;
   std::shared_ptr<const ObjectModel> mesh;         // null: no verification
-  std::shared_ptr<const ObjectModel> render_mesh;  // with verification: `mesh` or its copy of DetectorOptions::render_cell
-  std::shared_ptr<const PoseSearchTable> search_table;  // with verification and DetectorOptions::pose_search
-  std::vector<Rigid3d> candidate_turns;  // model_from_model: DetectorOptions::axis_turns, quarter_turns
+  std::shared_ptr<const ObjectModel> render_mesh;  // with verification: `mesh` or its copy of DetectorOptions::verification.render_cell
+  std::shared_ptr<const PoseSearchTable> search_table;  // with verification and DetectorOptions::search.pose_search
+  std::vector<Rigid3d> candidate_turns;  // model_from_model: DetectorOptions::turns.axis_turns, quarter_turns
 
   // What it was prepared for: the options that shape it.
   bool verification = false;

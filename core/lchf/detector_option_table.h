@@ -13,6 +13,15 @@ namespace lchf::detector {
 
 using DetectorOptionSpec = OptionSpec<DetectorOptions>;
 
+// Each stage's own rows (their validate()), then the detector's: all of them lifted, as
+// "<stage>.<member>", with the rows of DetectorOptions itself (icp_refine, seed).
+const std::vector<OptionSpec<DescentOptions>>& descentOptionTable();
+const std::vector<OptionSpec<LatentClassOptions>>& latentClassOptionTable();
+const std::vector<OptionSpec<LocalisationOptions>>& localisationOptionTable();
+const std::vector<OptionSpec<PoseSearchStageOptions>>& poseSearchStageOptionTable();
+const std::vector<OptionSpec<TurnOptions>>& turnOptionTable();
+const std::vector<OptionSpec<VerificationOptions>>& verificationOptionTable();
+const std::vector<OptionSpec<ExplainAwayOptions>>& explainAwayOptionTable();
 const std::vector<DetectorOptionSpec>& detectorOptionTable();
 
 // The option's help with its limits, its default and the presets that set it otherwise, e.g.

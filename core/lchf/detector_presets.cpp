@@ -12,13 +12,13 @@ namespace {
 // search, no turns, no explaining away, no iterations.
 DetectorOptions withoutSearches() {
   DetectorOptions o;
-  o.iterations = 0;
-  o.in_plane_search = 1;
-  o.max_hypotheses = 10;
-  o.pose_search = 0;
-  o.explain_away_passes = 0;
-  o.axis_turns = 0;
-  o.quarter_turns = false;
+  o.latent.iterations = 0;
+  o.descent.in_plane_search = 1;
+  o.localisation.max_hypotheses = 10;
+  o.search.pose_search = 0;
+  o.explain_away.explain_away_passes = 0;
+  o.turns.axis_turns = 0;
+  o.turns.quarter_turns = false;
   return o;
 }
 
@@ -30,16 +30,16 @@ DetectorOptions detectorPreset(const std::string& name) {
     // The rotation verification and the pose search stay: without the pose search, objects at
     // any rotation on real backgrounds are hardly found at all (docs/detector.md, pose_search).
     DetectorOptions o = withoutSearches();
-    o.pose_search = DetectorOptions{}.pose_search;
+    o.search.pose_search = DetectorOptions{}.search.pose_search;
     return o;
   }
   if (name == "paper") {
     DetectorOptions o = withoutSearches();
-    o.verify_rotations = 0;  // the single rotation mode of the votes
-    o.silhouette_scoring = false;  // (needs the verification anyway)
-    o.background_prior = false;  // every leaf at p_fg = 1
-    o.foreground_update_rate = 1.0;  // Eq. 9 undamped
-    o.iterations = 10;
+    o.verification.verify_rotations = 0;  // the single rotation mode of the votes
+    o.verification.silhouette_scoring = false;  // (needs the verification anyway)
+    o.latent.background_prior = false;  // every leaf at p_fg = 1
+    o.latent.foreground_update_rate = 1.0;  // Eq. 9 undamped
+    o.latent.iterations = 10;
     return o;
   }
   throw std::invalid_argument("preset must be accurate, fast or paper, not '" + name + "'");

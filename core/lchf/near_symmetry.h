@@ -1,6 +1,6 @@
 #pragma once
 // Beyond the paper: the turns under which an object's shape nearly repeats itself, found from
-// its mesh, which the detector tries on each place's chosen pose (DetectorOptions::axis_turns,
+// its mesh, which the detector tries on each place's chosen pose (DetectorOptions::turns.axis_turns,
 // quarter_turns): only colour and small parts (a handle, a gable, a label) tell them apart,
 // and the votes and the pose search, which see the shape, often get them wrong.
 //

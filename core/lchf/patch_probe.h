@@ -31,7 +31,7 @@ struct PackedTemplate {
   // `eighths` turns the template in the image plane by eighths x 45 degrees: offsets rotated,
   // gradient bins shifted by 2 per eighth (8 bins over 180 degrees) and normal bins by 1 (8
   // azimuths over 360 degrees), so the turned template is exactly the template of the turned
-  // image. What DetectorOptions::in_plane_search evaluates.
+  // image. What DetectorOptions::descent.in_plane_search evaluates.
   explicit PackedTemplate(const PatchTemplate& templ, int eighths = 0);
   PackedTemplate() = default;
 };

@@ -35,7 +35,7 @@ double verificationScore(const ObjectModel& model, const Rigid3d& cam_from_model
 // depth. -1 when fewer than `min_pixels` ring pixels can be judged (nothing to say).
 // explained: of all rendered pixels, the share whose measured depth is within the tolerance.
 // True poses stand out clearly and false detections on real clutter hardly at all, so a
-// threshold between them (DetectorOptions::min_silhouette_contrast) separates them
+// threshold between them (DetectorOptions::verification.min_silhouette_contrast) separates them
 // (bench/verification_diagnosis; docs/detector.md, "Tried and measured").
 struct SilhouetteEvidence {
   double contrast = -1.0;

@@ -29,7 +29,7 @@ struct VoteSources {
   const std::vector<Eigen::Quaternionf>& turns;  // [turn]: about the ray
   const Intrinsics& k;
   cv::Size image;
-  bool background_prior;  // DetectorOptions::background_prior: colour mismatches vote with the leaf's prior
+  bool background_prior;  // DetectorOptions::latent.background_prior: colour mismatches vote with the leaf's prior
 };
 
 // Every (virtual patch, tree, leaf mode) vote's centre, rotation and pixel, into `cache`. Votes
@@ -45,7 +45,7 @@ struct VoteLayout {
   size_t patches = 0;  // P: virtual patch v is patch v % P under turn v / P
   int turns = 1;
   cv::Size image;
-  double vote_sigma_px = 0.0;  // DetectorOptions::vote_sigma_px
+  double vote_sigma_px = 0.0;  // DetectorOptions::localisation.vote_sigma_px
 };
 
 // The round's weights of the voting trees' votes (p_fg of the leaf x the mode's weight,

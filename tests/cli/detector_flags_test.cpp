@@ -36,19 +36,19 @@ TEST(DetectorFlags, EveryOptionIsSettableFromTheCommandLine) {
 }
 
 TEST(DetectorFlags, APresetSetsItsValuesAndAFlagBesideItWins) {
-  EXPECT_EQ(parse({"--preset", "fast"}).in_plane_search, detector::detectorPreset("fast").in_plane_search);
+  EXPECT_EQ(parse({"--preset", "fast"}).descent.in_plane_search, detector::detectorPreset("fast").descent.in_plane_search);
   const DetectorOptions mixed = parse({"--preset", "paper", "--iterations", "3", "--background-prior"});
-  EXPECT_EQ(mixed.iterations, 3);
-  EXPECT_TRUE(mixed.background_prior);
-  EXPECT_EQ(mixed.verify_rotations, 0);  // the paper's
+  EXPECT_EQ(mixed.latent.iterations, 3);
+  EXPECT_TRUE(mixed.latent.background_prior);
+  EXPECT_EQ(mixed.verification.verify_rotations, 0);  // the paper's
   // Whatever the order on the command line.
-  EXPECT_EQ(parse({"--iterations", "3", "--preset", "paper"}).iterations, 3);
+  EXPECT_EQ(parse({"--iterations", "3", "--preset", "paper"}).latent.iterations, 3);
   EXPECT_THROW(parse({"--preset", "slow"}), CLI::ValidationError);
 }
 
 TEST(DetectorFlags, TheHelpNamesTheLimitsTheDefaultAndThePresetsThatDiffer) {
   for (const DetectorOptionSpec& spec : detectorOptionTable()) {
-    if (spec.member != "in_plane_search") continue;
+    if (spec.member != "descent.in_plane_search") continue;
     const std::string text = detector::describeOption(spec);
     EXPECT_NE(text.find("1, 2, 4 or 8"), std::string::npos) << text;
     EXPECT_NE(text.find("default 8"), std::string::npos) << text;

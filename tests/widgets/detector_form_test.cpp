@@ -14,22 +14,22 @@ namespace lchf::widgets {
 TEST(DetectorForm, StartsAtTheAccuratePresetAndAppliesEachPreset) {
   DetectorForm form;
   const detector::DetectorOptions defaults;
-  EXPECT_EQ(form.options().in_plane_search, defaults.in_plane_search);
-  EXPECT_EQ(form.options().max_hypotheses, defaults.max_hypotheses);
-  EXPECT_EQ(form.options().iterations, defaults.iterations);
-  EXPECT_EQ(form.options().pose_search, defaults.pose_search);
+  EXPECT_EQ(form.options().descent.in_plane_search, defaults.descent.in_plane_search);
+  EXPECT_EQ(form.options().localisation.max_hypotheses, defaults.localisation.max_hypotheses);
+  EXPECT_EQ(form.options().latent.iterations, defaults.latent.iterations);
+  EXPECT_EQ(form.options().search.pose_search, defaults.search.pose_search);
   EXPECT_EQ(form.options().validate(), "");
   for (const std::string& name : detector::detectorPresetNames()) {
     form.applyPreset(name);
     const detector::DetectorOptions shown = form.options(), preset = detector::detectorPreset(name);
     EXPECT_EQ(shown.validate(), "") << name;
-    EXPECT_EQ(shown.iterations, preset.iterations) << name;
-    EXPECT_EQ(shown.in_plane_search, preset.in_plane_search) << name;
-    EXPECT_EQ(shown.verify_rotations, preset.verify_rotations) << name;
-    EXPECT_EQ(shown.pose_search, preset.pose_search) << name;
-    EXPECT_EQ(shown.background_prior, preset.background_prior) << name;
-    EXPECT_DOUBLE_EQ(shown.foreground_update_rate, preset.foreground_update_rate) << name;
-    EXPECT_EQ(shown.quarter_turns, preset.quarter_turns) << name;  // not a field of the form
+    EXPECT_EQ(shown.latent.iterations, preset.latent.iterations) << name;
+    EXPECT_EQ(shown.descent.in_plane_search, preset.descent.in_plane_search) << name;
+    EXPECT_EQ(shown.verification.verify_rotations, preset.verification.verify_rotations) << name;
+    EXPECT_EQ(shown.search.pose_search, preset.search.pose_search) << name;
+    EXPECT_EQ(shown.latent.background_prior, preset.latent.background_prior) << name;
+    EXPECT_DOUBLE_EQ(shown.latent.foreground_update_rate, preset.latent.foreground_update_rate) << name;
+    EXPECT_EQ(shown.turns.quarter_turns, preset.turns.quarter_turns) << name;  // not a field of the form
   }
   // Choosing from the menu as a user would.
   auto* menu = form.findChild<QComboBox*>("preset");
@@ -39,8 +39,8 @@ TEST(DetectorForm, StartsAtTheAccuratePresetAndAppliesEachPreset) {
   ASSERT_GE(paper, 0);
   menu->setCurrentIndex(paper);
   emit menu->activated(paper);
-  EXPECT_EQ(form.options().verify_rotations, 0);
-  EXPECT_FALSE(form.options().background_prior);
+  EXPECT_EQ(form.options().verification.verify_rotations, 0);
+  EXPECT_FALSE(form.options().latent.background_prior);
 }
 
 // The option table walked through the form: every option has a field named after its member,

@@ -91,9 +91,9 @@ TEST(Inspector, TrainDetectAndStepThroughTheIterations) {
   EXPECT_TRUE(std::filesystem::exists(forest_path.toStdString()));
 
   detector::DetectorOptions options = window.detectorForm()->options();
-  options.iterations = 6;
-  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
-  options.max_hypotheses = 10;
+  options.latent.iterations = 6;
+  options.descent.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.localisation.max_hypotheses = 10;
   window.detectorForm()->setOptions(options);
   window.tabs()->setCurrentWidget(window.inspector());
 
@@ -117,9 +117,9 @@ TEST(Inspector, TrainDetectAndStepThroughTheIterations) {
   ASSERT_NE(detection, nullptr);
   ASSERT_EQ(detection->objects.size(), 1u);
   const auto& trace = detection->objects[0].result.trace;
-  ASSERT_EQ(static_cast<int>(trace.size()), options.iterations + 1);
-  EXPECT_EQ(inspector->iterationCount(), options.iterations + 1);
-  EXPECT_EQ(inspector->iterationSlider()->maximum(), options.iterations);
+  ASSERT_EQ(static_cast<int>(trace.size()), options.latent.iterations + 1);
+  EXPECT_EQ(inspector->iterationCount(), options.latent.iterations + 1);
+  EXPECT_EQ(inspector->iterationSlider()->maximum(), options.latent.iterations);
   // The timing line says where the detection's time went, in whole milliseconds.
   const auto& result = detection->objects[0].result;
   EXPECT_TRUE(inspector->timingText().startsWith(QString("%1 ms: descent %2,").arg(result.seconds * 1e3, 0, 'f', 0)
@@ -130,7 +130,7 @@ TEST(Inspector, TrainDetectAndStepThroughTheIterations) {
   // Every iteration: the views show exactly this iteration's maps of the trace.
   std::vector<double> switch_ms;
   std::vector<cv::Mat> votes_shown, foreground_shown;
-  for (int k = 0; k <= options.iterations; ++k) {
+  for (int k = 0; k <= options.latent.iterations; ++k) {
     QElapsedTimer t;
     t.start();
     inspector->iterationSlider()->setValue(k);
@@ -190,7 +190,7 @@ TEST(Inspector, TrainDetectAndStepThroughTheIterations) {
 
   std::sort(switch_ms.begin(), switch_ms.end());
   std::printf("[ timing ] detect pressed -> first drawn result: %.0f ms (640x480, 3 trees, %d iterations)\n",
-              detect_to_draw_ms, options.iterations);
+              detect_to_draw_ms, options.latent.iterations);
   std::printf("[ timing ] iteration switch (slider -> views redrawn): median %.1f ms, max %.1f ms over %zu switches\n",
               switch_ms[switch_ms.size() / 2], switch_ms.back(), switch_ms.size());
 

@@ -76,10 +76,10 @@ FrameOutcome runFrame(int im_id, int iterations, int in_plane_search = 1) {
   const Frame frame = fx.dataset->loadFrame(0, im_id);
   const Modalities m = computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, fx.forest.modalities);
   DetectorOptions options;
-  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
-  options.max_hypotheses = 10;
-  options.iterations = iterations;
-  options.in_plane_search = in_plane_search;
+  options.descent.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.localisation.max_hypotheses = 10;
+  options.latent.iterations = iterations;
+  options.descent.in_plane_search = in_plane_search;
   options.icp_refine = true;
   const DetectionResult result = detect(fx.forest, m, frame.camera.intrinsics, options, &fx.model);
   const auto points = eval::evaluationPoints(fx.model);
@@ -131,13 +131,13 @@ TEST(DetectorEndToEnd, BackgroundPriorsStartTheObjectAboveItsClutter) {
   EXPECT_EQ(fx.forest.background_frames, TrainRequest().background_frames);
   for (int im_id = 0; im_id < 3; ++im_id) {
     DetectorOptions options;
-    options.in_plane_search = 1;  // the paper's single roll: what this test was written for
-    options.max_hypotheses = 10;
-    options.iterations = 0;
-    options.verify_rotations = 0;
+    options.descent.in_plane_search = 1;  // the paper's single roll: what this test was written for
+    options.localisation.max_hypotheses = 10;
+    options.latent.iterations = 0;
+    options.verification.verify_rotations = 0;
     const Frame frame = fx.dataset->loadFrame(0, im_id);
     const auto [on, off] = foregroundOnAndOff(detectOnFrame(im_id, options).trace.front().foreground_probability, frame, im_id);
-    options.background_prior = false;
+    options.latent.background_prior = false;
     const cv::Mat paper = detectOnFrame(im_id, options).trace.front().foreground_probability;
     const auto [on_paper, off_paper] = foregroundOnAndOff(paper, frame, im_id);
     std::printf("frame %d: iteration 0 mean p_fg on the joysticks %.3f, off them %.3f (the paper's: %.3f, %.3f)\n", im_id, on,
@@ -155,9 +155,9 @@ TEST(DetectorEndToEnd, TraceHasEveryIterationAndForegroundMapsAreProbabilities) 
   const Frame frame = fx.dataset->loadFrame(0, 0);
   const Modalities m = computeModalities(frame.colour, frame.depth_mm, frame.camera.intrinsics, fx.forest.modalities);
   DetectorOptions options;
-  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
-  options.max_hypotheses = 10;
-  options.iterations = 4;
+  options.descent.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.localisation.max_hypotheses = 10;
+  options.latent.iterations = 4;
   const DetectionResult result = detect(fx.forest, m, frame.camera.intrinsics, options, &fx.model);
   ASSERT_EQ(result.trace.size(), 5u);  // iterations 0..4 (4 is the final vote)
   for (size_t i = 0; i < result.trace.size(); ++i) {
@@ -177,8 +177,8 @@ TEST(DetectorEndToEnd, TraceHasEveryIterationAndForegroundMapsAreProbabilities) 
   // The paper's iteration 0 votes with p_fg = 1 everywhere (the forest's background priors
   // off; with them, see BackgroundPriorsStartTheObjectAboveItsClutter).
   DetectorOptions paper = options;
-  paper.background_prior = false;
-  paper.verify_rotations = 0;
+  paper.latent.background_prior = false;
+  paper.verification.verify_rotations = 0;
   const DetectionResult plain = detect(fx.forest, m, frame.camera.intrinsics, paper, &fx.model);
   const cv::Mat& fg0 = plain.trace.front().foreground_probability;
   double lo0, hi0;
@@ -228,10 +228,10 @@ namespace lchf::detector {
 TEST(DetectorEndToEnd, ReusedBuffersGiveTheSameDetections) {
   auto run = [&](int im_id, int search) {
     DetectorOptions options;
-    options.in_plane_search = 1;  // the paper's single roll: what this test was written for
-    options.max_hypotheses = 10;
-    options.iterations = 2;
-    options.in_plane_search = search;
+    options.descent.in_plane_search = 1;  // the paper's single roll: what this test was written for
+    options.localisation.max_hypotheses = 10;
+    options.latent.iterations = 2;
+    options.descent.in_plane_search = search;
     return detectOnFrame(im_id, options);
   };
   const DetectionResult first = run(0, 1);
@@ -259,21 +259,21 @@ namespace lchf::detector {
 // round's are (the others keep the paper's vote score alone, agreement 1).
 TEST(DetectorEndToEnd, VerifiedIterationsJudgeEveryRoundByRendering) {
   DetectorOptions options;
-  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
-  options.max_hypotheses = 10;
-  options.iterations = 2;
+  options.descent.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.localisation.max_hypotheses = 10;
+  options.latent.iterations = 2;
   for (bool every_round : {false, true}) {
-    options.verify_iterations = every_round;
+    options.latent.verify_iterations = every_round;
     const DetectionResult result = detectOnFrame(0, options);
     ASSERT_EQ(result.trace.size(), 3u);
     for (const IterationTrace& t : result.trace) {
-      const bool verified = every_round || t.iteration == options.iterations;
+      const bool verified = every_round || t.iteration == options.latent.iterations;
       ASSERT_FALSE(t.hypotheses.empty());
       for (const Hypothesis& h : t.hypotheses) {
         if (verified) {
           EXPECT_LT(h.depth_agreement, 1.0) << "iteration " << t.iteration;
           if (h.valid) {
-            EXPECT_GE(h.depth_agreement, options.min_verification);
+            EXPECT_GE(h.depth_agreement, options.verification.min_verification);
           }
         } else {
           EXPECT_EQ(h.depth_agreement, 1.0) << "iteration " << t.iteration;

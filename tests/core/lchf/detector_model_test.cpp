@@ -23,19 +23,19 @@ TEST(DetectorModel, HoldsWhatTheOptionsNeedAndIsRefusedForOthers) {
   EXPECT_EQ(prepared.mismatch(defaults), "");
 
   DetectorOptions no_search = defaults;
-  no_search.pose_search = 0;
-  EXPECT_EQ(prepared.mismatch(no_search), "pose_search");
+  no_search.search.pose_search = 0;
+  EXPECT_EQ(prepared.mismatch(no_search), "search.pose_search");
   Modalities image;
   image.depth_mm = cv::Mat(48, 64, CV_32F, cv::Scalar(700.0f));
   const Intrinsics k{60.0, 60.0, 31.5, 23.5, 64, 48};
   EXPECT_THROW(detect(prepared, image, k, no_search), std::invalid_argument);
   DetectorOptions fewer_turns = defaults;
-  fewer_turns.quarter_turns = false;
-  EXPECT_EQ(prepared.mismatch(fewer_turns), "quarter_turns");
+  fewer_turns.turns.quarter_turns = false;
+  EXPECT_EQ(prepared.mismatch(fewer_turns), "turns.quarter_turns");
   // Options that do not shape the preparation are free to change.
   DetectorOptions other = defaults;
-  other.max_hypotheses = 3;
-  other.min_verification = 0.7;
+  other.localisation.max_hypotheses = 3;
+  other.verification.min_verification = 0.7;
   EXPECT_EQ(prepared.mismatch(other), "");
 
   // Without a mesh there is no verification, whatever the options ask.
@@ -45,7 +45,7 @@ TEST(DetectorModel, HoldsWhatTheOptionsNeedAndIsRefusedForOthers) {
   EXPECT_EQ(votes_only.mismatch(defaults), "");
   EXPECT_THROW(prepareDetectorModel(nullptr, box, defaults), std::invalid_argument);
   DetectorOptions bad = defaults;
-  bad.stride_px = 0;
+  bad.descent.stride_px = 0;
   EXPECT_THROW(prepareDetectorModel(forest, box, bad), std::invalid_argument);
 }
 

@@ -11,45 +11,45 @@ TEST(DetectorPresets, EveryPresetValidatesAndTheDefaultIsAccurate) {
     EXPECT_FALSE(detectorPresetSummary(name).empty());
   }
   const DetectorOptions defaults, accurate = detectorPreset("accurate");
-  EXPECT_EQ(accurate.in_plane_search, defaults.in_plane_search);
-  EXPECT_EQ(accurate.max_hypotheses, defaults.max_hypotheses);
-  EXPECT_EQ(accurate.iterations, defaults.iterations);
-  EXPECT_EQ(accurate.pose_search, defaults.pose_search);
-  EXPECT_EQ(accurate.background_prior, defaults.background_prior);
+  EXPECT_EQ(accurate.descent.in_plane_search, defaults.descent.in_plane_search);
+  EXPECT_EQ(accurate.localisation.max_hypotheses, defaults.localisation.max_hypotheses);
+  EXPECT_EQ(accurate.latent.iterations, defaults.latent.iterations);
+  EXPECT_EQ(accurate.search.pose_search, defaults.search.pose_search);
+  EXPECT_EQ(accurate.latent.background_prior, defaults.latent.background_prior);
   // What the real-like measurements chose (docs/results/real-like).
-  EXPECT_EQ(accurate.in_plane_search, 8);
-  EXPECT_EQ(accurate.max_hypotheses, 20);
-  EXPECT_EQ(accurate.iterations, 0);
-  EXPECT_GT(accurate.pose_search, 0);
-  EXPECT_GT(accurate.explain_away_passes, 0);
-  EXPECT_TRUE(accurate.background_prior);
-  EXPECT_TRUE(accurate.silhouette_scoring);  // the false positives on real clutter
+  EXPECT_EQ(accurate.descent.in_plane_search, 8);
+  EXPECT_EQ(accurate.localisation.max_hypotheses, 20);
+  EXPECT_EQ(accurate.latent.iterations, 0);
+  EXPECT_GT(accurate.search.pose_search, 0);
+  EXPECT_GT(accurate.explain_away.explain_away_passes, 0);
+  EXPECT_TRUE(accurate.latent.background_prior);
+  EXPECT_TRUE(accurate.verification.silhouette_scoring);  // the false positives on real clutter
   EXPECT_THROW(detectorPreset("quick"), std::invalid_argument);
 }
 
 TEST(DetectorPresets, PaperIsThePapersOwnPipeline) {
   const DetectorOptions paper = detectorPreset("paper");
-  EXPECT_EQ(paper.verify_rotations, 0);  // votes only
-  EXPECT_EQ(paper.pose_search, 0);
-  EXPECT_EQ(paper.explain_away_passes, 0);
-  EXPECT_FALSE(paper.background_prior);  // p_fg = 1
-  EXPECT_EQ(paper.foreground_update_rate, 1.0);  // Eq. 9 undamped
-  EXPECT_EQ(paper.in_plane_search, 1);
-  EXPECT_EQ(paper.iterations, 10);
-  EXPECT_FALSE(paper.silhouette_scoring);
+  EXPECT_EQ(paper.verification.verify_rotations, 0);  // votes only
+  EXPECT_EQ(paper.search.pose_search, 0);
+  EXPECT_EQ(paper.explain_away.explain_away_passes, 0);
+  EXPECT_FALSE(paper.latent.background_prior);  // p_fg = 1
+  EXPECT_EQ(paper.latent.foreground_update_rate, 1.0);  // Eq. 9 undamped
+  EXPECT_EQ(paper.descent.in_plane_search, 1);
+  EXPECT_EQ(paper.latent.iterations, 10);
+  EXPECT_FALSE(paper.verification.silhouette_scoring);
 }
 
 TEST(DetectorPresets, FastCutsTheCostlyStages) {
   const DetectorOptions fast = detectorPreset("fast"), accurate = detectorPreset("accurate");
-  EXPECT_LE(fast.in_plane_search, accurate.in_plane_search);
-  EXPECT_LE(fast.max_hypotheses, accurate.max_hypotheses);
-  EXPECT_EQ(fast.in_plane_search, 1);
-  EXPECT_EQ(fast.explain_away_passes, 0);
-  EXPECT_EQ(fast.axis_turns, 0);
-  EXPECT_GT(fast.pose_search, 0);  // without it, objects at any rotation were hardly found
-  EXPECT_GT(fast.verify_rotations, 0);
-  EXPECT_TRUE(fast.silhouette_scoring);
-  EXPECT_EQ(fast.iterations, 0);
+  EXPECT_LE(fast.descent.in_plane_search, accurate.descent.in_plane_search);
+  EXPECT_LE(fast.localisation.max_hypotheses, accurate.localisation.max_hypotheses);
+  EXPECT_EQ(fast.descent.in_plane_search, 1);
+  EXPECT_EQ(fast.explain_away.explain_away_passes, 0);
+  EXPECT_EQ(fast.turns.axis_turns, 0);
+  EXPECT_GT(fast.search.pose_search, 0);  // without it, objects at any rotation were hardly found
+  EXPECT_GT(fast.verification.verify_rotations, 0);
+  EXPECT_TRUE(fast.verification.silhouette_scoring);
+  EXPECT_EQ(fast.latent.iterations, 0);
 }
 
 }  // namespace lchf::detector

@@ -1,5 +1,5 @@
 // The work the verification saves (issue 18): peaks merged with a stronger one nearby
-// (DetectorOptions::merge_peaks_within), pose searches reused by explaining away's next pass
+// (DetectorOptions::search.merge_peaks_within), pose searches reused by explaining away's next pass
 // (reuse_search_within), turns only where the depth leaves a chance (turn_min_depth_agreement)
 // and vote candidates screened by the pose search's point score before any render
 // (vote_candidates_rendered).
@@ -77,13 +77,13 @@ TEST(DetectorSavings, FindTheSameAsTheFullSearch) {
                                     render_options);
   const Modalities scene = computeModalities(frame.colour, frame.depth_mm, camera);
   DetectorOptions saving;
-  saving.merge_peaks_within = 0.1;  // off by default; the search it saves must not change the cups found either
-  saving.in_plane_search = 4;
-  saving.max_hypotheses = 12;
+  saving.search.merge_peaks_within = 0.1;  // off by default; the search it saves must not change the cups found either
+  saving.descent.in_plane_search = 4;
+  saving.localisation.max_hypotheses = 12;
   saving.keep_trace = false;
   DetectorOptions full = saving;
-  full.merge_peaks_within = 0.0, full.reuse_search_within = 0.0, full.turn_min_depth_agreement = 0.0;
-  full.vote_candidates_rendered = 0;
+  full.search.merge_peaks_within = 0.0, full.search.reuse_search_within = 0.0, full.turns.turn_min_depth_agreement = 0.0;
+  full.verification.vote_candidates_rendered = 0;
   VerificationWork work;
   auto valid = [&](const DetectorOptions& o) {
     const DetectionResult r = detect(forest, scene, camera, o, &cup);

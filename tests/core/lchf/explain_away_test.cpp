@@ -1,4 +1,4 @@
-// Explaining away (DetectorOptions::explain_away_passes): the pixels a hypothesis explains, and
+// Explaining away (DetectorOptions::explain_away.explain_away_passes): the pixels a hypothesis explains, and
 // the detector finding both of two instances side by side, closer than its suppression disc.
 #include <gtest/gtest.h>
 
@@ -66,14 +66,14 @@ TEST(ExplainAway, FindsBothOfTwoCartonsSideBySide) {
   const Modalities scene =
       frameOf({{&carton, truths[0]}, {&carton, truths[1]}, {&wall, Rigid3d(Eigen::Matrix3d::Identity(), {0, 0, 950})}});
   DetectorOptions options;
-  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
-  options.max_hypotheses = 10;
-  options.iterations = 0;
-  options.max_hypotheses = 3;
+  options.descent.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.localisation.max_hypotheses = 10;
+  options.latent.iterations = 0;
+  options.localisation.max_hypotheses = 3;
   options.keep_trace = false;
   const Eigen::Vector3d centre = carton.bboxCentre().cast<double>();
   auto found = [&](int passes) {
-    options.explain_away_passes = passes;
+    options.explain_away.explain_away_passes = passes;
     const DetectionResult r = detect(forest, scene, kCamera, options, &carton);
     int count = 0;
     for (const Rigid3d& truth : truths) {
@@ -88,8 +88,8 @@ TEST(ExplainAway, FindsBothOfTwoCartonsSideBySide) {
   std::printf("cartons found without explaining away %d, with %d\n", without, with);
   EXPECT_EQ(without, 1);
   EXPECT_EQ(with, 2);
-  options.explain_away_passes = -1;
-  EXPECT_NE(options.validate().find("explain_away_passes"), std::string::npos);
+  options.explain_away.explain_away_passes = -1;
+  EXPECT_NE(options.validate().find("explain_away.explain_away_passes"), std::string::npos);
 }
 
 }  // namespace lchf::detector

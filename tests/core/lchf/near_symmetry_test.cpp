@@ -192,13 +192,13 @@ TEST(DetectorTurns, TheCupsTurnIsRightWithTheTurnsAboutItsAxis) {
   const Modalities scene = frameOf({{&cup, truth}, {&wall, Rigid3d(Eigen::Matrix3d::Identity(), {0, 0, centre.z() + 150})}});
   const std::vector<Eigen::Vector3f> points = eval::evaluationPoints(cup);
   DetectorOptions options;
-  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
-  options.max_hypotheses = 10;
-  options.iterations = 0;
-  options.max_hypotheses = 3;
+  options.descent.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.localisation.max_hypotheses = 10;
+  options.latent.iterations = 0;
+  options.localisation.max_hypotheses = 3;
   options.keep_trace = false;
   auto best = [&](int axis_turns) {
-    options.axis_turns = axis_turns;
+    options.turns.axis_turns = axis_turns;
     const DetectionResult r = detect(forest, scene, kCamera, options, &cup);
     EXPECT_FALSE(r.hypotheses.empty());
     return r.hypotheses.empty() ? Rigid3d() : r.hypotheses.front().cam_from_model;
@@ -212,8 +212,8 @@ TEST(DetectorTurns, TheCupsTurnIsRightWithTheTurnsAboutItsAxis) {
   const Eigen::Vector3d on_axis = revolutionAxisFor(cup)->point;
   EXPECT_LT((with_turns * on_axis - truth * on_axis).norm(), 15.0);
   EXPECT_LT((without * on_axis - truth * on_axis).norm(), 15.0);
-  options.axis_turns = 361;
-  EXPECT_NE(options.validate().find("axis_turns"), std::string::npos);
+  options.turns.axis_turns = 361;
+  EXPECT_NE(options.validate().find("turns.axis_turns"), std::string::npos);
 }
 
 }  // namespace lchf::detector

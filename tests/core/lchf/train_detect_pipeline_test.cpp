@@ -83,9 +83,9 @@ TEST(DetectInFrame, EqualsTheDetectorRunDirectly) {
   Fixture& fx = fixture();
   const Frame frame = fx.dataset->loadFrame(0, 0);
   DetectorOptions options;
-  options.in_plane_search = 1;  // the paper's single roll: what this test was written for
-  options.max_hypotheses = 10;
-  options.iterations = 2;
+  options.descent.in_plane_search = 1;  // the paper's single roll: what this test was written for
+  options.localisation.max_hypotheses = 10;
+  options.latent.iterations = 2;
   const ModelLookup models = [&](int id) { return fx.dataset->model(id); };
   const FrameDetection both = detectInFrame({fx.forest, fx.forest}, frame, options, models);
   ASSERT_EQ(both.objects.size(), 2u);

@@ -207,7 +207,7 @@ TEST(InstanceProposals, ARunCanBeCancelledBeforeAndBetweenFrames) {
   Scene& s = generated();
   const auto forest = std::make_shared<const detector::Forest>(test::smallForest(*s.dataset->model(1), 1));
   detector::DetectorOptions fast = detector::detectorPreset("paper");  // votes only: the frames go quickly
-  fast.iterations = 0;
+  fast.latent.iterations = 0;
   const auto objects = detector::prepareDetectorModels({forest}, [&](int id) { return s.dataset->model(id); }, fast);
   CancelAt at_once(1), after_one(2);
   EXPECT_THROW(proposeInstances(*s.dataset, s.project, objects, fast, {}, &at_once), Cancelled);
