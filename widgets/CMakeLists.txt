@@ -23,6 +23,7 @@ add_library(lchf_widgets STATIC
   annotation_panel_views.cpp
   annotation_panel_keypoints.cpp
   annotation_panel_proposals.cpp
+  proposal_tool.cpp
   instance_gizmo.cpp
   magnifier.cpp
 )

@@ -33,15 +33,12 @@
 #include "render/overlay.h"
 #include "util/error.h"
 #include "vtk_view.h"
+#include "proposal_tool.h"
+#include "table_cell.h"
 
 namespace lchf::widgets {
 
-QTableWidgetItem* AnnotationPanel::cell(const QString& text, bool warn) {
-  auto* item = new QTableWidgetItem(text);
-  item->setFlags(Qt::ItemIsSelectable | Qt::ItemIsEnabled);
-  if (warn) item->setForeground(QColor(230, 70, 60));
-  return item;
-}
+QTableWidgetItem* AnnotationPanel::cell(const QString& text, bool warn) { return readOnlyCell(text, warn); }
 
 AnnotationPanel::AnnotationPanel(QWidget* parent) : QWidget(parent) {
   session_ = new AnnotationSession(this);
@@ -100,7 +97,8 @@ void AnnotationPanel::buildLayout() {
   tools_ = new QTabWidget;
   tools_->addTab(buildKeypointTab(), "Keypoints");
   tools_->addTab(buildInstanceTab(), "Instances");
-  tools_->addTab(buildProposalTab(), "Proposals");
+  proposals_ = new ProposalTool(*this);
+  tools_->addTab(proposals_, "Proposals");
   history_ = new QUndoView(session_->undoStack());
   history_->setEmptyLabel("Opened project");
   history_->setToolTip("Every edit; click one to go back to it (Ctrl+Z / Ctrl+Shift+Z)");
@@ -364,7 +362,6 @@ void AnnotationPanel::onProjectChanged() {
   const auto& project = session_->project();
   if (selected_instance_ != 0 && !project.instances.contains(selected_instance_)) selected_instance_ = 0;
   if (active_keypoint_ != 0 && !project.keypoints.contains(active_keypoint_)) active_keypoint_ = 0;
-  if (selected_proposal_ != 0 && !project.proposals.contains(selected_proposal_)) selected_proposal_ = 0;
   recomputePreview();
   if (notes_->toPlainText().toStdString() != project.notes) {
     const QSignalBlocker block(notes_);

@@ -28,6 +28,8 @@
 #include "annotation/sequence_registration.h"
 #include "dataset/dataset.h"
 #include "lchf/detect_frame.h"
+#include "annotation_context.h"
+#include "proposal_tool.h"
 #include "proposals/instance_proposals.h"
 #include "util/progress.h"
 
@@ -52,7 +54,8 @@ class ImageView;
 class InstanceGizmo;
 class Magnifier;
 
-class AnnotationPanel : public QWidget {
+// The panel is its tools' AnnotationContext (annotation_context.h).
+class AnnotationPanel : public QWidget, private AnnotationContext {
   Q_OBJECT
  public:
   enum class Tool {
@@ -93,7 +96,7 @@ class AnnotationPanel : public QWidget {
 
   // Instances.
   int addInstance(int obj_id);  // at the measured surface in the middle of the current frame
-  void selectInstance(int instance_id);
+  void selectInstance(int instance_id) override;
   int selectedInstance() const { return selected_instance_; }
   void removeSelectedInstance();
   int duplicateSelectedInstance();
@@ -116,23 +119,19 @@ class AnnotationPanel : public QWidget {
   // scaled to millimetres; returns its id, 0 on failure (lastError()).
   int addObjectModel(const QString& mesh_file, double scale_to_mm);
 
-  // Proposals (annotation_panel_proposals.cpp): the detector run on the registered frames,
-  // one proposed instance per cluster of agreeing detections (proposals/instance_proposals.h).
-  // The forests, meshes and detector options come from `source` (the main window's loaded
-  // forests and detector form), asked when Propose Instances is pressed.
-  struct DetectorInputs {
-    std::vector<std::shared_ptr<const detector::Forest>> forests;
-    detector::ModelLookup models;
-    detector::DetectorOptions options;
-  };
-  void setDetectorSource(std::function<DetectorInputs()> source) { detector_source_ = std::move(source); }
-  bool proposeInstances();  // in the background; the proposals replace the pending ones (one undoable edit)
-  int acceptProposal(int proposal_id);  // the new instance's id (selected), 0 when there is no such proposal
-  int acceptAllProposals();             // how many (one undoable edit)
+  // Proposals: the detector run on the registered frames, one proposed instance per cluster
+  // of agreeing detections (proposal_tool.h, the Proposals tab). The forests, meshes and
+  // detector options come from `source` (the main window's loaded forests and detector form),
+  // asked when Propose Instances is pressed.
+  using DetectorInputs = ProposalTool::DetectorInputs;
+  void setDetectorSource(std::function<DetectorInputs()> source);
+  bool proposeInstances();
+  int acceptProposal(int proposal_id);
+  int acceptAllProposals();
   bool rejectProposal(int proposal_id);
   void selectProposal(int proposal_id);
-  int selectedProposal() const { return selected_proposal_; }
-  const proposals::ProposalRun& lastProposalRun() const { return proposal_run_; }
+  int selectedProposal() const;
+  const proposals::ProposalRun& lastProposalRun() const;
 
   // Import / export.
   bool importExistingAnnotations();
@@ -140,7 +139,7 @@ class AnnotationPanel : public QWidget {
   bool save();
 
   // Tests.
-  AnnotationSession* session() const { return session_; }
+  AnnotationSession* session() const override { return session_; }
   ImageView* imageView() const { return image_view_; }
   ImageView* differenceView() const { return difference_view_; }
   FrameView3d* view3d() const { return view_3d_; }
@@ -149,8 +148,8 @@ class AnnotationPanel : public QWidget {
   QTableWidget* frameTable() const { return frame_table_; }
   QTableWidget* keypointTable() const { return keypoint_table_; }
   QTableWidget* instanceTable() const { return instance_table_; }
-  QTableWidget* proposalTable() const { return proposal_table_; }
-  QSpinBox* proposalFramesField() const { return proposal_frames_; }
+  QTableWidget* proposalTable() const;
+  QSpinBox* proposalFramesField() const;
   QTabWidget* toolTabs() const { return tools_; }
   QPushButton* restoreButton() const { return restore_button_; }
   BackgroundTask* task() const { return task_; }
@@ -172,10 +171,8 @@ class AnnotationPanel : public QWidget {
   void buildLayout();
   QWidget* buildKeypointTab();
   QWidget* buildInstanceTab();
-  QWidget* buildProposalTab();
-  void refreshProposalTable();
   void onProjectChanged();
-  void refreshViews();
+  void refreshViews() override;
   void refreshImage();
   void refresh3d();
   void refreshDifferenceMap();
@@ -186,9 +183,11 @@ class AnnotationPanel : public QWidget {
   void onImageClicked(QPointF position, Qt::MouseButton button, Qt::KeyboardModifiers modifiers);
   void on3dClicked(QPointF widget_pos, Qt::MouseButton button, Qt::KeyboardModifiers modifiers);
   void onGizmoMoved(const Rigid3d& cam_from_model, bool final);
-  void showError(const QString& message);
-  void showStatus(const QString& message);
-  bool startTask(const QString& name, std::function<void(ProgressSink*)> work, std::function<void()> done);
+  void showError(const QString& message) override;
+  void showStatus(const QString& message) override;
+  bool startTask(const QString& name, std::function<void(ProgressSink*)> work, std::function<void()> done) override;
+  std::shared_ptr<Dataset> dataset() const override { return dataset_; }
+  int sceneId() const override { return scene_id_; }
   const Frame* frame(int im_id);  // loaded on first use; nullptr (error shown) when unreadable
   std::optional<Rigid3d> worldFromCam(int im_id) const;
   std::vector<annotation::RegisteredDepth> registeredDepths();
@@ -214,9 +213,6 @@ class AnnotationPanel : public QWidget {
     Rigid3d world_from_model;  // the pose it describes: stale once the pose changes
   };
   std::map<int, FitRecord> fits_;
-  std::function<DetectorInputs()> detector_source_;
-  proposals::ProposalRun proposal_run_;  // the last run's report
-  int selected_proposal_ = 0;
   std::vector<Eigen::Vector3d> model_picks_;
   std::vector<Eigen::Vector3d> scene_picks_;
   std::vector<Eigen::Vector2d> image_picks_;
@@ -250,9 +246,7 @@ class AnnotationPanel : public QWidget {
   QTableWidget* frame_table_ = nullptr;
   QTableWidget* keypoint_table_ = nullptr;
   QTableWidget* instance_table_ = nullptr;
-  QTableWidget* proposal_table_ = nullptr;
-  QSpinBox* proposal_frames_ = nullptr;
-  QLabel* proposal_label_ = nullptr;
+  ProposalTool* proposals_ = nullptr;  // the Proposals tab
   QComboBox* object_combo_ = nullptr;
   QLabel* picks_label_ = nullptr;
   QLabel* fit_label_ = nullptr;

@@ -288,7 +288,7 @@ void AnnotationPanel::refreshTables() {
     frame_table_->setItem(row, 7, cell(r.keypoints > 0 ? warnings.join("; ") : "", warn));
   }
   refreshInstanceTable();
-  refreshProposalTable();
+  proposals_->refresh();
 }
 
 }  // namespace lchf::widgets

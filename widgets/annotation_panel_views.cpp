@@ -14,6 +14,7 @@
 #include "image_view.h"
 #include "instance_gizmo.h"
 #include "magnifier.h"
+#include "proposal_tool.h"
 
 namespace lchf::widgets {
 namespace {
@@ -58,7 +59,7 @@ void AnnotationPanel::refreshImage() {
       if (!m) continue;
       keep.push_back(m);
       annotation::OverlayInstance drawn{m.get(), annotation::camFromModel(*world_from_cam, proposal.world_from_model),
-                                        kProposalColour, id == selected_proposal_,
+                                        kProposalColour, id == proposals_->selected(),
                                         QString("P%1 obj %2?").arg(id).arg(proposal.obj_id).toStdString()};
       drawn.proposal = true;
       instances.push_back(drawn);
@@ -150,7 +151,7 @@ void AnnotationPanel::refresh3d() {
       auto m = model(proposal.obj_id);
       if (!m) continue;
       meshes.push_back({m, annotation::camFromModel(*world_from_cam, proposal.world_from_model), kProposalColour, true,
-                        id == selected_proposal_ ? 1.0 : 0.7, true});
+                        id == proposals_->selected() ? 1.0 : 0.7, true});
     }
   }
   view_3d_->setMeshes(meshes);

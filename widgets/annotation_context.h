@@ -1,0 +1,33 @@
+#pragma once
+// What a tool of the annotation panel (keypoints, instances, proposals) reads of the panel and
+// asks of it: the project being edited (every edit through the session, undoable), the dataset,
+// the panel's one background task, messages, and redrawing the views. The panel implements
+// it; a tool holds its own widgets and state and knows nothing else of the panel (3D Slicer's
+// logic/widget split, at the size of one panel).
+#include <QString>
+#include <functional>
+#include <memory>
+
+#include "dataset/dataset.h"
+#include "util/progress.h"
+
+namespace lchf::widgets {
+
+class AnnotationSession;
+
+class AnnotationContext {
+ public:
+  virtual ~AnnotationContext() = default;
+  virtual AnnotationSession* session() const = 0;
+  virtual std::shared_ptr<Dataset> dataset() const = 0;  // null before a scene is set
+  virtual int sceneId() const = 0;
+  // Runs `work` on the panel's worker thread with progress and Cancel, then `done` on the GUI
+  // thread when it succeeded; false (error shown) when another task is running.
+  virtual bool startTask(const QString& name, std::function<void(ProgressSink*)> work, std::function<void()> done) = 0;
+  virtual void showError(const QString& message) = 0;
+  virtual void showStatus(const QString& message) = 0;
+  virtual void selectInstance(int instance_id) = 0;
+  virtual void refreshViews() = 0;
+};
+
+}  // namespace lchf::widgets
