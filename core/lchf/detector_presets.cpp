@@ -31,6 +31,10 @@ DetectorOptions detectorPreset(const std::string& name) {
     // any rotation on real backgrounds are hardly found at all (docs/detector.md, pose_search).
     DetectorOptions o = withoutSearches();
     o.search.pose_search = DetectorOptions{}.search.pose_search;
+    // Two turns of the templates (0 and 180 degrees): on the real-like tuning set the fast
+    // preset's mean F1 0.467 -> 0.627 for 1.15x the CPU time (4 turns 0.666 at 1.5x, 8 0.683);
+    // on the real-like benchmark 0.600 -> 0.724 (docs/detector.md, Presets).
+    o.descent.in_plane_search = 2;
     return o;
   }
   if (name == "paper") {
@@ -51,8 +55,9 @@ std::string detectorPresetSummary(const std::string& name) {
            "silhouette scoring, explaining away); the best measured on real-like data";
   }
   if (name == "fast") {
-    return "one camera roll, 10 peaks, pose search, rotation verification and silhouette scoring; no in-plane "
-           "search, turns, explaining away or iterations: about a third of the accurate preset's time";
+    return "two turns of the templates (0 and 180 degrees), 10 peaks, pose search, rotation verification and "
+           "silhouette scoring; no turns about near-symmetries, explaining away or iterations: about a fifth of the "
+           "accurate preset's time";
   }
   if (name == "paper") return "the paper's own pipeline: votes only, p_fg = 1, Eq. 9 undamped, 10 iterations";
   throw std::invalid_argument("preset must be accurate, fast or paper, not '" + name + "'");

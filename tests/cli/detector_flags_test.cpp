@@ -52,7 +52,7 @@ TEST(DetectorFlags, TheHelpNamesTheLimitsTheDefaultAndThePresetsThatDiffer) {
     const std::string text = detector::describeOption(spec);
     EXPECT_NE(text.find("1, 2, 4 or 8"), std::string::npos) << text;
     EXPECT_NE(text.find("default 8"), std::string::npos) << text;
-    EXPECT_NE(text.find("fast: 1"), std::string::npos) << text;
+    EXPECT_NE(text.find("fast: 2"), std::string::npos) << text;
     EXPECT_NE(text.find("paper: 1"), std::string::npos) << text;
   }
 }

@@ -43,7 +43,7 @@ TEST(DetectorPresets, FastCutsTheCostlyStages) {
   const DetectorOptions fast = detectorPreset("fast"), accurate = detectorPreset("accurate");
   EXPECT_LE(fast.descent.in_plane_search, accurate.descent.in_plane_search);
   EXPECT_LE(fast.localisation.max_hypotheses, accurate.localisation.max_hypotheses);
-  EXPECT_EQ(fast.descent.in_plane_search, 1);
+  EXPECT_EQ(fast.descent.in_plane_search, 2);
   EXPECT_EQ(fast.explain_away.explain_away_passes, 0);
   EXPECT_EQ(fast.turns.axis_turns, 0);
   EXPECT_GT(fast.search.pose_search, 0);  // without it, objects at any rotation were hardly found
