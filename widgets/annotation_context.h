@@ -6,8 +6,11 @@
 // logic/widget split, at the size of one panel).
 #include <QString>
 #include <functional>
+#include <map>
 #include <memory>
+#include <vector>
 
+#include "annotation/registration_icp.h"
 #include "dataset/dataset.h"
 #include "util/progress.h"
 
@@ -21,6 +24,12 @@ class AnnotationContext {
   virtual AnnotationSession* session() const = 0;
   virtual std::shared_ptr<Dataset> dataset() const = 0;  // null before a scene is set
   virtual int sceneId() const = 0;
+  virtual int currentImId() const = 0;  // the frame shown, -1 before one is
+  // A frame of the scene, loaded on first use; nullptr (error shown) when unreadable.
+  virtual const Frame* frame(int im_id) = 0;
+  virtual const std::map<int, Intrinsics>& frameIntrinsics() const = 0;  // every frame of the scene
+  // The registered frames' depth with their cameras (for the depth ICP).
+  virtual std::vector<annotation::RegisteredDepth> registeredDepths() = 0;
   // Runs `work` on the panel's worker thread with progress and Cancel, then `done` on the GUI
   // thread when it succeeded; false (error shown) when another task is running.
   virtual bool startTask(const QString& name, std::function<void(ProgressSink*)> work, std::function<void()> done) = 0;
@@ -28,6 +37,7 @@ class AnnotationContext {
   virtual void showStatus(const QString& message) = 0;
   virtual void selectInstance(int instance_id) = 0;
   virtual void refreshViews() = 0;
+  virtual void refreshImage() = 0;  // the image view only
 };
 
 }  // namespace lchf::widgets

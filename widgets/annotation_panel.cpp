@@ -95,7 +95,9 @@ void AnnotationPanel::buildLayout() {
   connect(tool_combo_, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this](int index) { setTool(static_cast<Tool>(tool_combo_->itemData(index).toInt())); });
   tools_ = new QTabWidget;
-  tools_->addTab(buildKeypointTab(), "Keypoints");
+  keypoints_ = new KeypointTool(*this);
+  connect(keypoints_, &KeypointTool::frameRequested, this, &AnnotationPanel::frameRequested);
+  tools_->addTab(keypoints_, "Keypoints");
   tools_->addTab(buildInstanceTab(), "Instances");
   proposals_ = new ProposalTool(*this);
   tools_->addTab(proposals_, "Proposals");
@@ -231,11 +233,7 @@ bool AnnotationPanel::setScene(std::shared_ptr<Dataset> dataset, int scene_id) {
   clearPicks();
   cloud_key_.reset();
   selected_instance_ = 0;
-  active_keypoint_ = 0;
-  preview_ = {};
-  tracking_.clear();
-  preview_keypoints_.clear();
-  preview_reference_ = -1;
+  keypoints_->reset();
   gizmo_->detach();
   object_combo_->clear();  // refilled from the new dataset's objects
   std::shared_ptr<const Scene> scene;
@@ -291,14 +289,7 @@ void AnnotationPanel::showFrame(int im_id) {
   if (!dataset_ || im_id == im_id_) return;
   im_id_ = im_id;
   clearPicks();
-  // The natural order: the first keypoint not yet clicked in this frame is the next one.
-  active_keypoint_ = 0;
-  for (const auto& [id, keypoint] : session_->project().keypoints) {
-    if (!keypoint.observations.contains(im_id)) {
-      active_keypoint_ = id;
-      break;
-    }
-  }
+  keypoints_->frameShown(im_id);
   refreshTables();
   refreshViews();
 }
@@ -361,8 +352,7 @@ void AnnotationPanel::setTool(Tool tool) {
 void AnnotationPanel::onProjectChanged() {
   const auto& project = session_->project();
   if (selected_instance_ != 0 && !project.instances.contains(selected_instance_)) selected_instance_ = 0;
-  if (active_keypoint_ != 0 && !project.keypoints.contains(active_keypoint_)) active_keypoint_ = 0;
-  recomputePreview();
+  keypoints_->projectChanged();
   if (notes_->toPlainText().toStdString() != project.notes) {
     const QSignalBlocker block(notes_);
     notes_->setPlainText(QString::fromStdString(project.notes));
@@ -370,14 +360,6 @@ void AnnotationPanel::onProjectChanged() {
   refreshTables();
   refreshPoseFields();
   refreshViews();
-}
-
-void AnnotationPanel::recomputePreview() {
-  const auto& project = session_->project();
-  if (project.keypoints == preview_keypoints_ && project.reference_im_id == preview_reference_) return;
-  preview_keypoints_ = project.keypoints;
-  preview_reference_ = project.reference_im_id;
-  preview_ = annotation::registerSequence(annotation::sightingsOf(project), intrinsics_, project.reference_im_id);
 }
 
 // --- common ---------------------------------------------------------------------------------

@@ -29,6 +29,7 @@
 #include "dataset/dataset.h"
 #include "lchf/detect_frame.h"
 #include "annotation_context.h"
+#include "keypoint_tool.h"
 #include "proposal_tool.h"
 #include "proposals/instance_proposals.h"
 #include "util/progress.h"
@@ -79,19 +80,19 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   Tool tool() const { return tool_; }
 
   // Keypoints and registration.
-  int activeKeypoint() const { return active_keypoint_; }  // 0: the next click makes a new one
+  int activeKeypoint() const;  // 0: the next click makes a new one
   void setActiveKeypoint(int keypoint_id);
   // Adds (or moves) the active keypoint's observation in the current frame at a sub-pixel
   // position, lifting it from the depth; what a click does in the keypoint tool.
   int clickKeypoint(QPointF image_position);
   bool removeNearestKeypoint(QPointF image_position, double max_distance_px = 10.0);
-  const annotation::RegistrationResult& registrationPreview() const { return preview_; }
+  const annotation::RegistrationResult& registrationPreview() const;
   bool registerFrames();       // writes the preview's cameras (one undoable edit)
   bool refineRegistration();   // depth ICP of all registered frames, in the background
   // Every frame's camera by automatic tracking (annotation/camera_tracking.h), in the background,
   // with the project's keypoints repairing frames the tracking fails on; one undoable edit.
   bool trackCameras();
-  const std::map<int, annotation::TrackedCamera>& trackingReport() const { return tracking_; }
+  const std::map<int, annotation::TrackedCamera>& trackingReport() const;
   void setReferenceToCurrentFrame();
 
   // Instances.
@@ -145,15 +146,15 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   FrameView3d* view3d() const { return view_3d_; }
   InstanceGizmo* gizmo() const { return gizmo_; }
   Magnifier* magnifier() const { return magnifier_; }
-  QTableWidget* frameTable() const { return frame_table_; }
-  QTableWidget* keypointTable() const { return keypoint_table_; }
+  QTableWidget* frameTable() const;
+  QTableWidget* keypointTable() const;
   QTableWidget* instanceTable() const { return instance_table_; }
   QTableWidget* proposalTable() const;
   QSpinBox* proposalFramesField() const;
   QTabWidget* toolTabs() const { return tools_; }
   QPushButton* restoreButton() const { return restore_button_; }
   BackgroundTask* task() const { return task_; }
-  int currentImId() const { return im_id_; }
+  int currentImId() const override { return im_id_; }
   QString lastError() const { return last_error_; }
   // Camera-frame pose of an instance in the current frame (none when it is not registered).
   std::optional<Rigid3d> camFromModel(int instance_id) const;
@@ -169,17 +170,15 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   void showEvent(QShowEvent* event) override;
   void keyPressEvent(QKeyEvent* event) override;
   void buildLayout();
-  QWidget* buildKeypointTab();
   QWidget* buildInstanceTab();
   void onProjectChanged();
   void refreshViews() override;
-  void refreshImage();
+  void refreshImage() override;
   void refresh3d();
   void refreshDifferenceMap();
   void refreshTables();
   void refreshInstanceTable();
   void refreshPoseFields();
-  void recomputePreview();
   void onImageClicked(QPointF position, Qt::MouseButton button, Qt::KeyboardModifiers modifiers);
   void on3dClicked(QPointF widget_pos, Qt::MouseButton button, Qt::KeyboardModifiers modifiers);
   void onGizmoMoved(const Rigid3d& cam_from_model, bool final);
@@ -188,9 +187,10 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   bool startTask(const QString& name, std::function<void(ProgressSink*)> work, std::function<void()> done) override;
   std::shared_ptr<Dataset> dataset() const override { return dataset_; }
   int sceneId() const override { return scene_id_; }
-  const Frame* frame(int im_id);  // loaded on first use; nullptr (error shown) when unreadable
+  const Frame* frame(int im_id) override;  // loaded on first use; nullptr (error shown) when unreadable
+  const std::map<int, Intrinsics>& frameIntrinsics() const override { return intrinsics_; }
   std::optional<Rigid3d> worldFromCam(int im_id) const;
-  std::vector<annotation::RegisteredDepth> registeredDepths();
+  std::vector<annotation::RegisteredDepth> registeredDepths() override;
   std::shared_ptr<const ObjectModel> model(int obj_id) const;
   cv::Vec3b instanceColour(int instance_id) const;
 
@@ -202,12 +202,7 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   AnnotationSession* session_ = nullptr;
   BackgroundTask* task_ = nullptr;
   Tool tool_ = Tool::kKeypoints;
-  int active_keypoint_ = 0;
   int selected_instance_ = 0;
-  annotation::RegistrationResult preview_;
-  std::map<int, annotation::TrackedCamera> tracking_;  // the last tracking's report, per frame
-  std::map<int, annotation::Keypoint> preview_keypoints_;  // what preview_ was computed from
-  int preview_reference_ = -1;
   struct FitRecord {
     annotation::InstanceFit fit;
     Rigid3d world_from_model;  // the pose it describes: stale once the pose changes
@@ -242,9 +237,7 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   QPushButton* discard_button_ = nullptr;
   QLabel* project_label_ = nullptr;
   QLabel* status_label_ = nullptr;
-  QLabel* active_label_ = nullptr;
-  QTableWidget* frame_table_ = nullptr;
-  QTableWidget* keypoint_table_ = nullptr;
+  KeypointTool* keypoints_ = nullptr;  // the Keypoints tab
   QTableWidget* instance_table_ = nullptr;
   ProposalTool* proposals_ = nullptr;  // the Proposals tab
   QComboBox* object_combo_ = nullptr;

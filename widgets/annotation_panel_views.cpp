@@ -14,6 +14,7 @@
 #include "image_view.h"
 #include "instance_gizmo.h"
 #include "magnifier.h"
+#include "keypoint_tool.h"
 #include "proposal_tool.h"
 
 namespace lchf::widgets {
@@ -76,20 +77,21 @@ void AnnotationPanel::refreshImage() {
       }
     }
   } else {
+    const annotation::RegistrationResult& preview = keypoints_->preview();
     std::map<std::pair<int, int>, bool> inlier;
-    for (const auto& s : preview_.sightings) inlier[{s.keypoint_id, s.im_id}] = s.inlier;
-    const auto preview_camera = preview_.world_from_cam.find(im_id_);
+    for (const auto& s : preview.sightings) inlier[{s.keypoint_id, s.im_id}] = s.inlier;
+    const auto preview_camera = preview.world_from_cam.find(im_id_);
     for (const auto& [id, keypoint] : project.keypoints) {
       const auto it = keypoint.observations.find(im_id_);
       if (it == keypoint.observations.end()) continue;
       annotation::OverlayKeypoint k;
       k.keypoint_id = id;
       k.pixel = it->second.pixel;
-      k.active = id == active_keypoint_;
+      k.active = id == keypoints_->active();
       const auto used = inlier.find({id, im_id_});
       k.outlier = used != inlier.end() && !used->second;
-      const auto report = preview_.keypoints.find(id);
-      if (preview_camera != preview_.world_from_cam.end() && report != preview_.keypoints.end() && report->second.point_in_world) {
+      const auto report = preview.keypoints.find(id);
+      if (preview_camera != preview.world_from_cam.end() && report != preview.keypoints.end() && report->second.point_in_world) {
         const Eigen::Vector3d p = preview_camera->second.inverse() * *report->second.point_in_world;
         if (p.z() > 1.0) k.predicted = f->camera.intrinsics.project(p);
       }
