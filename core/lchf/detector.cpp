@@ -543,7 +543,8 @@ DetectionResult detect(const DetectorModel& model, const Modalities& image, cons
 
 DetectionResult detect(const Forest& forest, const Modalities& image, const Intrinsics& intrinsics,
                        const DetectorOptions& options, const ObjectModel* model, ProgressSink* progress) {
-  if (std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
+  // prepareDetectorModel validates the options (the overload below checks them again, for
+  // callers that bring a model prepared earlier).
   // Non-owning: the caller keeps the forest and the mesh alive for the call.
   const DetectorModel prepared = prepareDetectorModel(std::shared_ptr<const Forest>(std::shared_ptr<const Forest>(), &forest),
                                                       model == nullptr ? nullptr : std::shared_ptr<const ObjectModel>(std::shared_ptr<const ObjectModel>(), model),
