@@ -25,6 +25,7 @@ add_library(lchf_widgets STATIC
   annotation_panel_proposals.cpp
   proposal_tool.cpp
   keypoint_tool.cpp
+  instance_tool.cpp
   instance_gizmo.cpp
   magnifier.cpp
 )

@@ -10,11 +10,23 @@
 #include <memory>
 #include <vector>
 
+#include <optional>
+
 #include "annotation/registration_icp.h"
 #include "dataset/dataset.h"
+#include "geometry/rigid3d.h"
+#include "model/object_model.h"
 #include "util/progress.h"
 
 namespace lchf::widgets {
+
+// What a click in the image or the 3D view does.
+enum class AnnotationTool {
+  kNavigate,     // clicks do nothing; drag pans, wheel zooms
+  kKeypoints,    // click: the active keypoint in this frame; shift+click: remove the nearest
+  kPointPairs,   // click the model in the 3D view, then the same point in the scene (image or 3D)
+  kImagePoints,  // click the model in the 3D view, then where it is seen in the image (PnP)
+};
 
 class AnnotationSession;
 
@@ -30,6 +42,10 @@ class AnnotationContext {
   virtual const std::map<int, Intrinsics>& frameIntrinsics() const = 0;  // every frame of the scene
   // The registered frames' depth with their cameras (for the depth ICP).
   virtual std::vector<annotation::RegisteredDepth> registeredDepths() = 0;
+  virtual std::optional<Rigid3d> worldFromCam(int im_id) const = 0;  // none when not registered
+  virtual std::shared_ptr<const ObjectModel> model(int obj_id) const = 0;  // null when unreadable
+  virtual cv::Vec3b instanceColour(int instance_id) const = 0;  // as the views draw it
+  virtual AnnotationTool tool() const = 0;
   // Runs `work` on the panel's worker thread with progress and Cancel, then `done` on the GUI
   // thread when it succeeded; false (error shown) when another task is running.
   virtual bool startTask(const QString& name, std::function<void(ProgressSink*)> work, std::function<void()> done) = 0;

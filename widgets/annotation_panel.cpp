@@ -98,7 +98,10 @@ void AnnotationPanel::buildLayout() {
   keypoints_ = new KeypointTool(*this);
   connect(keypoints_, &KeypointTool::frameRequested, this, &AnnotationPanel::frameRequested);
   tools_->addTab(keypoints_, "Keypoints");
-  tools_->addTab(buildInstanceTab(), "Instances");
+  instances_ = new InstanceTool(*this);
+  connect(instances_, &InstanceTool::addObjectModelRequested, this, &AnnotationPanel::addObjectModel);
+  connect(instances_, &InstanceTool::saveRequested, this, &AnnotationPanel::save);
+  tools_->addTab(instances_, "Instances");
   proposals_ = new ProposalTool(*this);
   tools_->addTab(proposals_, "Proposals");
   history_ = new QUndoView(session_->undoStack());
@@ -209,7 +212,7 @@ void AnnotationPanel::keyPressEvent(QKeyEvent* event) {
     for (const auto& n : nudges) {
       if (event->key() != n.key) continue;
       const double coarse = modifiers == Qt::ShiftModifier ? 10.0 : 1.0;
-      nudgeSelected(n.axis, n.sign * fine_step_->value() * coarse, n.rotate);
+      nudgeSelected(n.axis, n.sign * instances_->nudgeStep() * coarse, n.rotate);
       event->accept();
       return;
     }
@@ -229,13 +232,10 @@ bool AnnotationPanel::setScene(std::shared_ptr<Dataset> dataset, int scene_id) {
   im_id_ = -1;
   frames_.clear();
   intrinsics_.clear();
-  fits_.clear();
-  clearPicks();
   cloud_key_.reset();
-  selected_instance_ = 0;
+  instances_->reset();  // the object menu from the new dataset's objects
   keypoints_->reset();
   gizmo_->detach();
-  object_combo_->clear();  // refilled from the new dataset's objects
   std::shared_ptr<const Scene> scene;
   try {
     scene = dataset_->scene(scene_id);
@@ -351,14 +351,13 @@ void AnnotationPanel::setTool(Tool tool) {
 
 void AnnotationPanel::onProjectChanged() {
   const auto& project = session_->project();
-  if (selected_instance_ != 0 && !project.instances.contains(selected_instance_)) selected_instance_ = 0;
+  instances_->projectChanged();
   keypoints_->projectChanged();
   if (notes_->toPlainText().toStdString() != project.notes) {
     const QSignalBlocker block(notes_);
     notes_->setPlainText(QString::fromStdString(project.notes));
   }
   refreshTables();
-  refreshPoseFields();
   refreshViews();
 }
 

@@ -4,14 +4,16 @@
 // point pairs, PnP, the gizmo, nudges or numbers, refine them by ICP, see them projected into
 // every registered frame with fit feedback, and export the scene to BOP.
 //
-// The project is edited through an AnnotationSession (every edit undoable, autosaved). The
-// panel keeps no annotation state of its own beyond what is derived from the project: the
-// registration preview (recomputed when the keypoints change), fit results of ICP runs, and
-// the pending pick lists of the point-pair and PnP tools.
+// The project is edited through an AnnotationSession (every edit undoable, autosaved). Each
+// tab is a tool of its own behind AnnotationContext (annotation_context.h), the small interface
+// the panel gives its tools: KeypointTool (keypoints, the registration preview, tracking),
+// InstanceTool (placing, picks, ICP fits, import and export), ProposalTool (the detector's
+// instance proposals). The panel holds the scene, the frames, the views, the gizmo and the
+// task; it routes the clicks of the image and 3D views to the tool of the current mode.
 //
-// annotation_panel.cpp: layout, project lifecycle, frames, drawing, keypoints and registration.
-// annotation_panel_instances.cpp: the instance tools; annotation_panel_proposals.cpp: the
-// detector's instance proposals; annotation_panel_views.cpp: the pictures.
+// annotation_panel.cpp: layout, project lifecycle, frames, the context; annotation_panel_views.cpp:
+// the pictures; annotation_panel_{keypoints,instances,proposals}.cpp: the clicks and the panel's
+// entry points to each tool (the tests and the main window call them).
 #include <QPointer>
 #include <QWidget>
 #include <array>
@@ -29,6 +31,7 @@
 #include "dataset/dataset.h"
 #include "lchf/detect_frame.h"
 #include "annotation_context.h"
+#include "instance_tool.h"
 #include "keypoint_tool.h"
 #include "proposal_tool.h"
 #include "proposals/instance_proposals.h"
@@ -59,12 +62,7 @@ class Magnifier;
 class AnnotationPanel : public QWidget, private AnnotationContext {
   Q_OBJECT
  public:
-  enum class Tool {
-    kNavigate,     // clicks do nothing; drag pans, wheel zooms
-    kKeypoints,    // click: the active keypoint in this frame; shift+click: remove the nearest
-    kPointPairs,   // click the model in the 3D view, then the same point in the scene (image or 3D)
-    kImagePoints,  // click the model in the 3D view, then where it is seen in the image (PnP)
-  };
+  using Tool = AnnotationTool;  // annotation_context.h
 
   explicit AnnotationPanel(QWidget* parent = nullptr);
   ~AnnotationPanel() override;
@@ -77,7 +75,7 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   static std::filesystem::path projectFileFor(const Dataset& dataset, int scene_id);
 
   void setTool(Tool tool);
-  Tool tool() const { return tool_; }
+  Tool tool() const override { return tool_; }
 
   // Keypoints and registration.
   int activeKeypoint() const;  // 0: the next click makes a new one
@@ -98,7 +96,7 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   // Instances.
   int addInstance(int obj_id);  // at the measured surface in the middle of the current frame
   void selectInstance(int instance_id) override;
-  int selectedInstance() const { return selected_instance_; }
+  int selectedInstance() const;
   void removeSelectedInstance();
   int duplicateSelectedInstance();
   // Point pairs / image points of the pick tools, for the selected instance.
@@ -107,7 +105,7 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   void addImagePick(const Eigen::Vector2d& pixel);
   void clearPicks();
   int pendingPairs() const;
-  const std::vector<Eigen::Vector3d>& modelPicks() const { return model_picks_; }
+  const std::vector<Eigen::Vector3d>& modelPicks() const;
   bool fitSelectedFromPairs();
   bool solveSelectedPnp();
   bool refineSelected(bool all_frames);  // ICP in the background
@@ -148,7 +146,7 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   Magnifier* magnifier() const { return magnifier_; }
   QTableWidget* frameTable() const;
   QTableWidget* keypointTable() const;
-  QTableWidget* instanceTable() const { return instance_table_; }
+  QTableWidget* instanceTable() const;
   QTableWidget* proposalTable() const;
   QSpinBox* proposalFramesField() const;
   QTabWidget* toolTabs() const { return tools_; }
@@ -170,15 +168,12 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   void showEvent(QShowEvent* event) override;
   void keyPressEvent(QKeyEvent* event) override;
   void buildLayout();
-  QWidget* buildInstanceTab();
   void onProjectChanged();
   void refreshViews() override;
   void refreshImage() override;
   void refresh3d();
   void refreshDifferenceMap();
   void refreshTables();
-  void refreshInstanceTable();
-  void refreshPoseFields();
   void onImageClicked(QPointF position, Qt::MouseButton button, Qt::KeyboardModifiers modifiers);
   void on3dClicked(QPointF widget_pos, Qt::MouseButton button, Qt::KeyboardModifiers modifiers);
   void onGizmoMoved(const Rigid3d& cam_from_model, bool final);
@@ -189,10 +184,10 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   int sceneId() const override { return scene_id_; }
   const Frame* frame(int im_id) override;  // loaded on first use; nullptr (error shown) when unreadable
   const std::map<int, Intrinsics>& frameIntrinsics() const override { return intrinsics_; }
-  std::optional<Rigid3d> worldFromCam(int im_id) const;
+  std::optional<Rigid3d> worldFromCam(int im_id) const override;
   std::vector<annotation::RegisteredDepth> registeredDepths() override;
-  std::shared_ptr<const ObjectModel> model(int obj_id) const;
-  cv::Vec3b instanceColour(int instance_id) const;
+  std::shared_ptr<const ObjectModel> model(int obj_id) const override;
+  cv::Vec3b instanceColour(int instance_id) const override;
 
   std::shared_ptr<Dataset> dataset_;
   int scene_id_ = -1;
@@ -202,15 +197,6 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   AnnotationSession* session_ = nullptr;
   BackgroundTask* task_ = nullptr;
   Tool tool_ = Tool::kKeypoints;
-  int selected_instance_ = 0;
-  struct FitRecord {
-    annotation::InstanceFit fit;
-    Rigid3d world_from_model;  // the pose it describes: stale once the pose changes
-  };
-  std::map<int, FitRecord> fits_;
-  std::vector<Eigen::Vector3d> model_picks_;
-  std::vector<Eigen::Vector3d> scene_picks_;
-  std::vector<Eigen::Vector2d> image_picks_;
   std::optional<Rigid3d> dragging_cam_from_model_;  // live gizmo pose during a drag
   QString last_error_;
   bool views_dirty_ = true;
@@ -238,14 +224,8 @@ class AnnotationPanel : public QWidget, private AnnotationContext {
   QLabel* project_label_ = nullptr;
   QLabel* status_label_ = nullptr;
   KeypointTool* keypoints_ = nullptr;  // the Keypoints tab
-  QTableWidget* instance_table_ = nullptr;
+  InstanceTool* instances_ = nullptr;  // the Instances tab
   ProposalTool* proposals_ = nullptr;  // the Proposals tab
-  QComboBox* object_combo_ = nullptr;
-  QLabel* picks_label_ = nullptr;
-  QLabel* fit_label_ = nullptr;
-  QCheckBox* fused_cloud_ = nullptr;
-  QDoubleSpinBox* fine_step_ = nullptr;
-  std::array<QDoubleSpinBox*, 6> pose_fields_{};
   QUndoView* history_ = nullptr;
   QPlainTextEdit* notes_ = nullptr;
 };

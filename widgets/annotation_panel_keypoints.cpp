@@ -24,7 +24,7 @@ QTableWidget* AnnotationPanel::keypointTable() const { return keypoints_->keypoi
 
 void AnnotationPanel::refreshTables() {
   keypoints_->refresh();
-  refreshInstanceTable();
+  instances_->refresh();
   proposals_->refresh();
 }
 

@@ -14,6 +14,7 @@
 #include "image_view.h"
 #include "instance_gizmo.h"
 #include "magnifier.h"
+#include "instance_tool.h"
 #include "keypoint_tool.h"
 #include "proposal_tool.h"
 
@@ -50,8 +51,8 @@ void AnnotationPanel::refreshImage() {
       if (!m) continue;
       keep.push_back(m);
       Rigid3d cam_from_model = annotation::camFromModel(*world_from_cam, instance.world_from_model);
-      if (id == selected_instance_ && dragging_cam_from_model_) cam_from_model = *dragging_cam_from_model_;
-      instances.push_back({m.get(), cam_from_model, instanceColour(id), id == selected_instance_,
+      if (id == instances_->selected() && dragging_cam_from_model_) cam_from_model = *dragging_cam_from_model_;
+      instances.push_back({m.get(), cam_from_model, instanceColour(id), id == instances_->selected(),
                            QString("#%1 obj %2").arg(id).arg(instance.obj_id).toStdString()});
     }
     // Pending proposals: dashed outlines in one colour of their own, until accepted.
@@ -69,10 +70,10 @@ void AnnotationPanel::refreshImage() {
   std::vector<annotation::OverlayKeypoint> keypoints;
   if (tool_ == Tool::kPointPairs || tool_ == Tool::kImagePoints) {
     // The pending picks of the placement tools.
-    for (size_t i = 0; i < image_picks_.size(); ++i) keypoints.push_back({static_cast<int>(i + 1), image_picks_[i], true, false, {}});
+    for (size_t i = 0; i < instances_->imagePicks().size(); ++i) keypoints.push_back({static_cast<int>(i + 1), instances_->imagePicks()[i], true, false, {}});
     if (world_from_cam) {
-      for (size_t i = 0; i < scene_picks_.size(); ++i) {
-        const Eigen::Vector3d p = world_from_cam->inverse() * scene_picks_[i];
+      for (size_t i = 0; i < instances_->scenePicks().size(); ++i) {
+        const Eigen::Vector3d p = world_from_cam->inverse() * instances_->scenePicks()[i];
         if (p.z() > 1.0) keypoints.push_back({static_cast<int>(i + 1), f->camera.intrinsics.project(p), true, false, {}});
       }
     }
@@ -109,7 +110,7 @@ void AnnotationPanel::refresh3d() {
   const Frame* f = frame(im_id_);
   if (f == nullptr) return;
   const auto world_from_cam = worldFromCam(im_id_);
-  const bool fused = fused_cloud_->isChecked() && world_from_cam.has_value();
+  const bool fused = instances_->fusedCloud() && world_from_cam.has_value();
   CloudKey key{im_id_, fused, fused ? session_->project().cameras : std::map<int, annotation::CameraRegistration>{}};
   if (!cloud_key_ || !(*cloud_key_ == key)) {
     ColouredCloud cloud;
@@ -140,7 +141,7 @@ void AnnotationPanel::refresh3d() {
       auto m = model(instance.obj_id);
       if (!m) continue;
       const Rigid3d pose = annotation::camFromModel(*world_from_cam, instance.world_from_model);
-      const bool selected = id == selected_instance_;
+      const bool selected = id == instances_->selected();
       meshes.push_back({m, pose, instanceColour(id), true, selected ? 0.95 : 0.6, false});
       mesh_instances_.push_back(id);
       if (selected) {
@@ -167,15 +168,15 @@ void AnnotationPanel::refresh3d() {
 }
 
 void AnnotationPanel::refreshDifferenceMap() {
-  const auto pose = camFromModel(selected_instance_);
+  const auto pose = camFromModel(instances_->selected());
   const Frame* f = im_id_ >= 0 && dataset_ ? frame(im_id_) : nullptr;
   if (!pose || f == nullptr || !f->hasDepth()) {
     difference_view_->setPlaceholder(f != nullptr && !f->hasDepth() ? "This frame has no depth"
                                                                      : "Select an instance in a registered frame");
-    fit_label_->setText(selected_instance_ == 0 ? "No instance selected" : "This frame is not registered");
+    instances_->showFit(instances_->selected() == 0 ? "No instance selected" : "This frame is not registered");
     return;
   }
-  const auto& instance = session_->project().instances.at(selected_instance_);
+  const auto& instance = session_->project().instances.at(instances_->selected());
   const auto m = model(instance.obj_id);
   if (!m) return;
   constexpr double kRange = 20.0;
@@ -205,7 +206,7 @@ void AnnotationPanel::refreshDifferenceMap() {
       }
     }
   }
-  QString text = QString("Instance #%1 in this frame: ").arg(selected_instance_);
+  QString text = QString("Instance #%1 in this frame: ").arg(instances_->selected());
   if (defined == 0) {
     text += "not seen";
   } else {
@@ -214,13 +215,13 @@ void AnnotationPanel::refreshDifferenceMap() {
                 .arg(100.0 * close.size() / defined, 0, 'f', 0).arg(defined)
                 .arg(close.empty() ? 0.0 : close[close.size() / 2], 0, 'f', 1);
   }
-  const auto fit = fitOf(selected_instance_);
+  const auto fit = instances_->fitOf(instances_->selected());
   if (fit) {
     text += QString("\nICP: RMSE %1 mm, inliers %2% (%3 model / %4 scene points)")
                 .arg(fit->rmse_mm, 0, 'f', 2).arg(100.0 * fit->inlier_fraction, 0, 'f', 0)
                 .arg(fit->model_points).arg(fit->scene_points);
   }
-  fit_label_->setText(text);
+  instances_->showFit(text);
 }
 
 }  // namespace lchf::widgets
