@@ -6,7 +6,9 @@
 #  2. no source file (.h, .cpp) under core, widgets, app, tests or bench has more than MAX_LINES
 #     lines;
 #  3. tests/core mirrors core: every test source lies in tests/core/<folder>/ for a library
-#     folder of core (so a folder's tests are found where its sources are).
+#     folder of core (so a folder's tests are found where its sources are);
+#  4. README.md, the users' page, has at most README_LINES lines (150 unless given); the rest
+#     belongs in docs/.
 # Fails with every violation listed, so one build shows them all.
 cmake_minimum_required(VERSION 3.20)
 string(REPLACE "|" ";" entries "${LAYERS}")
@@ -86,6 +88,18 @@ foreach(test ${core_tests})
     string(APPEND problems "\n  tests/core/${test}: not in tests/core/<folder>/ of a core library (tests mirror core/)")
   endif()
 endforeach()
+
+if(NOT DEFINED README_LINES)
+  set(README_LINES 150)
+endif()
+if(EXISTS "${ROOT}/README.md")
+  file(READ "${ROOT}/README.md" readme)
+  string(REGEX MATCHALL "\n" readme_newlines "${readme}")
+  list(LENGTH readme_newlines readme_count)
+  if(readme_count GREATER README_LINES)
+    string(APPEND problems "\n  README.md: ${readme_count} lines (at most ${README_LINES}: move the details to docs/)")
+  endif()
+endif()
 
 if(problems)
   message(FATAL_ERROR "Source checks failed:${problems}")

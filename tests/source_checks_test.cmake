@@ -1,6 +1,7 @@
 # cmake -DCHECK=<cmake/CheckSources.cmake> -DWORK=<scratch folder> -P source_checks_test.cmake
 # The build's source checks on made-up trees: a clean one passes; an include from a folder above,
-# a folder no library declares, a file over the limit and a test outside tests/core/<folder>/ each fail, named in the message.
+# a folder no library declares, a file over the limit, a test outside tests/core/<folder>/ and a
+# README over 150 lines each fail, named in the message.
 cmake_minimum_required(VERSION 3.20)
 set(layers "|util:|geometry:|model:util|lchf:model")
 
@@ -65,5 +66,16 @@ expect_failure("${tree}" 600 "tests/core/loose_test.cpp: not in tests/core/<fold
 make_tree("${tree}")
 file(WRITE "${tree}/tests/core/extra/x_test.cpp" "int b;\n")
 expect_failure("${tree}" 600 "tests/core/extra/x_test.cpp: not in tests/core/<folder>/")
+# A README over its limit (the users' page; details go to docs/).
+make_tree("${tree}")
+string(REPEAT "line\n" 151 long_readme)
+file(WRITE "${tree}/README.md" "${long_readme}")
+expect_failure("${tree}" 600 "README.md: 151 lines (at most 150")
+string(REPEAT "line\n" 150 readme_at_limit)
+file(WRITE "${tree}/README.md" "${readme_at_limit}")
+run_check("${tree}" 600 result text)
+if(NOT result EQUAL 0)
+  message(FATAL_ERROR "a README at the limit failed:\n${text}")
+endif()
 file(REMOVE_RECURSE "${WORK}")
 message(STATUS "source checks: all cases as expected")
