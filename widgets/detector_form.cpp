@@ -3,7 +3,6 @@
 #include <QComboBox>
 #include <QFormLayout>
 #include <QSpinBox>
-#include <QToolButton>
 #include <QVBoxLayout>
 
 #include "lchf/detector_option_table.h"
@@ -15,9 +14,7 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   auto* form = new QFormLayout;
-  auto* more = new QWidget;
-  auto* more_form = new QFormLayout(more);
-  more_form->setContentsMargins(0, 0, 0, 0);
+  const MoreOptions more = makeMoreOptions();
   preset_ = new QComboBox;
   preset_->setObjectName("preset");
   QString preset_tip = "Sets every field below to a named configuration (the fields stay editable):";
@@ -32,22 +29,11 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   trees_->setToolTip("Trees of each forest that vote: the first n (0 = all)");
   form->addRow("Trees", trees_);
   fields_ = std::make_unique<OptionFields<detector::DetectorOptions>>(detector::detectorOptionTable(),
-                                                                      detector::describeOption, form, more_form);
+                                                                      detector::describeOption, form, more.form);
   fields_->onChange(this, [this] { emit changed(); });
-  auto* toggle = new QToolButton;
-  toggle->setObjectName("more_options");
-  toggle->setText("More options");
-  toggle->setCheckable(true);
-  toggle->setArrowType(Qt::RightArrow);
-  toggle->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
-  more->setVisible(false);
-  connect(toggle, &QToolButton::toggled, this, [toggle, more](bool open) {
-    more->setVisible(open);
-    toggle->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
-  });
   layout->addLayout(form);
-  layout->addWidget(toggle);
-  layout->addWidget(more);
+  layout->addWidget(more.toggle);
+  layout->addWidget(more.panel);
   setOptions({});
   connect(trees_, &QSpinBox::valueChanged, this, &DetectorForm::changed);
   connect(preset_, &QComboBox::activated, this, [this](int index) {

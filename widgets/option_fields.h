@@ -9,6 +9,7 @@
 #include <QFormLayout>
 #include <QSpinBox>
 #include <QString>
+#include <QToolButton>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -18,6 +19,33 @@
 #include "util/option_table.h"
 
 namespace lchf::widgets {
+
+// The "More options" part of such a form: a hidden form for the advanced rows and the toggle
+// (object name "more_options") that shows and hides it. The caller lays out both.
+struct MoreOptions {
+  QToolButton* toggle = nullptr;
+  QWidget* panel = nullptr;
+  QFormLayout* form = nullptr;
+};
+
+inline MoreOptions makeMoreOptions() {
+  MoreOptions m;
+  m.panel = new QWidget;
+  m.form = new QFormLayout(m.panel);
+  m.form->setContentsMargins(0, 0, 0, 0);
+  m.panel->setVisible(false);
+  m.toggle = new QToolButton;
+  m.toggle->setObjectName("more_options");
+  m.toggle->setText("More options");
+  m.toggle->setCheckable(true);
+  m.toggle->setArrowType(Qt::RightArrow);
+  m.toggle->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  QObject::connect(m.toggle, &QToolButton::toggled, m.toggle, [toggle = m.toggle, panel = m.panel](bool open) {
+    panel->setVisible(open);
+    toggle->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
+  });
+  return m;
+}
 
 template <class Owner>
 class OptionFields {

@@ -10,7 +10,6 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
-#include <QToolButton>
 #include <QVBoxLayout>
 #include <algorithm>
 
@@ -44,32 +43,19 @@ TrainDialog::TrainDialog(const std::vector<int>& object_ids, const QString& defa
 
   auto* form = new QFormLayout;
   form->addRow("Object", object_);
-  auto* more = new QWidget;
-  auto* more_form = new QFormLayout(more);
-  more_form->setContentsMargins(0, 0, 0, 0);
+  const MoreOptions more = makeMoreOptions();
   // Every number and switch of the request, from the core's table (lchf/train_option_table.h).
   fields_ = std::make_unique<OptionFields<detector::TrainRequest>>(detector::trainOptionTable(),
-                                                                   detector::describeTrainOption, form, more_form);
+                                                                   detector::describeTrainOption, form, more.form);
   fields_->show(base_);
   form->addRow("Features", features_);
   form->addRow("Output", out_row);
-  auto* toggle = new QToolButton;
-  toggle->setObjectName("more_options");
-  toggle->setText("More options");
-  toggle->setCheckable(true);
-  toggle->setArrowType(Qt::RightArrow);
-  toggle->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
-  more->setVisible(false);
-  connect(toggle, &QToolButton::toggled, this, [toggle, more](bool open) {
-    more->setVisible(open);
-    toggle->setArrowType(open ? Qt::DownArrow : Qt::RightArrow);
-  });
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
   buttons->button(QDialogButtonBox::Ok)->setText("Train");
   auto* layout = new QVBoxLayout(this);
   layout->addLayout(form);
-  layout->addWidget(toggle);
-  layout->addWidget(more);
+  layout->addWidget(more.toggle);
+  layout->addWidget(more.panel);
   layout->addWidget(error_);
   layout->addWidget(buttons);
   connect(buttons, &QDialogButtonBox::accepted, this, &TrainDialog::accept);
