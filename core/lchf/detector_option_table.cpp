@@ -187,24 +187,21 @@ PoseSearchStageOptions& searchOf(DetectorOptions& o) { return o.search; }
 TurnOptions& turnsOf(DetectorOptions& o) { return o.turns; }
 VerificationOptions& verificationOf(DetectorOptions& o) { return o.verification; }
 ExplainAwayOptions& explainAwayOf(DetectorOptions& o) { return o.explain_away; }
-
-void append(std::vector<DetectorOptionSpec>* to, std::vector<DetectorOptionSpec> rows) {
-  for (DetectorOptionSpec& row : rows) to->push_back(std::move(row));
-}
 }  // namespace
 
 const std::vector<DetectorOptionSpec>& detectorOptionTable() {
   using O = DetectorOptions;
   static const std::vector<DetectorOptionSpec> table = [] {
     std::vector<DetectorOptionSpec> t;
-    append(&t, liftOptions(descentOptionTable(), "descent.", &descentOf));
-    append(&t, liftOptions(latentClassOptionTable(), "latent.", &latentOf));
-    append(&t, liftOptions(localisationOptionTable(), "localisation.", &localisationOf));
-    append(&t, liftOptions(poseSearchStageOptionTable(), "search.", &searchOf));
-    append(&t, liftOptions(turnOptionTable(), "turns.", &turnsOf));
-    append(&t, liftOptions(verificationOptionTable(), "verification.", &verificationOf));
-    append(&t, liftOptions(explainAwayOptionTable(), "explain_away.", &explainAwayOf));
-    append(&t, {
+    liftOptions(descentOptionTable(), "descent.", &descentOf, &t);
+    liftOptions(latentClassOptionTable(), "latent.", &latentOf, &t);
+    liftOptions(localisationOptionTable(), "localisation.", &localisationOf, &t);
+    liftOptions(poseSearchStageOptionTable(), "search.", &searchOf, &t);
+    liftOptions(turnOptionTable(), "turns.", &turnsOf, &t);
+    liftOptions(verificationOptionTable(), "verification.", &verificationOf, &t);
+    liftOptions(explainAwayOptionTable(), "explain_away.", &explainAwayOf, &t);
+    // The members of DetectorOptions itself.
+    t.insert(t.end(), {
         {.member = "icp_refine", .flag = "icp", .label = "ICP refinement",
          .help = "Refine the final hypotheses with ICP (PCL) on the scene points of their occlusion-aware masks",
          .field = &O::icp_refine},

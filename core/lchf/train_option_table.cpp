@@ -80,10 +80,6 @@ ForestOptions& forestOf(TrainRequest& r) { return r.forest; }
 TrainingDataOptions& trainingOf(TrainRequest& r) { return r.training; }
 ViewpointOptions& viewpointsOf(TrainRequest& r) { return r.training.viewpoints; }
 PatchOptions& patchOf(TrainRequest& r) { return r.patch; }
-
-void append(std::vector<OptionSpec<TrainRequest>>* to, std::vector<OptionSpec<TrainRequest>> rows) {
-  for (auto& row : rows) to->push_back(std::move(row));
-}
 }  // namespace
 
 const std::vector<OptionSpec<TrainRequest>>& trainRequestOwnOptionTable() {
@@ -104,10 +100,10 @@ const std::vector<OptionSpec<TrainRequest>>& trainRequestOwnOptionTable() {
 const std::vector<OptionSpec<TrainRequest>>& trainOptionTable() {
   static const std::vector<OptionSpec<TrainRequest>> table = [] {
     std::vector<OptionSpec<TrainRequest>> t = trainRequestOwnOptionTable();
-    append(&t, liftOptions(forestOptionTable(), "forest.", &forestOf));
-    append(&t, liftOptions(viewpointOptionTable(), "training.viewpoints.", &viewpointsOf));
-    append(&t, liftOptions(trainingDataOptionTable(), "training.", &trainingOf));
-    append(&t, liftOptions(patchOptionTable(), "patch.", &patchOf));
+    liftOptions(forestOptionTable(), "forest.", &forestOf, &t);
+    liftOptions(viewpointOptionTable(), "training.viewpoints.", &viewpointsOf, &t);
+    liftOptions(trainingDataOptionTable(), "training.", &trainingOf, &t);
+    liftOptions(patchOptionTable(), "patch.", &patchOf, &t);
     return t;
   }();
   return table;

@@ -114,12 +114,12 @@ std::string validateByTable(const std::vector<OptionSpec<Owner>>& table, const O
   return "";
 }
 
-// `part`'s table as rows of `Owner`'s: the members named "<prefix><member>" (prefix "forest."),
-// reached through `partOf`; flag, label, help and limits as the part declares them.
+// Appends `part`'s table to `owner`'s as rows of `Owner`: the members named "<prefix><member>"
+// (prefix "forest."), reached through `partOf`; flag, label, help and limits as the part
+// declares them.
 template <class Owner, class Part>
-std::vector<OptionSpec<Owner>> liftOptions(const std::vector<OptionSpec<Part>>& part, const std::string& prefix,
-                                           Part& (*partOf)(Owner&)) {
-  std::vector<OptionSpec<Owner>> lifted;
+void liftOptions(const std::vector<OptionSpec<Part>>& part, const std::string& prefix, Part& (*partOf)(Owner&),
+                 std::vector<OptionSpec<Owner>>* owner) {
   for (const OptionSpec<Part>& spec : part) {
     OptionSpec<Owner> row;
     row.member = prefix + spec.member;
@@ -134,9 +134,8 @@ std::vector<OptionSpec<Owner>> liftOptions(const std::vector<OptionSpec<Part>>& 
               [access, partOf](Owner& o) -> T& { return access(partOf(o)); });
         },
         spec.field);
-    lifted.push_back(std::move(row));
+    owner->push_back(std::move(row));
   }
-  return lifted;
 }
 
 }  // namespace lchf
