@@ -293,8 +293,9 @@ class Inference {
       Stopwatch marking;  // rendering what hypotheses explain counts as verification
       bool added = false;
       if (pass == 0) {
-        kept = strongestApart(std::move(found), &found_supports);
+        kept = strongestApart(found, &found_supports);
         supports = std::move(found_supports);
+        marking.lap();  // the suppression is localisation's, as before explaining away was a loop
         if (passes > 0) {
           explained.emplace(*render_mesh_, image_.depth_mm, k_, options_.verification.verify_tolerance_mm);
           for (const Hypothesis& h : kept)
