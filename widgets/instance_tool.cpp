@@ -175,9 +175,9 @@ void InstanceTool::objectsChanged(int select_obj_id) {
 
 void InstanceTool::reset() {
   fits_.clear();
-  clearPicks();
   selected_ = 0;
   objectsChanged();
+  clearPicks();
 }
 
 void InstanceTool::projectChanged() {
@@ -185,7 +185,6 @@ void InstanceTool::projectChanged() {
 }
 
 void InstanceTool::refresh() {
-  if (object_combo_->count() == 0) objectsChanged();
   table_->setRowCount(0);
   for (const auto& [id, instance] : context_.session()->project().instances) {
     const int row = table_->rowCount();
@@ -271,8 +270,7 @@ int InstanceTool::add(int obj_id) {
 
 void InstanceTool::select(int instance_id) {
   selected_ = context_.session()->project().instances.contains(instance_id) ? instance_id : 0;
-  clearPicks();
-  refresh();
+  clearPicks();  // and the table, the picks and the pose fields shown again
 }
 
 void InstanceTool::removeSelected() {
@@ -319,7 +317,7 @@ void InstanceTool::clearPicks() {
   model_picks_.clear();
   scene_picks_.clear();
   image_picks_.clear();
-  if (picks_label_ != nullptr) refresh();
+  refresh();
 }
 
 int InstanceTool::pendingPairs() const {
