@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+
 #include "lchf/train_option_table.h"
 
 namespace lchf::detector {

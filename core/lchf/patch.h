@@ -36,7 +36,7 @@ struct PatchOptions {
   double side_mm = 100.0;          // patch side in mm (the detector sets fraction x object size)
   int gradient_features = 20;      // per patch, on the object's contour
   int normal_features = 20;        // per patch, on the object's body
-  double z_check_mm = 30.0;        // tolerance of the z-check (Eq. 4); <= 0 turns it off
+  double z_check_mm = 30.0;        // tolerance of the z-check (Eq. 4); 0 turns it off (0 to 10,000)
   FeatureSet feature_set = FeatureSet::kRgbD;
   std::string validate() const;
 };
