@@ -56,17 +56,15 @@ struct BlockCells {
   __m256 valid, z, pz, b, g, r;
 };
 
-__attribute__((target("avx2"))) inline BlockCells blockCells(const Eigen::Vector3f* points, size_t n, const Eigen::Vector3f& centre,
-                                                             const Projection& k, const PoseSearchImage& image, bool colour) {
-  // The points are 3 floats each: gathered with a stride of 3.
-  const float* base = points[0].data();
-  const __m256i stride = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+__attribute__((target("avx2"))) inline BlockCells blockCells(const float* xs, const float* ys, const float* zs, size_t n,
+                                                             const Eigen::Vector3f& centre, const Projection& k,
+                                                             const PoseSearchImage& image, bool colour) {
+  // The arrays are padded to whole blocks: the lanes past `n` load zeros and are masked.
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m256 present = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(n)), lanes));
-  const __m256i safe = _mm256_and_si256(stride, _mm256_castps_si256(present));  // no read past the points
-  const __m256 px = _mm256_add_ps(_mm256_i32gather_ps(base, safe, 4), _mm256_set1_ps(centre.x()));
-  const __m256 py = _mm256_add_ps(_mm256_i32gather_ps(base + 1, safe, 4), _mm256_set1_ps(centre.y()));
-  const __m256 pz = _mm256_add_ps(_mm256_i32gather_ps(base + 2, safe, 4), _mm256_set1_ps(centre.z()));
+  const __m256 px = _mm256_add_ps(_mm256_loadu_ps(xs), _mm256_set1_ps(centre.x()));
+  const __m256 py = _mm256_add_ps(_mm256_loadu_ps(ys), _mm256_set1_ps(centre.y()));
+  const __m256 pz = _mm256_add_ps(_mm256_loadu_ps(zs), _mm256_set1_ps(centre.z()));
   const __m256 zero = _mm256_setzero_ps();
   __m256 valid = _mm256_and_ps(present, _mm256_cmp_ps(pz, _mm256_set1_ps(1.0f), _CMP_GT_OQ));
   // As the scalar path: (fx * x) / z + cx. Lanes with z <= 1 may divide by zero: masked.
@@ -92,26 +90,22 @@ __attribute__((target("avx2"))) inline BlockCells blockCells(const Eigen::Vector
   return out;
 }
 
-// surfaceTerm of eight points into `terms`.
-__attribute__((target("avx2"))) void surfaceTermsAvx2(const Eigen::Vector3f* points, const Eigen::Vector3f* chroma, size_t n,
-                                                      const Eigen::Vector3f& centre, const Projection& k,
-                                                      const PoseSearchImage& image, float tolerance, float inv_tol2, float* terms) {
+// surfaceTerm of the eight points from `i` into `terms`.
+__attribute__((target("avx2"))) void surfaceTermsAvx2(const PlacedPoints& p, size_t i, size_t n, const Eigen::Vector3f& centre,
+                                                      const Projection& k, const PoseSearchImage& image, float tolerance,
+                                                      float inv_tol2, float* terms) {
   const bool colour = image.hasColour();
-  const BlockCells c = blockCells(points, n, centre, k, image, colour);
+  const BlockCells c = blockCells(&p.x[i], &p.y[i], &p.z[i], n, centre, k, image, colour);
   const __m256 r = _mm256_sub_ps(c.z, c.pz);
   const __m256 tol = _mm256_set1_ps(tolerance);
   const __m256 behind = _mm256_cmp_ps(r, tol, _CMP_GT_OQ);
   const __m256 on = _mm256_andnot_ps(behind, _mm256_cmp_ps(r, _mm256_sub_ps(_mm256_setzero_ps(), tol), _CMP_GE_OQ));
   __m256 agreement = _mm256_set1_ps(1.0f);
   if (colour) {
-    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i present = _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(n)), lanes);
-    const __m256i safe = _mm256_and_si256(_mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21), present);
-    const float* base = chroma[0].data();
     const __m256 sign = _mm256_set1_ps(-0.0f);
-    const __m256 db = _mm256_andnot_ps(sign, _mm256_sub_ps(c.b, _mm256_i32gather_ps(base, safe, 4)));
-    const __m256 dg = _mm256_andnot_ps(sign, _mm256_sub_ps(c.g, _mm256_i32gather_ps(base + 1, safe, 4)));
-    const __m256 dr = _mm256_andnot_ps(sign, _mm256_sub_ps(c.r, _mm256_i32gather_ps(base + 2, safe, 4)));
+    const __m256 db = _mm256_andnot_ps(sign, _mm256_sub_ps(c.b, _mm256_loadu_ps(&p.b[i])));
+    const __m256 dg = _mm256_andnot_ps(sign, _mm256_sub_ps(c.g, _mm256_loadu_ps(&p.g[i])));
+    const __m256 dr = _mm256_andnot_ps(sign, _mm256_sub_ps(c.r, _mm256_loadu_ps(&p.r[i])));
     const __m256 distance = _mm256_add_ps(_mm256_add_ps(db, dg), dr);
     // std::max(0, x) is x when 0 < x, else 0: max_ps(x, 0) returns its second operand on ties and NaN.
     agreement = _mm256_max_ps(_mm256_sub_ps(_mm256_set1_ps(1.0f), _mm256_div_ps(distance, _mm256_set1_ps(0.15f))),
@@ -123,19 +117,26 @@ __attribute__((target("avx2"))) void surfaceTermsAvx2(const Eigen::Vector3f* poi
   _mm256_storeu_ps(terms, _mm256_and_ps(c.valid, term));
 }
 
-// ringHit of eight points, as a lane mask.
-__attribute__((target("avx2"))) int ringHitsAvx2(const Eigen::Vector3f* points, size_t n, const Eigen::Vector3f& centre,
+// ringHit of the eight ring points from `i`, as a lane mask.
+__attribute__((target("avx2"))) int ringHitsAvx2(const PlacedPoints& p, size_t i, size_t n, const Eigen::Vector3f& centre,
                                                  const Projection& k, const PoseSearchImage& image, float tolerance) {
-  const BlockCells c = blockCells(points, n, centre, k, image, false);
+  const BlockCells c = blockCells(&p.ring_x[i], &p.ring_y[i], &p.ring_z[i], n, centre, k, image, false);
   const __m256 diff = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), _mm256_sub_ps(c.z, c.pz));
   return _mm256_movemask_ps(_mm256_and_ps(c.valid, _mm256_cmp_ps(diff, _mm256_set1_ps(tolerance), _CMP_LE_OQ)));
 }
 
 }  // namespace
 
-double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chroma, size_t count, const Eigen::Vector3f* ring,
-                       size_t ring_count, const Eigen::Vector3f& centre, const PoseSearchImage& image, const Intrinsics& intrinsics,
-                       float tolerance, double beat, bool allow_simd) {
+void PlacedPoints::resize(size_t points, size_t ring) {
+  count = points, ring_count = ring;
+  const size_t padded = (points + kBlock - 1) / kBlock * kBlock, ring_padded = (ring + kBlock - 1) / kBlock * kBlock;
+  for (std::vector<float>* v : {&x, &y, &z, &b, &g, &r}) v->assign(padded, 0.0f);
+  for (std::vector<float>* v : {&ring_x, &ring_y, &ring_z}) v->assign(ring_padded, 0.0f);
+}
+
+double placedAgreement(const PlacedPoints& p, const Eigen::Vector3f& centre, const PoseSearchImage& image,
+                       const Intrinsics& intrinsics, float tolerance, double beat, bool allow_simd) {
+  const size_t count = p.count;
   if (count == 0) return 0.0;
   static const bool has_avx2 = __builtin_cpu_supports("avx2");
   const bool simd = allow_simd && has_avx2;
@@ -147,9 +148,13 @@ double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chr
   for (size_t start = 0; start < count; start += kBlock) {
     const size_t n = std::min(kBlock, count - start);
     if (simd) {
-      surfaceTermsAvx2(turned + start, chroma + start, n, centre, k, image, tolerance, inv_tol2, terms);
+      surfaceTermsAvx2(p, start, n, centre, k, image, tolerance, inv_tol2, terms);
     } else {
-      for (size_t j = 0; j < n; ++j) terms[j] = surfaceTerm(turned[start + j] + centre, chroma[start + j], k, image, tolerance, inv_tol2);
+      for (size_t j = 0; j < n; ++j) {
+        const size_t i = start + j;
+        terms[j] = surfaceTerm(Eigen::Vector3f(p.x[i], p.y[i], p.z[i]) + centre, Eigen::Vector3f(p.b[i], p.g[i], p.r[i]), k,
+                               image, tolerance, inv_tol2);
+      }
     }
     for (size_t j = 0; j < n; ++j) {
       if (sum + static_cast<float>(count - start - j) < needed) return -2.0;
@@ -158,13 +163,16 @@ double placedAgreement(const Eigen::Vector3f* turned, const Eigen::Vector3f* chr
   }
   // The ring: a surface measured right beside the silhouette, at the object's depth, is
   // something the pose leaves unexplained (the cup's handle where the pose has none).
-  for (size_t start = 0; start < ring_count; start += kBlock) {
-    const size_t n = std::min(kBlock, ring_count - start);
+  for (size_t start = 0; start < p.ring_count; start += kBlock) {
+    const size_t n = std::min(kBlock, p.ring_count - start);
     int hits = 0;
     if (simd) {
-      hits = ringHitsAvx2(ring + start, n, centre, k, image, tolerance);
+      hits = ringHitsAvx2(p, start, n, centre, k, image, tolerance);
     } else {
-      for (size_t j = 0; j < n; ++j) hits |= ringHit(ring[start + j] + centre, k, image, tolerance) ? 1 << j : 0;
+      for (size_t j = 0; j < n; ++j) {
+        const size_t i = start + j;
+        hits |= ringHit(Eigen::Vector3f(p.ring_x[i], p.ring_y[i], p.ring_z[i]) + centre, k, image, tolerance) ? 1 << j : 0;
+      }
     }
     for (size_t j = 0; j < n; ++j)
       if (hits & (1 << j)) sum -= kRingWeight;

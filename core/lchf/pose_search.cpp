@@ -56,25 +56,39 @@ std::vector<Candidate> distinct(const PoseSearchTable& table, std::vector<Candid
   return kept;
 }
 
+// The ring points that go with the first `count` surface points (the same share of them).
+size_t ringCount(const PoseSearchTable::View& view, size_t count) {
+  return view.points.empty() ? 0 : std::min(view.ring.size(), view.ring.size() * count / view.points.size());
+}
+
+// The first `count` surface points (with their chromaticities) and their ring points, turned.
+void turnPoints(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation, detail::PlacedPoints* turned) {
+  const size_t ring = ringCount(view, count);
+  turned->resize(count, ring);
+  for (size_t i = 0; i < count; ++i) turned->setPoint(i, rotation * view.points[i], view.chroma[i]);
+  for (size_t i = 0; i < ring; ++i) turned->setRing(i, rotation * view.ring[i]);
+}
+
 // Steepest ascent of the fine score over small turns about the camera axes and shifts along
-// them, at four scales (from half the grid step and 6 degrees, halving).
+// them, at four scales (from half the grid step and 6 degrees, halving). A move is scored only
+// as far as it can still beat the best of its round (placedAgreement's bound), and a shift
+// reuses the points as turned for the round: the same moves win as when every move is scored
+// in full.
 void refine(const PoseSearchTable& table, const PoseSearchImage& image, const Intrinsics& k,
             const PoseSearchOptions& options, Candidate* c) {
   const float tol = static_cast<float>(options.fine_tolerance_mm);
   const float step = static_cast<float>(options.grid_step * table.diameter_mm);
-  size_t count = 0;  // points used: a third of them at the two coarse scales
-  auto score = [&](const Eigen::Matrix3f& r, const Eigen::Vector3f& t) {
-    return poseAgreement(table.views[c->view], count, r, t, image, k, tol);
-  };
+  thread_local detail::PlacedPoints here, turned;  // the round's points; a turned move's
   for (int scale = 0; scale < 4; ++scale) {
     // The points of the view nearest the pose so far (the table's views are ~8 degrees apart,
     // the coarse pass only tried every fourth).
     const Eigen::Matrix3f model_rotation = c->rotation * table.views[c->view].cam_from_model;
     c->view = nearestView(table, model_rotation, c->centre);
     c->rotation = model_rotation * table.views[c->view].cam_from_model.transpose();
-    const size_t points = table.views[c->view].points.size();
-    count = scale < 2 ? points / 3 : points;
-    c->score = score(c->rotation, c->centre);
+    const PoseSearchTable::View& view = table.views[c->view];
+    const size_t count = scale < 2 ? view.points.size() / 3 : view.points.size();  // a third at the two coarse scales
+    turnPoints(view, count, c->rotation, &here);
+    c->score = placedAgreement(here, c->centre, image, k, tol);
     const float shift = 0.5f * step / static_cast<float>(1 << scale);
     const float angle = static_cast<float>(6.0 * M_PI / 180.0) / static_cast<float>(1 << scale);
     for (int round = 0; round < 8; ++round) {
@@ -83,13 +97,19 @@ void refine(const PoseSearchTable& table, const PoseSearchImage& image, const In
         const int axis = move % 3;
         const float sign = (move / 3) % 2 ? -1.0f : 1.0f;
         Candidate next = *c;
-        if (move < 6) next.centre += sign * shift * Eigen::Vector3f::Unit(axis);
-        else next.rotation = Eigen::AngleAxisf(sign * angle, Eigen::Vector3f::Unit(axis)).toRotationMatrix() * c->rotation;
-        next.score = score(next.rotation, next.centre);
+        if (move < 6) {
+          next.centre += sign * shift * Eigen::Vector3f::Unit(axis);
+          next.score = placedAgreement(here, next.centre, image, k, tol, best.score);
+        } else {
+          next.rotation = Eigen::AngleAxisf(sign * angle, Eigen::Vector3f::Unit(axis)).toRotationMatrix() * c->rotation;
+          turnPoints(view, count, next.rotation, &turned);
+          next.score = placedAgreement(turned, next.centre, image, k, tol, best.score);
+        }
         if (next.score > best.score) best = next;
       }
       if (best.score <= c->score) break;
       *c = best;
+      turnPoints(view, count, c->rotation, &here);
     }
   }
   // Keep the rotation orthonormal after the many small products.
@@ -225,31 +245,11 @@ std::shared_ptr<const PoseSearchTable> loadOrBuildPoseSearchTable(const ObjectMo
       [&](const std::filesystem::path& file, const PoseSearchTable& table) { savePoseSearchTable(file, table, key); }));
 }
 
-namespace {
-
-// The ring points that go with the first `count` surface points (the same share of them).
-size_t ringCount(const PoseSearchTable::View& view, size_t count) {
-  return view.points.empty() ? 0 : std::min(view.ring.size(), view.ring.size() * count / view.points.size());
-}
-
-// The first `count` surface points and their ring points, turned (ring after the surface).
-void turnPoints(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation,
-                std::vector<Eigen::Vector3f>* turned) {
-  const size_t ring = ringCount(view, count);
-  turned->resize(count + ring);
-  for (size_t i = 0; i < count; ++i) (*turned)[i] = rotation * view.points[i];
-  for (size_t i = 0; i < ring; ++i) (*turned)[count + i] = rotation * view.ring[i];
-}
-
-}  // namespace
-
 double poseAgreement(const PoseSearchTable::View& view, size_t count, const Eigen::Matrix3f& rotation,
                      const Eigen::Vector3f& centre, const PoseSearchImage& image, const Intrinsics& k, float tolerance) {
-  thread_local std::vector<Eigen::Vector3f> turned;
-  count = std::min(count, view.points.size());
-  turnPoints(view, count, rotation, &turned);
-  return placedAgreement(turned.data(), view.chroma.data(), count, turned.data() + count, ringCount(view, count), centre,
-                         image, k, tolerance);
+  thread_local detail::PlacedPoints turned;
+  turnPoints(view, std::min(count, view.points.size()), rotation, &turned);
+  return placedAgreement(turned, centre, image, k, tolerance);
 }
 
 std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen::Vector3d& peak_centre,
@@ -271,7 +271,7 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
   // Every view and roll is tried at every centre of the grid: screening them at the peak itself
   // and trying the grid only for the best few lost accuracy (docs/detector.md, "Tried and
   // measured"). The centre matters too much to be screened.
-  std::vector<Eigen::Vector3f> points;
+  detail::PlacedPoints points;
   std::vector<double> worst_kept;  // min-heap
   std::vector<Candidate> coarse;  // most poses are dropped: no reserve for all of them (fresh pages are dear)
   for (size_t v = 0; v < std::min(table.views.size(), table.coarse_views); ++v) {
@@ -285,9 +285,7 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const Eigen::Vector3f c = peak + step * Eigen::Vector3f(dx, dy, dz);
-            const double s =
-                placedAgreement(points.data(), view.chroma.data(), count, points.data() + count, ringCount(view, count), c,
-                                image, k, coarse_tol, std::max(best.score, floor));
+            const double s = placedAgreement(points, c, image, k, coarse_tol, std::max(best.score, floor));
             if (s > best.score) best.centre = c, best.score = s;
           }
       if (!(best.score > floor)) continue;

@@ -34,6 +34,15 @@ Modalities testScene() {
   return m;
 }
 
+PlacedPoints placed(const std::vector<Eigen::Vector3f>& points, const std::vector<Eigen::Vector3f>& chroma,
+                    const std::vector<Eigen::Vector3f>& ring, size_t ring_count) {
+  PlacedPoints p;
+  p.resize(points.size(), ring_count);
+  for (size_t i = 0; i < points.size(); ++i) p.setPoint(i, points[i], chroma[i]);
+  for (size_t i = 0; i < ring_count; ++i) p.setRing(i, ring[i]);
+  return p;
+}
+
 }  // namespace
 
 TEST(PlacedAgreement, TheSimdPathGivesTheScalarPathsScoresBitForBit) {
@@ -54,8 +63,9 @@ TEST(PlacedAgreement, TheSimdPathGivesTheScalarPathsScoresBitForBit) {
       const Eigen::Vector3f centre(spread(rng) * (trial % 7 == 0 ? 20.0f : 1.0f), spread(rng), 600.0f + 3.0f * spread(rng));
       const float tolerance = 5.0f + 30.0f * unit(rng);
       const double beat = trial % 3 == 0 ? -2.0 : 0.5 * unit(rng);
-      const double simd = placedAgreement(points.data(), chroma.data(), count, rim.data(), ring, centre, image, kCamera, tolerance, beat, true);
-      const double scalar = placedAgreement(points.data(), chroma.data(), count, rim.data(), ring, centre, image, kCamera, tolerance, beat, false);
+      const PlacedPoints p = placed(points, chroma, rim, ring);
+      const double simd = placedAgreement(p, centre, image, kCamera, tolerance, beat, true);
+      const double scalar = placedAgreement(p, centre, image, kCamera, tolerance, beat, false);
       ASSERT_EQ(simd, scalar) << "trial " << trial;
     }
   }
@@ -66,13 +76,14 @@ TEST(PlacedAgreement, PointsOnTheMeasuredSurfaceScoreOneAndPointsSeenThroughMinu
   flat.depth_mm = cv::Mat(480, 640, CV_32F, cv::Scalar(800.0f));
   const PoseSearchImage image(flat);
   const std::vector<Eigen::Vector3f> on(10, Eigen::Vector3f(0, 0, 0)), chroma(10, Eigen::Vector3f::Zero());
+  const PlacedPoints bare = placed(on, chroma, {}, 0), ringed = placed(on, chroma, on, 4);
   for (bool simd : {true, false}) {
-    EXPECT_EQ(placedAgreement(on.data(), chroma.data(), on.size(), nullptr, 0, {0, 0, 800}, image, kCamera, 10.0f, -2.0, simd), 1.0);
-    EXPECT_EQ(placedAgreement(on.data(), chroma.data(), on.size(), nullptr, 0, {0, 0, 700}, image, kCamera, 10.0f, -2.0, simd), -1.0);
+    EXPECT_EQ(placedAgreement(bare, {0, 0, 800}, image, kCamera, 10.0f, -2.0, simd), 1.0);
+    EXPECT_EQ(placedAgreement(bare, {0, 0, 700}, image, kCamera, 10.0f, -2.0, simd), -1.0);
     // In front of the surface by more than the tolerance: occluded, nothing either way.
-    EXPECT_EQ(placedAgreement(on.data(), chroma.data(), on.size(), nullptr, 0, {0, 0, 900}, image, kCamera, 10.0f, -2.0, simd), 0.0);
+    EXPECT_EQ(placedAgreement(bare, {0, 0, 900}, image, kCamera, 10.0f, -2.0, simd), 0.0);
     // A ring on the surface counts against (0.5 each, per surface point).
-    EXPECT_NEAR(placedAgreement(on.data(), chroma.data(), on.size(), on.data(), 4, {0, 0, 800}, image, kCamera, 10.0f, -2.0, simd), 0.8, 1e-6);
+    EXPECT_NEAR(placedAgreement(ringed, {0, 0, 800}, image, kCamera, 10.0f, -2.0, simd), 0.8, 1e-6);
   }
 }
 
