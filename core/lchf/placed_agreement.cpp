@@ -146,6 +146,11 @@ double placedAgreement(const PlacedPoints& p, const Eigen::Vector3f& centre, con
   float sum = 0.0f;
   float terms[kBlock];
   for (size_t start = 0; start < count; start += kBlock) {
+    // Given up before the block is computed: +1 for every point left can no longer reach
+    // `beat`. (sum + points left never grows, as no term exceeds 1: once it falls short it stays
+    // short, so checking per block gives up on the same placements as checking per point did,
+    // only without computing the block that was then thrown away.)
+    if (sum + static_cast<float>(count - start) < needed) return -2.0;
     const size_t n = std::min(kBlock, count - start);
     if (simd) {
       surfaceTermsAvx2(p, start, n, centre, k, image, tolerance, inv_tol2, terms);
@@ -156,10 +161,7 @@ double placedAgreement(const PlacedPoints& p, const Eigen::Vector3f& centre, con
                                image, tolerance, inv_tol2);
       }
     }
-    for (size_t j = 0; j < n; ++j) {
-      if (sum + static_cast<float>(count - start - j) < needed) return -2.0;
-      if (terms[j] != 0.0f) sum += terms[j];
-    }
+    for (size_t j = 0; j < n; ++j) sum += terms[j];  // one by one, in point order
   }
   // The ring: a surface measured right beside the silhouette, at the object's depth, is
   // something the pose leaves unexplained (the cup's handle where the pose has none).

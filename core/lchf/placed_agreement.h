@@ -33,8 +33,9 @@ struct PlacedPoints {
   void setRing(size_t i, const Eigen::Vector3f& p) { ring_x[i] = p.x(), ring_y[i] = p.y(), ring_z[i] = p.z(); }
 };
 
-// The points placed about `centre`. With `beat` > -1 it gives up (returns -2) once even +1 for
-// every point left could not reach `beat`. `allow_simd` false forces the scalar path (the tests
+// The points placed about `centre`. With `beat` > -1 it gives up (returns -2) before a block
+// of eight points once even +1 for every point left could not reach `beat`; a score below
+// `beat` may also come back as itself (when only the last block fell short). `allow_simd` false forces the scalar path (the tests
 // compare both).
 double placedAgreement(const PlacedPoints& points, const Eigen::Vector3f& centre, const PoseSearchImage& image,
                        const Intrinsics& k, float tolerance, double beat = -2.0, bool allow_simd = true);
