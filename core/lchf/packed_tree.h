@@ -11,20 +11,19 @@ namespace lchf::detector {
 
 class PackedTree {
  public:
-  PackedTree(const Tree& tree, int eighths) : tree_(tree), packed_(tree.nodes.size()) {
-    for (size_t n = 0; n < tree.nodes.size(); ++n)
-      if (!tree.nodes[n].isLeaf()) packed_[n] = PackedTemplate(tree.nodes[n].templ, eighths);
+  PackedTree(const Tree& tree, int eighths) : nodes_(tree.nodes.size()), packed_(tree.nodes.size()) {
+    for (size_t n = 0; n < tree.nodes.size(); ++n) {
+      const Node& node = tree.nodes[n];
+      nodes_[n] = {node.left, node.right, node.leaf, node.tau};
+      if (!node.isLeaf()) packed_[n] = PackedTemplate(node.templ, eighths);
+    }
   }
 
   // The index of the leaf (into Tree::leaves) the patch centred at `centre` reaches.
-  int leafOf(const PatchProbe& probe, cv::Point centre) const {
-    int n = 0;
-    while (!tree_.nodes[n].isLeaf()) n = probe.exceeds(packed_[n], centre, tree_.nodes[n].tau) ? tree_.nodes[n].right : tree_.nodes[n].left;
-    return tree_.nodes[n].leaf;
-  }
+  int leafOf(const PatchProbe& probe, cv::Point centre) const { return probe.leafOf(nodes_.data(), packed_.data(), centre); }
 
  private:
-  const Tree& tree_;
+  std::vector<PackedNode> nodes_;
   std::vector<PackedTemplate> packed_;
 };
 

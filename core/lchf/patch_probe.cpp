@@ -146,30 +146,68 @@ __attribute__((target("avx2"))) static inline float responseBlockAvx2(const Pack
   return _mm_cvtss_f32(s4);
 }
 
-// The running sum used for the early exits is added in a different order than feature order
-// (error ~1e-5, far inside the 1e-4 x n margin); an undecided patch is summed again in feature
-// order.
-__attribute__((target("avx2"))) bool PatchProbe::exceedsAvx2(const PackedTemplate& t, cv::Point centre, float zc,
-                                                               float tau) const {
+// Every response is 0, 1/4 or 1, so every partial sum of at most 128 of them is exact in float:
+// the running sum over blocks is the sum in feature order, bit for bit, and an undecided patch
+// needs no second pass. The early exits are patchSimilarityExceeds's (sum / n against tau
+// +- 1e-4, as sums).
+struct DecisionConstants {
+  __m256 sx, sy, zcv, tol;
+  __m256i cx, cy;
+};
+
+__attribute__((target("avx2"))) static inline bool decideAvx2(const PackedTemplate& t, float tau, const DecisionConstants& d,
+                                                              bool check_depth, int cols, int rows, const float* cell_floats,
+                                                              const int* cell_words) {
   const int n = t.count;
   const float nf = static_cast<float>(n);
   const float above = (tau + 1e-4f) * nf, below = (tau - 1e-4f) * nf;
-  const __m256 sx = _mm256_set1_ps(fx_ / zc), sy = _mm256_set1_ps(fy_ / zc);
-  const __m256i cx = _mm256_set1_epi32(centre.x), cy = _mm256_set1_epi32(centre.y);
-  const __m256 zcv = _mm256_set1_ps(zc), tol = _mm256_set1_ps(tolerance_);
-  const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
-  const int* cell_words = reinterpret_cast<const int*>(cells_.data());
-  alignas(32) float responses[128];  // PatchOptions allows 63 + 63 features
+  alignas(32) float responses[kBlock];
   float sum = 0.0f;
   for (int i = 0; i < n; i += kBlock) {
-    sum += responseBlockAvx2(t, i, sx, sy, cx, cy, zcv, tol, tolerance_ > 0.0f, cols_, rows_, cell_floats, cell_words, &responses[i]);
+    sum += responseBlockAvx2(t, i, d.sx, d.sy, d.cx, d.cy, d.zcv, d.tol, check_depth, cols, rows, cell_floats, cell_words, responses);
     const int remaining = std::max(0, n - i - kBlock);
     if (sum > above) return true;
     if (sum + static_cast<float>(remaining) < below) return false;
   }
-  float ordered = 0.0f;
-  for (int i = 0; i < n; ++i) ordered += responses[i];
-  return ordered / nf > tau;
+  return sum / nf > tau;
+}
+
+__attribute__((target("avx2"))) static inline DecisionConstants decisionConstants(cv::Point centre, float zc, float fx, float fy,
+                                                                                  float tolerance) {
+  return {_mm256_set1_ps(fx / zc), _mm256_set1_ps(fy / zc), _mm256_set1_ps(zc), _mm256_set1_ps(tolerance),
+          _mm256_set1_epi32(centre.x), _mm256_set1_epi32(centre.y)};
+}
+
+__attribute__((target("avx2"))) bool PatchProbe::exceedsAvx2(const PackedTemplate& t, cv::Point centre, float zc,
+                                                               float tau) const {
+  return decideAvx2(t, tau, decisionConstants(centre, zc, fx_, fy_, tolerance_), tolerance_ > 0.0f, cols_, rows_,
+                    reinterpret_cast<const float*>(cells_.data()), reinterpret_cast<const int*>(cells_.data()));
+}
+
+// The whole descent in one AVX2 function: the patch's constants are set once, and no call (nor
+// the switch out of AVX state that each call made) separates one node's test from the next.
+__attribute__((target("avx2"))) int PatchProbe::leafOfAvx2(const PackedNode* nodes, const PackedTemplate* templates,
+                                                           cv::Point centre, float zc) const {
+  const DecisionConstants d = decisionConstants(centre, zc, fx_, fy_, tolerance_);
+  const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
+  const int* cell_words = reinterpret_cast<const int*>(cells_.data());
+  const bool check_depth = tolerance_ > 0.0f;
+  int n = 0;
+  while (nodes[n].leaf < 0) {
+    const PackedTemplate& t = templates[n];
+    const bool right = t.count == 0 ? 0.0f > nodes[n].tau
+                                    : decideAvx2(t, nodes[n].tau, d, check_depth, cols_, rows_, cell_floats, cell_words);
+    n = right ? nodes[n].right : nodes[n].left;
+  }
+  return nodes[n].leaf;
+}
+
+int PatchProbe::leafOf(const PackedNode* nodes, const PackedTemplate* templates, cv::Point centre) const {
+  const float zc = cells_.empty() ? 0.0f : cells_[static_cast<size_t>(centre.y) * cols_ + centre.x].z;
+  if (simd_ && zc > 0.0f) return leafOfAvx2(nodes, templates, centre, zc);
+  int n = 0;
+  while (nodes[n].leaf < 0) n = exceeds(templates[n], centre, nodes[n].tau) ? nodes[n].right : nodes[n].left;
+  return nodes[n].leaf;
 }
 
 __attribute__((target("avx2"))) float PatchProbe::similarityAvx2(const PackedTemplate& t, cv::Point centre, float zc) const {

@@ -36,11 +36,22 @@ struct PackedTemplate {
   PackedTemplate() = default;
 };
 
+// A split node as the descent reads it (lchf/packed_tree.h keeps them beside their templates).
+struct PackedNode {
+  int left = -1, right = -1;
+  int leaf = -1;  // >= 0 at leaves
+  float tau = 0.0f;
+};
+
 class PatchProbe {
  public:
   // `allow_simd` false forces the scalar path (the tests compare both).
   PatchProbe(const Modalities& image, const Intrinsics& intrinsics, const PatchOptions& options, bool allow_simd = true);
   bool exceeds(const PackedTemplate& templ, cv::Point centre, float tau) const;
+  // The leaf index (PackedNode::leaf) a patch centred at `centre` reaches from nodes[0], taking
+  // the same decisions as exceeds() at every node, with the patch's scale worked out once (what
+  // the descent asks of every patch, tree and turn).
+  int leafOf(const PackedNode* nodes, const PackedTemplate* templates, cv::Point centre) const;
   // S(X, T) itself: bit for bit patchSimilarity()'s value for an unturned template (what
   // training evaluates for every patch at every node).
   float similarity(const PackedTemplate& templ, cv::Point centre) const;
@@ -55,6 +66,7 @@ class PatchProbe {
   bool exceedsScalar(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
   float response(const PackedTemplate& templ, size_t i, cv::Point centre, float zc, float sx, float sy) const;
   bool exceedsAvx2(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
+  int leafOfAvx2(const PackedNode* nodes, const PackedTemplate* templates, cv::Point centre, float zc) const;
   float similarityAvx2(const PackedTemplate& templ, cv::Point centre, float zc) const;
 
   std::vector<Cell> cells_;

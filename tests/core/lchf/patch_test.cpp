@@ -1,4 +1,5 @@
 #include "lchf/patch.h"
+#include "lchf/packed_tree.h"
 #include "lchf/patch_probe.h"
 
 #include <gtest/gtest.h>
@@ -167,6 +168,43 @@ TEST(Patch, EarlyExitDecidesLikeTheFullSum) {
     }
   }
   EXPECT_GT(checked, 500);
+}
+
+// A patch's whole descent (PackedTree::leafOf, one AVX2 function for every node) reaches the
+// leaf the reference sums choose at each node: a two-level tree of the cup template at four
+// thresholds, on every fifth pixel, on both paths, turned and not.
+TEST(Patch, TheDescentReachesTheLeafTheReferenceDecisionsChoose) {
+  const CupPatch c = cupPatch();
+  Tree tree;
+  auto split = [&](float tau, int left, int right) {
+    Node n;
+    n.tau = tau, n.left = left, n.right = right, n.templ = c.templ;
+    tree.nodes.push_back(n);
+  };
+  auto leaf = [&](int index) {
+    Node n;
+    n.leaf = index;
+    tree.nodes.push_back(n);
+  };
+  split(0.3f, 1, 2), split(0.1f, 3, 4), split(0.7f, 5, 6);
+  leaf(0), leaf(1), leaf(2), leaf(3);
+  int checked = 0;
+  for (bool simd : {true, false}) {
+    const PatchProbe probe(c.modalities, kCamera, c.options, simd);
+    for (int eighths : {0, 3}) {
+      const PackedTree packed(tree, eighths);
+      const PackedTemplate turned(c.templ, eighths);
+      for (int y = 0; y < c.modalities.depth_mm.rows; y += 5) {
+        for (int x = 0; x < c.modalities.depth_mm.cols; x += 5) {
+          const bool right = probe.exceeds(turned, {x, y}, 0.3f);
+          const int expected = right ? (probe.exceeds(turned, {x, y}, 0.7f) ? 3 : 2) : (probe.exceeds(turned, {x, y}, 0.1f) ? 1 : 0);
+          ASSERT_EQ(packed.leafOf(probe, {x, y}), expected) << x << "," << y << " eighths " << eighths << " simd " << simd;
+          checked += expected > 0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
 }
 
 // The packed probe the descent uses decides exactly as the reference sum, and the similarity
