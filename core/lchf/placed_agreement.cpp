@@ -78,15 +78,27 @@ __attribute__((target("avx2"))) inline BlockCells blockCells(const float* xs, co
   const __m256i cell = _mm256_slli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(v, _mm256_set1_epi32(image.cols())), u), 2);
   const __m256i index = _mm256_and_si256(cell, _mm256_castps_si256(valid));
   const float* cells = &image.row(0)->z;
+  // Plain loads, not gathers (on this machine's CPU, AMD EPYC, loads beat gathers): with colour
+  // each 16-byte cell in one load and the eight cells transposed into z, b, g, r.
+  alignas(32) int at[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(at), index);
   BlockCells out;
-  out.z = _mm256_and_ps(valid, _mm256_i32gather_ps(cells, index, 4));
+  __m256 z;
+  if (colour) {
+    __m128 c0 = _mm_loadu_ps(cells + at[0]), c1 = _mm_loadu_ps(cells + at[1]), c2 = _mm_loadu_ps(cells + at[2]),
+           c3 = _mm_loadu_ps(cells + at[3]), c4 = _mm_loadu_ps(cells + at[4]), c5 = _mm_loadu_ps(cells + at[5]),
+           c6 = _mm_loadu_ps(cells + at[6]), c7 = _mm_loadu_ps(cells + at[7]);
+    _MM_TRANSPOSE4_PS(c0, c1, c2, c3);  // c0: z of cells 0-3, c1: b, c2: g, c3: r
+    _MM_TRANSPOSE4_PS(c4, c5, c6, c7);
+    z = _mm256_set_m128(c4, c0);
+    out.b = _mm256_set_m128(c5, c1), out.g = _mm256_set_m128(c6, c2), out.r = _mm256_set_m128(c7, c3);
+  } else {
+    z = _mm256_setr_ps(cells[at[0]], cells[at[1]], cells[at[2]], cells[at[3]], cells[at[4]], cells[at[5]], cells[at[6]],
+                       cells[at[7]]);
+  }
+  out.z = _mm256_and_ps(valid, z);
   out.valid = _mm256_and_ps(valid, _mm256_cmp_ps(out.z, zero, _CMP_GT_OQ));
   out.pz = pz;
-  if (colour) {
-    out.b = _mm256_i32gather_ps(cells + 1, index, 4);
-    out.g = _mm256_i32gather_ps(cells + 2, index, 4);
-    out.r = _mm256_i32gather_ps(cells + 3, index, 4);
-  }
   return out;
 }
 
