@@ -1,7 +1,7 @@
 #include "lchf/candidate_verification.h"
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +11,20 @@
 #include "render/rasterizer.h"
 
 namespace lchf::detector::detail {
+namespace {
+
+// This thread's render buffer, kept across calls and detections: renderInto clears only what
+// the last render drew, where a fresh 640 x 480 buffer per call cost its page faults and a
+// whole clear each time (several buffers per verification call, dozens per detection).
+// Every user runs inside tbb::this_task_arena::isolate: the scoring calls OpenCV and
+// computeModalities, which run parallel work of their own, and a thread waiting there must not
+// take another candidate of this loop, whose render would overwrite this one's buffer.
+RenderResult& threadRenderBuffer() {
+  thread_local RenderResult buffer;
+  return buffer;
+}
+
+}  // namespace
 
 CandidateVerifier::CandidateVerifier(const ObjectModel& render_mesh, const Modalities& image, const Intrinsics& k,
                                      const ModalityOptions& modalities, double tolerance_mm,
@@ -137,13 +151,16 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
     if (auto it = memo_.verified.find(keys[j]); it != memo_.verified.end()) known[j] = it->second, is_known[j] = 1;
   }
   work_.depth_renders += static_cast<long>(std::count(is_known.begin(), is_known.end(), 0));
-  tbb::enumerable_thread_specific<RenderResult> buffers;
   std::vector<double> bound(jobs.size());
   std::vector<char> scored_now(jobs.size(), 0);  // the whole score rendered in this call
   tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
     PeakCandidates& p = *peaks[jobs[j].first];
     const PeakCandidates::Candidate& c = p.candidates[jobs[j].second];
-    if (!is_known[j]) known[j].depth = depthAgreement(mesh_, poseOf(c.rotation, c.centre), image_.depth_mm, k_, tolerance_mm_, &buffers.local());
+    if (!is_known[j]) {
+      tbb::this_task_arena::isolate([&] {
+        known[j].depth = depthAgreement(mesh_, poseOf(c.rotation, c.centre), image_.depth_mm, k_, tolerance_mm_, &threadRenderBuffer());
+      });
+    }
     bound[j] = known[j].depth.fraction * std::sqrt(static_cast<double>(known[j].depth.explained));
     p.explained[jobs[j].second] = known[j].depth.explained;
     p.depth_fraction[jobs[j].second] = known[j].depth.fraction;
@@ -162,8 +179,10 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
       VerifiedPose& v = known[j];  // this job's own slot: no other thread writes it
       if (v.score < 0.0) {
         const PeakCandidates::Candidate& candidate = p.candidates[c];
-        v.score = verificationScore(mesh_, poseOf(candidate.rotation, candidate.centre), image_, k_, modalities_, tolerance_mm_,
-                                    &buffers.local(), &v.score_explained);
+        tbb::this_task_arena::isolate([&] {
+          v.score = verificationScore(mesh_, poseOf(candidate.rotation, candidate.centre), image_, k_, modalities_, tolerance_mm_,
+                                      &threadRenderBuffer(), &v.score_explained);
+        });
         scored_now[j] = 1;
       }
       p.agreement[c] = v.score;
@@ -205,10 +224,11 @@ size_t CandidateVerifier::chosen(const PeakCandidates& p) {
 }
 
 void CandidateVerifier::scoreSilhouettes(double min_contrast, std::vector<Hypothesis>* hypotheses) const {
-  tbb::enumerable_thread_specific<RenderResult> buffers;
   tbb::parallel_for(size_t(0), hypotheses->size(), [&](size_t n) {
     Hypothesis& h = (*hypotheses)[n];
-    const SilhouetteEvidence e = silhouetteEvidence(mesh_, h.cam_from_model, image_.depth_mm, k_, tolerance_mm_, &buffers.local());
+    SilhouetteEvidence e;
+    tbb::this_task_arena::isolate(
+        [&] { e = silhouetteEvidence(mesh_, h.cam_from_model, image_.depth_mm, k_, tolerance_mm_, &threadRenderBuffer()); });
     h.silhouette_contrast = e.contrast;
     h.explained_share = e.explained;
     const double contrast = e.contrast >= 0.0 ? e.contrast : min_contrast;
