@@ -57,12 +57,9 @@ void mergeNearPeaks(double radius, const std::vector<PeakCandidates*>& peaks) {
   }
 }
 
-void CandidateVerifier::addSearchedPoses(const PoseSearchTable& table, int returned, int rolls, double reuse_within,
+void CandidateVerifier::addSearchedPoses(const PoseSearchTable& table, const PoseSearchOptions& search, double reuse_within,
                                          const std::vector<PeakCandidates*>& peaks) {
   if (!search_image_) search_image_.emplace(image_);
-  PoseSearchOptions search;
-  search.returned = returned;
-  search.rolls = rolls;
   // Each peak centre searched once per detection: explaining away finds the first pass's
   // invalid peaks again.
   std::vector<PeakCandidates*> to_search;

@@ -54,11 +54,11 @@ class CandidateVerifier {
 
   Rigid3d poseOf(const Eigen::Quaternionf& rotation, const Eigen::Vector3d& centre) const;
 
-  // The best `returned` poses of the pose search around each found peak's centre join its
-  // candidates (`rolls` turns about the ray per view in its coarse pass; one search per centre
-  // and detection; a peak within `reuse_within` x diameter of a centre searched in an earlier
-  // call takes that search's poses).
-  void addSearchedPoses(const PoseSearchTable& table, int returned, int rolls, double reuse_within,
+  // The best poses of the pose search around each found peak's centre join its candidates
+  // (`search`: how many, the turns of its coarse pass, the coarse score it needs; one search per
+  // centre and detection; a peak within `reuse_within` x diameter of a centre searched in an
+  // earlier call takes that search's poses).
+  void addSearchedPoses(const PoseSearchTable& table, const PoseSearchOptions& search, double reuse_within,
                         const std::vector<PeakCandidates*>& peaks);
 
   // Early rejection without rendering: of each found peak's new candidates from the votes (not

@@ -380,8 +380,13 @@ class Inference {
       std::vector<PeakCandidates*> places;
       for (Peak& p : peaks) places.push_back(&p);
       mergeNearPeaks(options_.search.merge_peaks_within * forest_.diameter_mm, places);
-      if (search_table_) verifier_->addSearchedPoses(*search_table_, options_.search.pose_search, options_.search.pose_search_rolls,
-                                                      options_.search.reuse_search_within, places);
+      if (search_table_) {
+        PoseSearchOptions search;
+        search.returned = options_.search.pose_search;
+        search.rolls = options_.search.pose_search_rolls;
+        search.min_coarse = options_.search.min_coarse_agreement > 0.0 ? options_.search.min_coarse_agreement : -2.0;
+        verifier_->addSearchedPoses(*search_table_, search, options_.search.reuse_search_within, places);
+      }
       if (search_table_) verifier_->screenVoteCandidates(*search_table_, options_.verification.vote_candidates_rendered, places);
       verifier_->verify(places);
       if (!candidate_turns_.empty()) {

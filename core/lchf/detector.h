@@ -95,6 +95,12 @@ struct PoseSearchStageOptions {
   // turns in steps of 6 degrees and less). 16 takes three quarters of the time of 24 but found
   // a little less and more clutter on real frames (docs/detector.md).
   int pose_search_rolls = 24;
+  // Doing less work: a search whose coarse pass found no pose scoring this much (the point
+  // score of lchf/pose_search.h, in [-1, 1]) is not refined and adds no candidates: the peak
+  // keeps its vote candidates. On the real-like tuning set every search near a true instance
+  // reached 0.21 and 60 % of the others stayed below 0.2; at 0.2 the tuning set's detections
+  // were identical (docs/detector.md). 0 (or less): every search refined.
+  double min_coarse_agreement = 0.2;
   // Doing less work: a peak within `merge_peaks_within` x diameter of a stronger one is
   // verified with it (one pose search and one set of turns for both); off by default, as it
   // lost detections on the real-like set (docs/detector.md). A later explaining-away pass's

@@ -95,6 +95,10 @@ const std::vector<OptionSpec<PoseSearchStageOptions>>& poseSearchStageOptionTabl
        .help = "With the pose search: turns about the viewing ray its coarse pass tries per view (the refinement "
                "then turns in steps of 6 degrees and less)",
        .field = &O::pose_search_rolls, .low = 4, .high = 72, .advanced = true},
+      {.member = "min_coarse_agreement", .flag = "min-coarse-agreement", .label = "Search refines from",
+       .help = "With the pose search: a search whose coarse pass found no pose with this point score (-1 to 1) "
+               "is not refined and adds no candidates (0 or less: every search refined)",
+       .field = &O::min_coarse_agreement, .low = -1, .high = 1, .step = 0.01, .decimals = 2, .advanced = true},
       {.member = "merge_peaks_within", .flag = "merge-peaks-within", .label = "Merge peaks within",
        .help = "With verification: a peak whose centre lies within this fraction of the diameter of a stronger "
                "one's is verified with it (one pose search and one set of turns; 0: off)",

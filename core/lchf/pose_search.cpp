@@ -298,6 +298,11 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
       }
     }
   }
+  // Nothing near the peak looks like the object (most peaks on clutter): no refinement.
+  if (coarse.empty() || std::max_element(coarse.begin(), coarse.end(), [](const Candidate& a, const Candidate& b) {
+                          return a.score < b.score;
+                        })->score < options.min_coarse)
+    return {};
   const float distinct_angle = static_cast<float>(20.0 * M_PI / 180.0);
   std::vector<Candidate> refined = distinct(table, std::move(coarse), options.refined, distinct_angle, step);
   // Every refined candidate goes on to the two fine scales, which score three times the points:

@@ -54,6 +54,7 @@ struct PoseSearchOptions {
   double fine_tolerance_mm = 10.0;
   int refined = 40;            // coarse poses refined
   int returned = 4;            // distinct refined poses returned
+  double min_coarse = -2.0;    // no pose returned when the coarse pass's best scores less
 };
 
 // The image as the search reads it: per pixel the measured depth and its chromaticity

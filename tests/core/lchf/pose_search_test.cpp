@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "eval/pose_error.h"
+#include "lchf/detector.h"
 #include "lchf/verification.h"
 #include "render/rasterizer.h"
 #include "synth/bundled_objects.h"
@@ -140,6 +141,25 @@ TEST(PoseSearch, FindsAnAwkwardPoseFromAPeakOffItsCentre) {
   EXPECT_GT(at_truth.score, 0.9);
   EXPECT_GT(view_points(awkwardRotation()), 0.9);
   EXPECT_LT(view_points(turned), 0.0);
+}
+
+// The search's early rejection (PoseSearchOptions::min_coarse, the detector's
+// search.min_coarse_agreement): a peak on a bare wall, where nothing looks like the cup, is not
+// refined and gives no poses at the detector's default; with the cup there it still gives its
+// poses, whose coarse scores are far above it.
+TEST(PoseSearch, APeakWhereNothingLooksLikeTheObjectIsNotRefined) {
+  const ObjectModel cup = synth::bundledObject(1).model;
+  const auto table = loadOrBuildPoseSearchTable(cup);
+  const Eigen::Vector3d centre(40, 30, 750);
+  const Modalities with_cup = sceneWith(cup, poseAt(cup, awkwardRotation(), centre));
+  Modalities wall_only = with_cup;
+  wall_only.depth_mm = cv::Mat(480, 640, CV_32F, cv::Scalar(centre.z() + 150.0));
+  PoseSearchOptions options;
+  options.min_coarse = DetectorOptions{}.search.min_coarse_agreement;
+  ASSERT_GT(options.min_coarse, 0.0);
+  EXPECT_TRUE(searchPoses(*table, centre, PoseSearchImage(wall_only), kCamera, options).empty());
+  EXPECT_FALSE(searchPoses(*table, centre, PoseSearchImage(wall_only), kCamera).empty());  // without it: refined anyway
+  EXPECT_EQ(searchPoses(*table, centre, PoseSearchImage(with_cup), kCamera, options).size(), 4u);
 }
 
 TEST(PoseSearch, RefinementConvergesFromASmallError) {
