@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace lchf::detector {
@@ -18,21 +19,23 @@ PackedTemplate::PackedTemplate(const PatchTemplate& templ, int eighths) : count(
   const float angle = static_cast<float>(turn * M_PI / 4.0);
   const float c = std::cos(angle), s = std::sin(angle);
   const size_t padded = (templ.features.size() + kBlock - 1) / kBlock * kBlock;
-  dx_mm.assign(padded, 0.0f), dy_mm.assign(padded, 0.0f), dz_mm.assign(padded, 0.0f);
-  lut_offset.assign(padded, 0), byte_shift.assign(padded, 0), bin_bit.assign(padded, 0), neighbour_bits.assign(padded, 0);
-  for (size_t i = 0; i < templ.features.size(); ++i) {
+  blocks.assign(padded * kRows, 0);
+  lut_offset.assign(padded, 0);
+  auto set = [&](int i, Row r, int32_t value) { blocks[(static_cast<size_t>(i / kBlock) * kRows + r) * kBlock + i % kBlock] = value; };
+  auto setf = [&](int i, Row r, float value) { set(i, r, std::bit_cast<int32_t>(value)); };
+  for (int i = 0; i < count; ++i) {
     const PatchFeature& f = templ.features[i];
     const int m = static_cast<int>(f.modality);
     // Image coordinates (x right, y down): turning by +angle takes x towards y, and the
     // gradient and normal directions turn with it.
-    dx_mm[i] = turn == 0 ? f.dx_mm : c * f.dx_mm - s * f.dy_mm;
-    dy_mm[i] = turn == 0 ? f.dy_mm : s * f.dx_mm + c * f.dy_mm;
-    dz_mm[i] = f.dz_mm;
+    setf(i, kDx, turn == 0 ? f.dx_mm : c * f.dx_mm - s * f.dy_mm);
+    setf(i, kDy, turn == 0 ? f.dy_mm : s * f.dx_mm + c * f.dy_mm);
+    setf(i, kDz, f.dz_mm);
     const int bin = (f.bin + (f.modality == Modality::kGradient ? 2 * turn : turn)) % kBins;
     lut_offset[i] = (m * kBins + bin) * 256;
-    byte_shift[i] = 8 * m;
-    bin_bit[i] = 1 << bin;
-    neighbour_bits[i] = (1 << ((bin + 1) % kBins)) | (1 << ((bin + kBins - 1) % kBins));
+    set(i, kByteShift, 8 * m);
+    set(i, kBinBit, 1 << bin);
+    set(i, kNeighbourBits, (1 << ((bin + 1) % kBins)) | (1 << ((bin + kBins - 1) % kBins)));
   }
 }
 
@@ -64,13 +67,14 @@ bool PatchProbe::exceeds(const PackedTemplate& templ, cv::Point centre, float ta
 }
 
 float PatchProbe::response(const PackedTemplate& t, size_t i, cv::Point centre, float zc, float sx, float sy) const {
-  const int x = centre.x + roundToInt(t.dx_mm[i] * sx);
-  const int y = centre.y + roundToInt(t.dy_mm[i] * sy);
+  const int k = static_cast<int>(i);
+  const int x = centre.x + roundToInt(*t.rowf(k, PackedTemplate::kDx) * sx);
+  const int y = centre.y + roundToInt(*t.rowf(k, PackedTemplate::kDy) * sy);
   const bool inside = x >= 0 && y >= 0 && x < cols_ && y < rows_;
   const Cell& c = cells_[inside ? static_cast<size_t>(y) * cols_ + x : 0];
   // Eq. 4: the depth profile must agree.
-  const bool depth_ok = tolerance_ <= 0.0f || (c.z > 0.0f && std::abs((zc - c.z) - t.dz_mm[i]) < tolerance_);
-  return inside && depth_ok ? lut_[t.lut_offset[i] + c.spread[t.byte_shift[i] / 8]] : 0.0f;
+  const bool depth_ok = tolerance_ <= 0.0f || (c.z > 0.0f && std::abs((zc - c.z) - *t.rowf(k, PackedTemplate::kDz)) < tolerance_);
+  return inside && depth_ok ? lut_[t.lut_offset[i] + c.spread[*t.row(k, PackedTemplate::kByteShift) / 8]] : 0.0f;
 }
 
 float PatchProbe::similarity(const PackedTemplate& t, cv::Point centre) const {
@@ -114,8 +118,8 @@ __attribute__((target("avx2"))) static inline float responseBlockAvx2(const Pack
   const __m256i cols = _mm256_set1_epi32(cols_), rows = _mm256_set1_epi32(rows_), minus_one = _mm256_set1_epi32(-1);
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), byte_mask = _mm256_set1_epi32(0xFF);
   const __m256 sign = _mm256_set1_ps(-0.0f), one = _mm256_set1_ps(1.0f), quarter = _mm256_set1_ps(0.25f);
-  const __m256 rx = _mm256_mul_ps(_mm256_loadu_ps(&t.dx_mm[i]), sx);
-  const __m256 ry = _mm256_mul_ps(_mm256_loadu_ps(&t.dy_mm[i]), sy);
+  const __m256 rx = _mm256_mul_ps(_mm256_loadu_ps(t.rowf(i, PackedTemplate::kDx)), sx);
+  const __m256 ry = _mm256_mul_ps(_mm256_loadu_ps(t.rowf(i, PackedTemplate::kDy)), sy);
   const __m256i x = _mm256_add_epi32(cx, _mm256_cvttps_epi32(_mm256_add_ps(rx, _mm256_blendv_ps(minus_half, half, _mm256_cmp_ps(rx, zero, _CMP_GE_OQ)))));
   const __m256i y = _mm256_add_epi32(cy, _mm256_cvttps_epi32(_mm256_add_ps(ry, _mm256_blendv_ps(minus_half, half, _mm256_cmp_ps(ry, zero, _CMP_GE_OQ)))));
   __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(x, minus_one), _mm256_cmpgt_epi32(y, minus_one));
@@ -136,15 +140,15 @@ __attribute__((target("avx2"))) static inline float responseBlockAvx2(const Pack
   const __m256i spread = _mm256_castpd_si256(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))), _MM_SHUFFLE(3, 1, 2, 0)));
   __m256 valid = _mm256_castsi256_ps(inside);
   if (check_depth) {
-    const __m256 diff = _mm256_sub_ps(_mm256_sub_ps(zcv, z), _mm256_loadu_ps(&t.dz_mm[i]));
+    const __m256 diff = _mm256_sub_ps(_mm256_sub_ps(zcv, z), _mm256_loadu_ps(t.rowf(i, PackedTemplate::kDz)));
     const __m256 ok = _mm256_and_ps(_mm256_cmp_ps(z, zero, _CMP_GT_OQ), _mm256_cmp_ps(_mm256_andnot_ps(sign, diff), tol, _CMP_LT_OQ));
     valid = _mm256_and_ps(valid, ok);
   }
-  const __m256i byte = _mm256_and_si256(_mm256_srlv_epi32(spread, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.byte_shift[i]))), byte_mask);
+  const __m256i byte = _mm256_and_si256(_mm256_srlv_epi32(spread, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.row(i, PackedTemplate::kByteShift)))), byte_mask);
   // The table's values by bit tests (one gather fewer than reading the table).
   const __m256i zero_i = _mm256_setzero_si256();
-  const __m256i exact = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.bin_bit[i]))), zero_i);
-  const __m256i near = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(&t.neighbour_bits[i]))), zero_i);
+  const __m256i exact = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.row(i, PackedTemplate::kBinBit)))), zero_i);
+  const __m256i near = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.row(i, PackedTemplate::kNeighbourBits)))), zero_i);
   const __m256 table_value = _mm256_blendv_ps(_mm256_and_ps(_mm256_castsi256_ps(near), quarter), one, _mm256_castsi256_ps(exact));
   const __m256 response = _mm256_and_ps(valid, table_value);
   _mm256_storeu_ps(out, response);

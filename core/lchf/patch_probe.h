@@ -21,13 +21,20 @@
 namespace lchf::detector {
 
 struct PackedTemplate {
-  int count = 0;                      // features; the arrays are padded to a multiple of 8
-  std::vector<float> dx_mm, dy_mm, dz_mm;
-  std::vector<int32_t> lut_offset;    // (modality x kBins + bin) x 256 into the response table
-  std::vector<int32_t> byte_shift;    // 8 x modality: which spread byte of the cell
-  // The response table's rule without the table: 1 when the spread byte holds the feature's
-  // bin, 0.25 when it holds a neighbouring bin (circular), else 0.
-  std::vector<int32_t> bin_bit, neighbour_bits;
+  int count = 0;  // features; padded to a multiple of 8
+  // Per block of 8 features, one row of 8 lanes per field, the blocks one after another in one
+  // allocation: a node's test reads its template in one sweep of memory (one vector per field
+  // spread a template over six places of the heap).
+  //   kDx, kDy, kDz: offsets in mm (float bits); kByteShift: 8 x modality, which spread byte
+  //   of the cell; kBinBit, kNeighbourBits: the response table's rule without the table, 1
+  //   when the spread byte holds the feature's bin, 0.25 when it holds a neighbouring bin
+  //   (circular), else 0.
+  enum Row { kDx, kDy, kDz, kByteShift, kBinBit, kNeighbourBits, kRows };
+  std::vector<int32_t> blocks;     // [block][row][lane]
+  std::vector<int32_t> lut_offset;  // (modality x kBins + bin) x 256 into the response table (scalar path)
+  // Feature i's entry of a row; from a multiple of 8, the block's row of 8 lanes.
+  const int32_t* row(int i, Row r) const { return blocks.data() + (static_cast<size_t>(i / 8) * kRows + r) * 8 + i % 8; }
+  const float* rowf(int i, Row r) const { return reinterpret_cast<const float*>(row(i, r)); }
   // `eighths` turns the template in the image plane by eighths x 45 degrees: offsets rotated,
   // gradient bins shifted by 2 per eighth (8 bins over 180 degrees) and normal bins by 1 (8
   // azimuths over 360 degrees), so the turned template is exactly the template of the turned
