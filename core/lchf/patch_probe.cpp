@@ -10,7 +10,7 @@ namespace lchf::detector {
 
 namespace {
 
-constexpr int kBlock = 8;
+constexpr int kBlock = PackedTemplate::kLanes;
 
 }  // namespace
 
@@ -21,7 +21,7 @@ PackedTemplate::PackedTemplate(const PatchTemplate& templ, int eighths) : count(
   const size_t padded = (templ.features.size() + kBlock - 1) / kBlock * kBlock;
   blocks.assign(padded * kRows, 0);
   lut_offset.assign(padded, 0);
-  auto set = [&](int i, Row r, int32_t value) { blocks[(static_cast<size_t>(i / kBlock) * kRows + r) * kBlock + i % kBlock] = value; };
+  auto set = [&](int i, Row r, int32_t value) { *row(i, r) = value; };
   auto setf = [&](int i, Row r, float value) { set(i, r, std::bit_cast<int32_t>(value)); };
   for (int i = 0; i < count; ++i) {
     const PatchFeature& f = templ.features[i];
@@ -106,13 +106,27 @@ bool PatchProbe::exceedsScalar(const PackedTemplate& t, cv::Point centre, float 
   return sum / nf > tau;
 }
 
+// A patch's constants of the AVX2 path: its scale (fx / zc, fy / zc), centre depth, the z-check
+// tolerance and its centre pixel, set once per patch.
+struct DecisionConstants {
+  __m256 sx, sy, zcv, tol;
+  __m256i cx, cy;
+};
+
+__attribute__((target("avx2"))) static inline DecisionConstants decisionConstants(cv::Point centre, float zc, float fx, float fy,
+                                                                                  float tolerance) {
+  return {_mm256_set1_ps(fx / zc), _mm256_set1_ps(fy / zc), _mm256_set1_ps(zc), _mm256_set1_ps(tolerance),
+          _mm256_set1_epi32(centre.x), _mm256_set1_epi32(centre.y)};
+}
+
 // Eight features at a time: offsets scaled and rounded exactly as the scalar path (separate
 // multiply and add, no fused multiply-add), the cells gathered, the responses by bit tests.
 // Writes the responses of features [i, i + 8) to `out` and returns their sum.
-__attribute__((target("avx2"))) static inline float responseBlockAvx2(const PackedTemplate& t, int i, const __m256 sx,
-                                                                      const __m256 sy, const __m256i cx, const __m256i cy,
-                                                                      const __m256 zcv, const __m256 tol, bool check_depth,
-                                                                      int cols_, int rows_, const float* cell_floats, float* out) {
+__attribute__((target("avx2"))) static inline float responseBlockAvx2(const PackedTemplate& t, int i, const DecisionConstants& d,
+                                                                      bool check_depth, int cols_, int rows_, const float* cell_floats,
+                                                                      float* out) {
+  const __m256 sx = d.sx, sy = d.sy, zcv = d.zcv, tol = d.tol;
+  const __m256i cx = d.cx, cy = d.cy;
   const int n = t.count;
   const __m256 half = _mm256_set1_ps(0.5f), minus_half = _mm256_set1_ps(-0.5f), zero = _mm256_setzero_ps();
   const __m256i cols = _mm256_set1_epi32(cols_), rows = _mm256_set1_epi32(rows_), minus_one = _mm256_set1_epi32(-1);
@@ -162,11 +176,6 @@ __attribute__((target("avx2"))) static inline float responseBlockAvx2(const Pack
 // the running sum over blocks is the sum in feature order, bit for bit, and an undecided patch
 // needs no second pass. The early exits are patchSimilarityExceeds's (sum / n against tau
 // +- 1e-4, as sums).
-struct DecisionConstants {
-  __m256 sx, sy, zcv, tol;
-  __m256i cx, cy;
-};
-
 __attribute__((target("avx2"))) static inline bool decideAvx2(const PackedTemplate& t, float tau, const DecisionConstants& d,
                                                               bool check_depth, int cols, int rows, const float* cell_floats) {
   const int n = t.count;
@@ -175,18 +184,12 @@ __attribute__((target("avx2"))) static inline bool decideAvx2(const PackedTempla
   alignas(32) float responses[kBlock];
   float sum = 0.0f;
   for (int i = 0; i < n; i += kBlock) {
-    sum += responseBlockAvx2(t, i, d.sx, d.sy, d.cx, d.cy, d.zcv, d.tol, check_depth, cols, rows, cell_floats, responses);
+    sum += responseBlockAvx2(t, i, d, check_depth, cols, rows, cell_floats, responses);
     const int remaining = std::max(0, n - i - kBlock);
     if (sum > above) return true;
     if (sum + static_cast<float>(remaining) < below) return false;
   }
   return sum / nf > tau;
-}
-
-__attribute__((target("avx2"))) static inline DecisionConstants decisionConstants(cv::Point centre, float zc, float fx, float fy,
-                                                                                  float tolerance) {
-  return {_mm256_set1_ps(fx / zc), _mm256_set1_ps(fy / zc), _mm256_set1_ps(zc), _mm256_set1_ps(tolerance),
-          _mm256_set1_epi32(centre.x), _mm256_set1_epi32(centre.y)};
 }
 
 __attribute__((target("avx2"))) bool PatchProbe::exceedsAvx2(const PackedTemplate& t, cv::Point centre, float zc,
@@ -222,13 +225,10 @@ int PatchProbe::leafOf(const PackedNode* nodes, const PackedTemplate* templates,
 
 __attribute__((target("avx2"))) float PatchProbe::similarityAvx2(const PackedTemplate& t, cv::Point centre, float zc) const {
   const int n = t.count;
-  const __m256 sx = _mm256_set1_ps(fx_ / zc), sy = _mm256_set1_ps(fy_ / zc);
-  const __m256i cx = _mm256_set1_epi32(centre.x), cy = _mm256_set1_epi32(centre.y);
-  const __m256 zcv = _mm256_set1_ps(zc), tol = _mm256_set1_ps(tolerance_);
+  const DecisionConstants d = decisionConstants(centre, zc, fx_, fy_, tolerance_);
   const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
   alignas(32) float responses[128];
-  for (int i = 0; i < n; i += kBlock)
-    responseBlockAvx2(t, i, sx, sy, cx, cy, zcv, tol, tolerance_ > 0.0f, cols_, rows_, cell_floats, &responses[i]);
+  for (int i = 0; i < n; i += kBlock) responseBlockAvx2(t, i, d, tolerance_ > 0.0f, cols_, rows_, cell_floats, &responses[i]);
   float sum = 0.0f;  // in feature order, as patchSimilarity adds them
   for (int i = 0; i < n; ++i) sum += responses[i];
   return sum / static_cast<float>(n);

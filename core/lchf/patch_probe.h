@@ -30,10 +30,12 @@ struct PackedTemplate {
   //   when the spread byte holds the feature's bin, 0.25 when it holds a neighbouring bin
   //   (circular), else 0.
   enum Row { kDx, kDy, kDz, kByteShift, kBinBit, kNeighbourBits, kRows };
+  static constexpr int kLanes = 8;
   std::vector<int32_t> blocks;     // [block][row][lane]
   std::vector<int32_t> lut_offset;  // (modality x kBins + bin) x 256 into the response table (scalar path)
   // Feature i's entry of a row; from a multiple of 8, the block's row of 8 lanes.
-  const int32_t* row(int i, Row r) const { return blocks.data() + (static_cast<size_t>(i / 8) * kRows + r) * 8 + i % 8; }
+  const int32_t* row(int i, Row r) const { return blocks.data() + offset(i, r); }
+  int32_t* row(int i, Row r) { return blocks.data() + offset(i, r); }
   const float* rowf(int i, Row r) const { return reinterpret_cast<const float*>(row(i, r)); }
   // `eighths` turns the template in the image plane by eighths x 45 degrees: offsets rotated,
   // gradient bins shifted by 2 per eighth (8 bins over 180 degrees) and normal bins by 1 (8
@@ -41,6 +43,9 @@ struct PackedTemplate {
   // image. What DetectorOptions::descent.in_plane_search evaluates.
   explicit PackedTemplate(const PatchTemplate& templ, int eighths = 0);
   PackedTemplate() = default;
+
+ private:
+  static size_t offset(int i, Row r) { return (static_cast<size_t>(i / kLanes) * kRows + r) * kLanes + i % kLanes; }
 };
 
 // A split node as the descent reads it (lchf/packed_tree.h keeps them beside their templates).
