@@ -108,8 +108,9 @@ void refine(const PoseSearchTable& table, const PoseSearchImage& image, const In
         if (next.score > best.score) best = next;
       }
       if (best.score <= c->score) break;
+      const bool turned_won = best.rotation != c->rotation;  // a shift keeps the round's points
       *c = best;
-      turnPoints(view, count, c->rotation, &here);
+      if (turned_won) turnPoints(view, count, c->rotation, &here);
     }
   }
   // Keep the rotation orthonormal after the many small products.
@@ -298,13 +299,11 @@ std::vector<SearchedPose> searchPoses(const PoseSearchTable& table, const Eigen:
       }
     }
   }
-  // Nothing near the peak looks like the object (most peaks on clutter): no refinement.
-  if (coarse.empty() || std::max_element(coarse.begin(), coarse.end(), [](const Candidate& a, const Candidate& b) {
-                          return a.score < b.score;
-                        })->score < options.min_coarse)
-    return {};
   const float distinct_angle = static_cast<float>(20.0 * M_PI / 180.0);
   std::vector<Candidate> refined = distinct(table, std::move(coarse), options.refined, distinct_angle, step);
+  // Nothing near the peak looks like the object (most peaks on clutter): no refinement. The
+  // best coarse pose is distinct's first.
+  if (refined.empty() || refined.front().score < options.min_coarse) return {};
   // Every refined candidate goes on to the two fine scales, which score three times the points:
   // sending only the best few saved little time and lost poses, among them the awkward cup of
   // PoseSearch.FindsAnAwkwardPoseFromAPeakOffItsCentre (docs/detector.md, "Tried and measured").
