@@ -13,15 +13,18 @@
 namespace lchf::detector::detail {
 namespace {
 
-// This thread's render buffer, kept across calls and detections: renderInto clears only what
-// the last render drew, where a fresh 640 x 480 buffer per call cost its page faults and a
-// whole clear each time (several buffers per verification call, dozens per detection).
-// Every user runs inside tbb::this_task_arena::isolate: the scoring calls OpenCV and
+// Runs `render_and_score` with this thread's render buffer, kept across calls and detections:
+// renderInto clears only what the last render drew, where a fresh 640 x 480 buffer per call
+// cost its page faults and a whole clear each time (several buffers per verification call,
+// dozens per detection). Isolated (tbb::this_task_arena::isolate): the scoring calls OpenCV and
 // computeModalities, which run parallel work of their own, and a thread waiting there must not
-// take another candidate of this loop, whose render would overwrite this one's buffer.
-RenderResult& threadRenderBuffer() {
-  thread_local RenderResult buffer;
-  return buffer;
+// take another candidate of the same loop, whose render would overwrite this one's buffer.
+template <class RenderAndScore>
+auto withRenderBuffer(RenderAndScore&& render_and_score) {
+  return tbb::this_task_arena::isolate([&] {
+    thread_local RenderResult buffer;
+    return render_and_score(&buffer);
+  });
 }
 
 }  // namespace
@@ -154,8 +157,8 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
     PeakCandidates& p = *peaks[jobs[j].first];
     const PeakCandidates::Candidate& c = p.candidates[jobs[j].second];
     if (!is_known[j]) {
-      tbb::this_task_arena::isolate([&] {
-        known[j].depth = depthAgreement(mesh_, poseOf(c.rotation, c.centre), image_.depth_mm, k_, tolerance_mm_, &threadRenderBuffer());
+      known[j].depth = withRenderBuffer([&](RenderResult* buffer) {
+        return depthAgreement(mesh_, poseOf(c.rotation, c.centre), image_.depth_mm, k_, tolerance_mm_, buffer);
       });
     }
     bound[j] = known[j].depth.fraction * std::sqrt(static_cast<double>(known[j].depth.explained));
@@ -176,9 +179,9 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
       VerifiedPose& v = known[j];  // this job's own slot: no other thread writes it
       if (v.score < 0.0) {
         const PeakCandidates::Candidate& candidate = p.candidates[c];
-        tbb::this_task_arena::isolate([&] {
-          v.score = verificationScore(mesh_, poseOf(candidate.rotation, candidate.centre), image_, k_, modalities_, tolerance_mm_,
-                                      &threadRenderBuffer(), &v.score_explained);
+        v.score = withRenderBuffer([&](RenderResult* buffer) {
+          return verificationScore(mesh_, poseOf(candidate.rotation, candidate.centre), image_, k_, modalities_, tolerance_mm_,
+                                   buffer, &v.score_explained);
         });
         scored_now[j] = 1;
       }
@@ -223,9 +226,9 @@ size_t CandidateVerifier::chosen(const PeakCandidates& p) {
 void CandidateVerifier::scoreSilhouettes(double min_contrast, std::vector<Hypothesis>* hypotheses) const {
   tbb::parallel_for(size_t(0), hypotheses->size(), [&](size_t n) {
     Hypothesis& h = (*hypotheses)[n];
-    SilhouetteEvidence e;
-    tbb::this_task_arena::isolate(
-        [&] { e = silhouetteEvidence(mesh_, h.cam_from_model, image_.depth_mm, k_, tolerance_mm_, &threadRenderBuffer()); });
+    const SilhouetteEvidence e = withRenderBuffer([&](RenderResult* buffer) {
+      return silhouetteEvidence(mesh_, h.cam_from_model, image_.depth_mm, k_, tolerance_mm_, buffer);
+    });
     h.silhouette_contrast = e.contrast;
     h.explained_share = e.explained;
     const double contrast = e.contrast >= 0.0 ? e.contrast : min_contrast;
