@@ -386,8 +386,8 @@ class Inference {
         search.rolls = options_.search.pose_search_rolls;
         search.min_coarse = options_.search.min_coarse_agreement > 0.0 ? options_.search.min_coarse_agreement : -2.0;
         verifier_->addSearchedPoses(*search_table_, search, options_.search.reuse_search_within, places);
+        verifier_->screenVoteCandidates(*search_table_, options_.verification.vote_candidates_rendered, places);
       }
-      if (search_table_) verifier_->screenVoteCandidates(*search_table_, options_.verification.vote_candidates_rendered, places);
       verifier_->verify(places);
       if (!candidate_turns_.empty()) {
         // The chosen candidate's turns about the model's near-symmetries; ties keep the
