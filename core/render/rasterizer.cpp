@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -172,6 +173,15 @@ class Rasterizer {
     const float near = static_cast<float>(options_.near_mm) * 0.9999f;
     const float far = static_cast<float>(options_.far_mm);
     const bool record = surface_ != nullptr;
+    // Each row in chunks of up to 64 pixels: first the coverage of every pixel as a bit, with
+    // no branch (the triangles here cover a few pixels of boxes twice as large, and a branch
+    // per pixel on "inside" was mispredicted about every other time: most of the rasteriser's
+    // cost), then only the covered pixels. The edge values are the same sums in the same order
+    // as a per-pixel walk, so the image is the same bit for bit.
+    constexpr int kChunk = 64;
+    double edge0[kChunk], edge1[kChunk], edge2[kChunk];
+    const bool tl0 = top_left[0], tl1 = top_left[1], tl2 = top_left[2];
+    int drawn_y_min = std::numeric_limits<int>::max(), drawn_y_max = -1;
     for (int y = y0; y <= y1; ++y) {
       float* depth_row = out_->depth_mm.ptr<float>(y);
       uint16_t* id_row = out_->instance_id.ptr<uint16_t>(y);
@@ -180,30 +190,44 @@ class Rasterizer {
       double e0 = ea[0] * x0 + eb[0] * y + ec[0];
       double e1 = ea[1] * x0 + eb[1] * y + ec[1];
       double e2 = ea[2] * x0 + eb[2] * y + ec[2];
-      for (int x = x0; x <= x1; ++x, e0 += ea[0], e1 += ea[1], e2 += ea[2]) {
-        const bool inside = (e0 > 0.0 || (e0 == 0.0 && top_left[0])) && (e1 > 0.0 || (e1 == 0.0 && top_left[1])) &&
-                            (e2 > 0.0 || (e2 == 0.0 && top_left[2]));
-        if (!inside) continue;
-        const float l0 = static_cast<float>(e0 * inv_area);
-        const float l1 = static_cast<float>(e1 * inv_area);
-        const float l2 = static_cast<float>(e2 * inv_area);
-        // Perspective-correct: 1/z is affine in screen space.
-        const float iz = l0 * inv_z[0] + l1 * inv_z[1] + l2 * inv_z[2];
-        const float z = 1.0f / iz;
-        const float current = depth_row[x];  // 0 = empty
-        if (z < near || z > far || (current != 0.0f && z >= current)) continue;
-        depth_row[x] = z;
-        id_row[x] = id;
-        x_min_ = std::min(x_min_, x), x_max_ = std::max(x_max_, x);
-        y_min_ = std::min(y_min_, y), y_max_ = std::max(y_max_, y);
-        if (record) {
-          const float w0 = l0 * inv_z[0] * z, w1 = l1 * inv_z[1] * z, w2 = l2 * inv_z[2] * z;
-          const Eigen::Vector3f b = w0 * v[0]->bary + w1 * v[1]->bary + w2 * v[2]->bary;
-          face_row[x] = v[0]->face;
-          bary_row[x] = cv::Vec2f(b.y(), b.z());
+      int row_min = std::numeric_limits<int>::max(), row_max = -1;
+      for (int start = x0; start <= x1; start += kChunk) {
+        const int n = std::min(kChunk, x1 - start + 1);
+        uint64_t covered = 0;
+        for (int i = 0; i < n; ++i, e0 += ea[0], e1 += ea[1], e2 += ea[2]) {
+          edge0[i] = e0, edge1[i] = e1, edge2[i] = e2;
+          const bool inside = ((e0 > 0.0) | ((e0 == 0.0) & tl0)) & ((e1 > 0.0) | ((e1 == 0.0) & tl1)) &
+                              ((e2 > 0.0) | ((e2 == 0.0) & tl2));
+          covered |= static_cast<uint64_t>(inside) << i;
+        }
+        for (; covered != 0; covered &= covered - 1) {
+          const int i = std::countr_zero(covered);
+          const int x = start + i;
+          const float l0 = static_cast<float>(edge0[i] * inv_area);
+          const float l1 = static_cast<float>(edge1[i] * inv_area);
+          const float l2 = static_cast<float>(edge2[i] * inv_area);
+          // Perspective-correct: 1/z is affine in screen space.
+          const float iz = l0 * inv_z[0] + l1 * inv_z[1] + l2 * inv_z[2];
+          const float z = 1.0f / iz;
+          const float current = depth_row[x];  // 0 = empty
+          if (z < near || z > far || (current != 0.0f && z >= current)) continue;
+          depth_row[x] = z;
+          id_row[x] = id;
+          row_min = std::min(row_min, x), row_max = std::max(row_max, x);
+          if (record) {
+            const float w0 = l0 * inv_z[0] * z, w1 = l1 * inv_z[1] * z, w2 = l2 * inv_z[2] * z;
+            const Eigen::Vector3f b = w0 * v[0]->bary + w1 * v[1]->bary + w2 * v[2]->bary;
+            face_row[x] = v[0]->face;
+            bary_row[x] = cv::Vec2f(b.y(), b.z());
+          }
         }
       }
+      if (row_max >= 0) {
+        x_min_ = std::min(x_min_, row_min), x_max_ = std::max(x_max_, row_max);
+        drawn_y_min = std::min(drawn_y_min, y), drawn_y_max = y;
+      }
     }
+    if (drawn_y_max >= 0) y_min_ = std::min(y_min_, drawn_y_min), y_max_ = std::max(y_max_, drawn_y_max);
   }
 
   const Intrinsics& k_;
