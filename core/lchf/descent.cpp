@@ -1,5 +1,7 @@
 #include "lchf/descent.h"
 
+#include <algorithm>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -34,13 +36,20 @@ std::vector<int> descendPatches(const Forest& forest, const Modalities& image, c
   const size_t count = patches.size();
   std::vector<int> leaves(count * turns * trees, 0);
   const PatchProbe probe(image, k, forest.patch);
+  std::vector<cv::Point> centres(count);
+  for (size_t i = 0; i < count; ++i) centres[i] = patches[i].pixel;
   // One tree (and turn) at a time over all patches (in image order): that tree's templates
   // stay in cache while the patches go down it.
   for (int r = 0; r < turns; ++r) {
     for (size_t t = 0; t < trees; ++t) {
       const PackedTree tree(forest.trees[t], r * (8 / turns));
       tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 256), [&](const tbb::blocked_range<size_t>& range) {
-        for (size_t i = range.begin(); i != range.end(); ++i) leaves[(r * count + i) * trees + t] = tree.leafOf(probe, patches[i].pixel);
+        int found[256];
+        for (size_t begin = range.begin(); begin < range.end(); begin += 256) {
+          const size_t n = std::min<size_t>(256, range.end() - begin);
+          tree.leavesOf(probe, &centres[begin], n, found);
+          for (size_t i = 0; i < n; ++i) leaves[(r * count + begin + i) * trees + t] = found[i];
+        }
       });
     }
   }

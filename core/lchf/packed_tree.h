@@ -21,6 +21,10 @@ class PackedTree {
 
   // The index of the leaf (into Tree::leaves) the patch centred at `centre` reaches.
   int leafOf(const PatchProbe& probe, cv::Point centre) const { return probe.leafOf(nodes_.data(), packed_.data(), centre); }
+  // leaves[i] = leafOf(probe, centres[i]), faster (PatchProbe::leavesOf).
+  void leavesOf(const PatchProbe& probe, const cv::Point* centres, size_t count, int* leaves) const {
+    probe.leavesOf(nodes_.data(), packed_.data(), centres, count, leaves);
+  }
 
  private:
   std::vector<PackedNode> nodes_;

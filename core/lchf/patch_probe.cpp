@@ -121,10 +121,9 @@ __attribute__((target("avx2"))) static inline DecisionConstants decisionConstant
 
 // Eight features at a time: offsets scaled and rounded exactly as the scalar path (separate
 // multiply and add, no fused multiply-add), the cells gathered, the responses by bit tests.
-// Writes the responses of features [i, i + 8) to `out` and returns their sum.
-__attribute__((target("avx2"))) static inline float responseBlockAvx2(const PackedTemplate& t, int i, const DecisionConstants& d,
-                                                                      bool check_depth, int cols_, int rows_, const float* cell_floats,
-                                                                      float* out) {
+// The responses of features [i, i + 8) (0 in the padding lanes).
+__attribute__((target("avx2"))) static inline __m256 responsesAvx2(const PackedTemplate& t, int i, const DecisionConstants& d,
+                                                                   bool check_depth, int cols_, int rows_, const float* cell_floats) {
   const __m256 sx = d.sx, sy = d.sy, zcv = d.zcv, tol = d.tol;
   const __m256i cx = d.cx, cy = d.cy;
   const int n = t.count;
@@ -164,12 +163,23 @@ __attribute__((target("avx2"))) static inline float responseBlockAvx2(const Pack
   const __m256i exact = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.row(i, PackedTemplate::kBinBit)))), zero_i);
   const __m256i near = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.row(i, PackedTemplate::kNeighbourBits)))), zero_i);
   const __m256 table_value = _mm256_blendv_ps(_mm256_and_ps(_mm256_castsi256_ps(near), quarter), one, _mm256_castsi256_ps(exact));
-  const __m256 response = _mm256_and_ps(valid, table_value);
-  _mm256_storeu_ps(out, response);
-  __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(response), _mm256_extractf128_ps(response, 1));
+  return _mm256_and_ps(valid, table_value);
+}
+
+__attribute__((target("avx2"))) static inline float laneSumAvx2(__m256 v) {
+  __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
   s4 = _mm_add_ps(s4, _mm_movehl_ps(s4, s4));
   s4 = _mm_add_ss(s4, _mm_shuffle_ps(s4, s4, 1));
   return _mm_cvtss_f32(s4);
+}
+
+// Writes the responses of features [i, i + 8) to `out` and returns their sum.
+__attribute__((target("avx2"))) static inline float responseBlockAvx2(const PackedTemplate& t, int i, const DecisionConstants& d,
+                                                                      bool check_depth, int cols_, int rows_, const float* cell_floats,
+                                                                      float* out) {
+  const __m256 response = responsesAvx2(t, i, d, check_depth, cols_, rows_, cell_floats);
+  _mm256_storeu_ps(out, response);
+  return laneSumAvx2(response);
 }
 
 // Every response is 0, 1/4 or 1, so every partial sum of at most 128 of them is exact in float:
@@ -213,6 +223,54 @@ __attribute__((target("avx2"))) int PatchProbe::leafOfAvx2(const PackedNode* nod
     n = right ? nodes[n].right : nodes[n].left;
   }
   return nodes[n].leaf;
+}
+
+// Several patches down one tree in step, for the descent over a whole image. One patch's
+// descent is a chain: a node's test must end before the next node's template is known, and
+// its outcome (right or left) is a coin toss to the branch predictor. Patches side by side
+// share nothing, so each round takes one node of each: their tests overlap in the CPU, and
+// each test is the whole sum (every block, no early exit) with the child chosen by index, not
+// by a branch. The decisions are leafOf's: the sum is exact in any order (responses 0, 1/4 or
+// 1), and the early exits only ever anticipated the final `sum / n > tau`.
+__attribute__((target("avx2"))) void PatchProbe::leavesOfAvx2(const PackedNode* nodes, const PackedTemplate* templates,
+                                                              const cv::Point* centres, const float* zc, int* leaves) const {
+  const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
+  const bool check_depth = tolerance_ > 0.0f;
+  DecisionConstants d[kInStep];
+  int at[kInStep];
+  for (int k = 0; k < kInStep; ++k) d[k] = decisionConstants(centres[k], zc[k], fx_, fy_, tolerance_), at[k] = 0;
+  for (bool moving = true; moving;) {
+    moving = false;
+    for (int k = 0; k < kInStep; ++k) {
+      const PackedNode& node = nodes[at[k]];
+      if (node.leaf >= 0) continue;
+      moving = true;
+      const PackedTemplate& t = templates[at[k]];
+      __m256 sum = _mm256_setzero_ps();
+      for (int i = 0; i < t.count; i += kBlock) sum = _mm256_add_ps(sum, responsesAvx2(t, i, d[k], check_depth, cols_, rows_, cell_floats));
+      const bool right = t.count == 0 ? 0.0f > node.tau : laneSumAvx2(sum) / static_cast<float>(t.count) > node.tau;
+      at[k] = right ? node.right : node.left;
+    }
+  }
+  for (int k = 0; k < kInStep; ++k) leaves[k] = nodes[at[k]].leaf;
+}
+
+void PatchProbe::leavesOf(const PackedNode* nodes, const PackedTemplate* templates, const cv::Point* centres, size_t count,
+                          int* leaves) const {
+  size_t i = 0;
+  if (simd_) {
+    for (; i + kInStep <= count; i += kInStep) {
+      float zc[kInStep];
+      bool all_deep = true;
+      for (int k = 0; k < kInStep; ++k) {
+        zc[k] = cells_[static_cast<size_t>(centres[i + k].y) * cols_ + centres[i + k].x].z;
+        all_deep = all_deep && zc[k] > 0.0f;
+      }
+      if (!all_deep) break;  // the rest one by one (the descent samples only pixels with depth)
+      leavesOfAvx2(nodes, templates, centres + i, zc, leaves + i);
+    }
+  }
+  for (; i < count; ++i) leaves[i] = leafOf(nodes, templates, centres[i]);
 }
 
 int PatchProbe::leafOf(const PackedNode* nodes, const PackedTemplate* templates, cv::Point centre) const {

@@ -64,6 +64,10 @@ class PatchProbe {
   // the same decisions as exceeds() at every node, with the patch's scale worked out once (what
   // the descent asks of every patch, tree and turn).
   int leafOf(const PackedNode* nodes, const PackedTemplate* templates, cv::Point centre) const;
+  // The leaves of `count` patches, leaves[i] = leafOf(..., centres[i]): several patches go
+  // down in step (faster than one after another; the same decisions).
+  void leavesOf(const PackedNode* nodes, const PackedTemplate* templates, const cv::Point* centres, size_t count,
+                int* leaves) const;
   // S(X, T) itself: bit for bit patchSimilarity()'s value for an unturned template (what
   // training evaluates for every patch at every node).
   float similarity(const PackedTemplate& templ, cv::Point centre) const;
@@ -79,6 +83,9 @@ class PatchProbe {
   float response(const PackedTemplate& templ, size_t i, cv::Point centre, float zc, float sx, float sy) const;
   bool exceedsAvx2(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
   int leafOfAvx2(const PackedNode* nodes, const PackedTemplate* templates, cv::Point centre, float zc) const;
+  static constexpr int kInStep = 4;  // patches descending together in leavesOf
+  void leavesOfAvx2(const PackedNode* nodes, const PackedTemplate* templates, const cv::Point* centres, const float* zc,
+                    int* leaves) const;
   float similarityAvx2(const PackedTemplate& templ, cv::Point centre, float zc) const;
 
   std::vector<Cell> cells_;

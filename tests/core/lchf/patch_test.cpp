@@ -194,14 +194,32 @@ TEST(Patch, TheDescentReachesTheLeafTheReferenceDecisionsChoose) {
     for (int eighths : {0, 3}) {
       const PackedTree packed(tree, eighths);
       const PackedTemplate turned(c.templ, eighths);
+      std::vector<cv::Point> centres;
+      std::vector<int> expected_leaves;
       for (int y = 0; y < c.modalities.depth_mm.rows; y += 5) {
         for (int x = 0; x < c.modalities.depth_mm.cols; x += 5) {
           const bool right = probe.exceeds(turned, {x, y}, 0.3f);
           const int expected = right ? (probe.exceeds(turned, {x, y}, 0.7f) ? 3 : 2) : (probe.exceeds(turned, {x, y}, 0.1f) ? 1 : 0);
           ASSERT_EQ(packed.leafOf(probe, {x, y}), expected) << x << "," << y << " eighths " << eighths << " simd " << simd;
           checked += expected > 0;
+          centres.emplace_back(x, y), expected_leaves.push_back(expected);
         }
       }
+      // The patches in step (the descent's way) reach the same leaves; the grid holds pixels
+      // without depth, which leave the lockstep groups.
+      std::vector<int> leaves(centres.size(), -1);
+      packed.leavesOf(probe, centres.data(), centres.size(), leaves.data());
+      EXPECT_EQ(leaves, expected_leaves) << "eighths " << eighths << " simd " << simd;
+      // and so do only the patches with depth, all in groups.
+      std::vector<cv::Point> deep;
+      std::vector<int> deep_expected;
+      for (size_t i = 0; i < centres.size(); ++i) {
+        if (c.modalities.depth_mm.at<float>(centres[i]) > 0.0f) deep.push_back(centres[i]), deep_expected.push_back(expected_leaves[i]);
+      }
+      ASSERT_GT(deep.size(), 50u);
+      std::vector<int> deep_leaves(deep.size(), -1);
+      packed.leavesOf(probe, deep.data(), deep.size(), deep_leaves.data());
+      EXPECT_EQ(deep_leaves, deep_expected) << "eighths " << eighths << " simd " << simd;
     }
   }
   EXPECT_GT(checked, 100);
