@@ -121,23 +121,25 @@ __attribute__((target("avx2"))) static inline DecisionConstants decisionConstant
 
 // Eight features at a time: offsets scaled and rounded exactly as the scalar path (separate
 // multiply and add, no fused multiply-add), the cells gathered, the responses by bit tests.
-// The responses of features [i, i + 8) (0 in the padding lanes).
-__attribute__((target("avx2"))) static inline __m256 responsesAvx2(const PackedTemplate& t, int i, const DecisionConstants& d,
+// The responses of one block of a template (its rows of 8 lanes from `block`, PackedTemplate's
+// layout), of which the first `lanes_left` lanes hold features (0 in the padding lanes).
+__attribute__((target("avx2"))) static inline __m256 responsesAvx2(const int32_t* block, int lanes_left, const DecisionConstants& d,
                                                                    bool check_depth, int cols_, int rows_, const float* cell_floats) {
+  auto rowf = [&](PackedTemplate::Row r) { return reinterpret_cast<const float*>(block + r * kBlock); };
+  auto rowi = [&](PackedTemplate::Row r) { return reinterpret_cast<const __m256i*>(block + r * kBlock); };
   const __m256 sx = d.sx, sy = d.sy, zcv = d.zcv, tol = d.tol;
   const __m256i cx = d.cx, cy = d.cy;
-  const int n = t.count;
   const __m256 half = _mm256_set1_ps(0.5f), minus_half = _mm256_set1_ps(-0.5f), zero = _mm256_setzero_ps();
   const __m256i cols = _mm256_set1_epi32(cols_), rows = _mm256_set1_epi32(rows_), minus_one = _mm256_set1_epi32(-1);
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), byte_mask = _mm256_set1_epi32(0xFF);
   const __m256 sign = _mm256_set1_ps(-0.0f), one = _mm256_set1_ps(1.0f), quarter = _mm256_set1_ps(0.25f);
-  const __m256 rx = _mm256_mul_ps(_mm256_loadu_ps(t.rowf(i, PackedTemplate::kDx)), sx);
-  const __m256 ry = _mm256_mul_ps(_mm256_loadu_ps(t.rowf(i, PackedTemplate::kDy)), sy);
+  const __m256 rx = _mm256_mul_ps(_mm256_loadu_ps(rowf(PackedTemplate::kDx)), sx);
+  const __m256 ry = _mm256_mul_ps(_mm256_loadu_ps(rowf(PackedTemplate::kDy)), sy);
   const __m256i x = _mm256_add_epi32(cx, _mm256_cvttps_epi32(_mm256_add_ps(rx, _mm256_blendv_ps(minus_half, half, _mm256_cmp_ps(rx, zero, _CMP_GE_OQ)))));
   const __m256i y = _mm256_add_epi32(cy, _mm256_cvttps_epi32(_mm256_add_ps(ry, _mm256_blendv_ps(minus_half, half, _mm256_cmp_ps(ry, zero, _CMP_GE_OQ)))));
   __m256i inside = _mm256_and_si256(_mm256_cmpgt_epi32(x, minus_one), _mm256_cmpgt_epi32(y, minus_one));
   inside = _mm256_and_si256(inside, _mm256_and_si256(_mm256_cmpgt_epi32(cols, x), _mm256_cmpgt_epi32(rows, y)));
-  inside = _mm256_and_si256(inside, _mm256_cmpgt_epi32(_mm256_set1_epi32(n - i), lanes));  // padding lanes
+  inside = _mm256_and_si256(inside, _mm256_cmpgt_epi32(_mm256_set1_epi32(lanes_left), lanes));  // padding lanes
   const __m256i cell = _mm256_and_si256(inside, _mm256_add_epi32(_mm256_mullo_epi32(y, cols), x));
   // Each cell (depth and spread bytes, 8 bytes) read by one 64-bit load, then the depths (even
   // words) and the bytes (odd words) taken apart in lane order: two 32-bit gathers of eight
@@ -153,15 +155,15 @@ __attribute__((target("avx2"))) static inline __m256 responsesAvx2(const PackedT
   const __m256i spread = _mm256_castpd_si256(_mm256_permute4x64_pd(_mm256_castps_pd(_mm256_shuffle_ps(low, high, _MM_SHUFFLE(3, 1, 3, 1))), _MM_SHUFFLE(3, 1, 2, 0)));
   __m256 valid = _mm256_castsi256_ps(inside);
   if (check_depth) {
-    const __m256 diff = _mm256_sub_ps(_mm256_sub_ps(zcv, z), _mm256_loadu_ps(t.rowf(i, PackedTemplate::kDz)));
+    const __m256 diff = _mm256_sub_ps(_mm256_sub_ps(zcv, z), _mm256_loadu_ps(rowf(PackedTemplate::kDz)));
     const __m256 ok = _mm256_and_ps(_mm256_cmp_ps(z, zero, _CMP_GT_OQ), _mm256_cmp_ps(_mm256_andnot_ps(sign, diff), tol, _CMP_LT_OQ));
     valid = _mm256_and_ps(valid, ok);
   }
-  const __m256i byte = _mm256_and_si256(_mm256_srlv_epi32(spread, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.row(i, PackedTemplate::kByteShift)))), byte_mask);
+  const __m256i byte = _mm256_and_si256(_mm256_srlv_epi32(spread, _mm256_loadu_si256(rowi(PackedTemplate::kByteShift))), byte_mask);
   // The table's values by bit tests (one gather fewer than reading the table).
   const __m256i zero_i = _mm256_setzero_si256();
-  const __m256i exact = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.row(i, PackedTemplate::kBinBit)))), zero_i);
-  const __m256i near = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(t.row(i, PackedTemplate::kNeighbourBits)))), zero_i);
+  const __m256i exact = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(rowi(PackedTemplate::kBinBit))), zero_i);
+  const __m256i near = _mm256_cmpgt_epi32(_mm256_and_si256(byte, _mm256_loadu_si256(rowi(PackedTemplate::kNeighbourBits))), zero_i);
   const __m256 table_value = _mm256_blendv_ps(_mm256_and_ps(_mm256_castsi256_ps(near), quarter), one, _mm256_castsi256_ps(exact));
   return _mm256_and_ps(valid, table_value);
 }
@@ -177,7 +179,7 @@ __attribute__((target("avx2"))) static inline float laneSumAvx2(__m256 v) {
 __attribute__((target("avx2"))) static inline float responseBlockAvx2(const PackedTemplate& t, int i, const DecisionConstants& d,
                                                                       bool check_depth, int cols_, int rows_, const float* cell_floats,
                                                                       float* out) {
-  const __m256 response = responsesAvx2(t, i, d, check_depth, cols_, rows_, cell_floats);
+  const __m256 response = responsesAvx2(t.row(i, PackedTemplate::kDx), t.count - i, d, check_depth, cols_, rows_, cell_floats);
   _mm256_storeu_ps(out, response);
   return laneSumAvx2(response);
 }
@@ -232,7 +234,7 @@ __attribute__((target("avx2"))) int PatchProbe::leafOfAvx2(const PackedNode* nod
 // each test is the whole sum (every block, no early exit) with the child chosen by index, not
 // by a branch. The decisions are leafOf's: the sum is exact in any order (responses 0, 1/4 or
 // 1), and the early exits only ever anticipated the final `sum / n > tau`.
-__attribute__((target("avx2"))) void PatchProbe::leavesOfAvx2(const PackedNode* nodes, const PackedTemplate* templates,
+__attribute__((target("avx2"))) void PatchProbe::leavesOfAvx2(const PackedNode* nodes, const int32_t* blocks,
                                                               const cv::Point* centres, const float* zc, int* leaves) const {
   const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
   const bool check_depth = tolerance_ > 0.0f;
@@ -245,18 +247,20 @@ __attribute__((target("avx2"))) void PatchProbe::leavesOfAvx2(const PackedNode* 
       const PackedNode& node = nodes[at[k]];
       if (node.leaf >= 0) continue;
       moving = true;
-      const PackedTemplate& t = templates[at[k]];
+      // The node's template where the node says (one load fewer than through a PackedTemplate).
+      const int32_t* block = blocks + node.blocks_offset;
       __m256 sum = _mm256_setzero_ps();
-      for (int i = 0; i < t.count; i += kBlock) sum = _mm256_add_ps(sum, responsesAvx2(t, i, d[k], check_depth, cols_, rows_, cell_floats));
-      const bool right = t.count == 0 ? 0.0f > node.tau : laneSumAvx2(sum) / static_cast<float>(t.count) > node.tau;
+      for (int i = 0; i < node.count; i += kBlock, block += PackedTemplate::kRows * kBlock)
+        sum = _mm256_add_ps(sum, responsesAvx2(block, node.count - i, d[k], check_depth, cols_, rows_, cell_floats));
+      const bool right = node.count == 0 ? 0.0f > node.tau : laneSumAvx2(sum) / static_cast<float>(node.count) > node.tau;
       at[k] = right ? node.right : node.left;
     }
   }
   for (int k = 0; k < kInStep; ++k) leaves[k] = nodes[at[k]].leaf;
 }
 
-void PatchProbe::leavesOf(const PackedNode* nodes, const PackedTemplate* templates, const cv::Point* centres, size_t count,
-                          int* leaves) const {
+void PatchProbe::leavesOf(const PackedNode* nodes, const PackedTemplate* templates, const int32_t* blocks,
+                          const cv::Point* centres, size_t count, int* leaves) const {
   size_t i = 0;
   if (simd_) {
     for (; i + kInStep <= count; i += kInStep) {
@@ -267,7 +271,7 @@ void PatchProbe::leavesOf(const PackedNode* nodes, const PackedTemplate* templat
         all_deep = all_deep && zc[k] > 0.0f;
       }
       if (!all_deep) break;  // the rest one by one (the descent samples only pixels with depth)
-      leavesOfAvx2(nodes, templates, centres + i, zc, leaves + i);
+      leavesOfAvx2(nodes, blocks, centres + i, zc, leaves + i);
     }
   }
   for (; i < count; ++i) leaves[i] = leafOf(nodes, templates, centres[i]);

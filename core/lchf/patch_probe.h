@@ -53,6 +53,8 @@ struct PackedNode {
   int left = -1, right = -1;
   int leaf = -1;  // >= 0 at leaves
   float tau = 0.0f;
+  int count = 0;          // the template's features
+  int blocks_offset = 0;  // where its blocks start in the tree's array of all blocks (PatchProbe::leavesOf)
 };
 
 class PatchProbe {
@@ -65,9 +67,10 @@ class PatchProbe {
   // the descent asks of every patch, tree and turn).
   int leafOf(const PackedNode* nodes, const PackedTemplate* templates, cv::Point centre) const;
   // The leaves of `count` patches, leaves[i] = leafOf(..., centres[i]): several patches go
-  // down in step (faster than one after another; the same decisions).
-  void leavesOf(const PackedNode* nodes, const PackedTemplate* templates, const cv::Point* centres, size_t count,
-                int* leaves) const;
+  // down in step (faster than one after another; the same decisions). `blocks` holds every
+  // template's blocks one after another, node n's from nodes[n].blocks_offset (PackedTree).
+  void leavesOf(const PackedNode* nodes, const PackedTemplate* templates, const int32_t* blocks, const cv::Point* centres,
+                size_t count, int* leaves) const;
   // S(X, T) itself: bit for bit patchSimilarity()'s value for an unturned template (what
   // training evaluates for every patch at every node).
   float similarity(const PackedTemplate& templ, cv::Point centre) const;
@@ -84,7 +87,7 @@ class PatchProbe {
   bool exceedsAvx2(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
   int leafOfAvx2(const PackedNode* nodes, const PackedTemplate* templates, cv::Point centre, float zc) const;
   static constexpr int kInStep = 4;  // patches descending together in leavesOf
-  void leavesOfAvx2(const PackedNode* nodes, const PackedTemplate* templates, const cv::Point* centres, const float* zc,
+  void leavesOfAvx2(const PackedNode* nodes, const int32_t* blocks, const cv::Point* centres, const float* zc,
                     int* leaves) const;
   float similarityAvx2(const PackedTemplate& templ, cv::Point centre, float zc) const;
 
