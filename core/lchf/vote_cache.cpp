@@ -27,47 +27,46 @@ void cacheVotes(const VoteSources& s, VoteCache* cache) {
   const int cols = s.image.width, rows = s.image.height;  // Intrinsics may not know the size
   cache->votes.resize(trees), cache->row_starts.resize(trees), cache->weights.resize(trees);
   tbb::parallel_for(size_t(0), trees, [&](size_t t) {
-    // Two passes over the same votes, both computing them: the first counts each group's
-    // votes, the second writes each vote into its group's place (a counting sort without a
-    // second copy of the votes, which are tens of MB with the in-plane search).
+    // One pass computes every vote into the thread's scratch list (kept across trees and
+    // detections, so its pages are touched once per process) and counts each group's votes;
+    // the votes are then copied into their group's place (a counting sort). Computing them
+    // twice instead, once to count and once to place, saved the scratch list (about 10 MB per
+    // tree with the in-plane search, per thread) but took longer.
     const int buckets = turns * rows;
-    auto bucketOf = [&](size_t v, int pixel) { return static_cast<int>(v / count) * rows + pixel / cols; };
+    auto bucketOf = [&](const Vote& c) { return static_cast<int>(static_cast<size_t>(c.patch) / count) * rows + c.pixel / cols; };
     std::vector<int>& starts = cache->row_starts[t];
     starts.assign(buckets + 1, 0);
-    auto forEachVote = [&](auto&& take) {
-      for (size_t v = 0; v < count * turns; ++v) {
-        const TestPatch& p = s.patches[v % count];
-        const Eigen::Quaternionf frame = p.ray * s.turns[v / count];  // the ray frame, turned
-        const int l = s.leaves[v * trees + t];
-        for (const VoteMode& m : s.forest.trees[t].leaves[l].modes) {
-          const Eigen::Vector3f centre = p.point + frame * m.offset_in_ray;
-          if (!(centre.z() > 0.0f)) continue;
-          const float u = static_cast<float>(s.k.fx * centre.x() / centre.z() + s.k.cx);
-          const float w = static_cast<float>(s.k.fy * centre.y() / centre.z() + s.k.cy);
-          const int x = static_cast<int>(std::lround(u)), y = static_cast<int>(std::lround(w));
-          if (x < 0 || y < 0 || x >= cols || y >= rows) continue;
-          take(v, l, m, frame, centre, u, w, y * cols + x);
-        }
+    thread_local std::vector<Vote> computed;
+    computed.clear();
+    const Tree& tree = s.forest.trees[t];
+    for (size_t v = 0; v < count * turns; ++v) {
+      const TestPatch& p = s.patches[v % count];
+      const Eigen::Quaternionf frame = p.ray * s.turns[v / count];  // the ray frame, turned
+      const int l = s.leaves[v * trees + t];
+      const Leaf& leaf = tree.leaves[l];
+      for (const VoteMode& m : leaf.modes) {
+        const Eigen::Vector3f centre = p.point + frame * m.offset_in_ray;
+        if (!(centre.z() > 0.0f)) continue;
+        const float u = static_cast<float>(s.k.fx * centre.x() / centre.z() + s.k.cx);
+        const float w = static_cast<float>(s.k.fy * centre.y() / centre.z() + s.k.cy);
+        const int x = static_cast<int>(std::lround(u)), y = static_cast<int>(std::lround(w));
+        if (x < 0 || y < 0 || x >= cols || y >= rows) continue;
+        Vote& c = computed.emplace_back();
+        c.patch = static_cast<int>(v);
+        c.centre = centre;
+        c.rotation = frame * m.rotation_in_ray;
+        c.u = u, c.v = w;
+        c.pixel = y * cols + x;
+        c.leaf = l;
+        c.mode_weight = m.weight * colourAgreement(s.background_prior, p, leaf);
+        ++starts[bucketOf(c) + 1];
       }
-    };
-    forEachVote([&](size_t v, int, const VoteMode&, const Eigen::Quaternionf&, const Eigen::Vector3f&, float, float, int pixel) {
-      ++starts[bucketOf(v, pixel) + 1];
-    });
+    }
     for (int b = 0; b < buckets; ++b) starts[b + 1] += starts[b];
     std::vector<int> next(starts.begin(), starts.end() - 1);
     std::vector<Vote>& grouped = cache->votes[t];
-    grouped.resize(starts[buckets]);
-    forEachVote([&](size_t v, int l, const VoteMode& m, const Eigen::Quaternionf& frame, const Eigen::Vector3f& centre, float u,
-                    float w, int pixel) {
-      Vote& c = grouped[next[bucketOf(v, pixel)]++];
-      c.patch = static_cast<int>(v);
-      c.centre = centre;
-      c.rotation = frame * m.rotation_in_ray;
-      c.u = u, c.v = w;
-      c.pixel = pixel;
-      c.leaf = l;
-      c.mode_weight = m.weight * colourAgreement(s.background_prior, s.patches[v % count], s.forest.trees[t].leaves[l]);
-    });
+    grouped.resize(computed.size());
+    for (const Vote& c : computed) grouped[next[bucketOf(c)]++] = c;
     cache->weights[t].assign(grouped.size(), 0.0f);
   });
 }
