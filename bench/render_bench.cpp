@@ -53,7 +53,7 @@ double renderAll(const lchf::ObjectModel& mesh, const std::vector<lchf::Rigid3d>
 }
 
 // The detector's verification renders: depth only, of the mesh's coarse copy (render_cell 0.04
-// of the diameter, as DetectorOptions), at 500-1100 mm. Returns the seconds and a checksum of
+// of the diameter, as DetectorOptions), at 700-2000 mm (the LINEMOD frames and the real-like benchmark). Returns the seconds and a checksum of
 // every depth and id pixel, so a change to the rasteriser can be checked bit for bit against
 // the binary before it (same checksum) as well as timed.
 std::pair<double, uint64_t> renderDepthOnly(const lchf::ObjectModel& coarse, const std::vector<lchf::Rigid3d>& views,
@@ -110,7 +110,7 @@ int main() {
   const lchf::ObjectModel coarse = lchf::clusterVertices(mesh, 0.04 * 160.0);
   lchf::ViewpointOptions near_vp;
   near_vp.level = 3;
-  near_vp.radii_mm = {500.0, 800.0, 1100.0};
+  near_vp.radii_mm = {700.0, 1300.0, 2000.0};
   std::vector<lchf::Rigid3d> near_views = lchf::sampleViewpoints(near_vp);
   std::vector<double> depth_only;
   uint64_t checksum = 0;

@@ -151,37 +151,51 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
     if (auto it = memo_.verified.find(keys[j]); it != memo_.verified.end()) known[j] = it->second, is_known[j] = 1;
   }
   work_.depth_renders += static_cast<long>(std::count(is_known.begin(), is_known.end(), 0));
-  std::vector<double> bound(jobs.size());
+  std::vector<std::vector<size_t>> jobs_of(peaks.size());
+  for (size_t j = 0; j < jobs.size(); ++j) jobs_of[jobs[j].first].push_back(j);
   std::vector<char> scored_now(jobs.size(), 0);  // the whole score rendered in this call
-  tbb::parallel_for(size_t(0), jobs.size(), [&](size_t j) {
-    PeakCandidates& p = *peaks[jobs[j].first];
-    const PeakCandidates::Candidate& c = p.candidates[jobs[j].second];
-    if (!is_known[j]) {
-      known[j].depth = withRenderBuffer([&](RenderResult* buffer) {
-        return depthAgreement(mesh_, poseOf(c.rotation, c.centre), image_.depth_mm, k_, tolerance_mm_, buffer);
-      });
-    }
-    bound[j] = known[j].depth.fraction * std::sqrt(static_cast<double>(known[j].depth.explained));
-    p.explained[jobs[j].second] = known[j].depth.explained;
-    p.depth_fraction[jobs[j].second] = known[j].depth.fraction;
-  });
+  // Peak by peak (peaks in parallel, and a peak's renders too), so that a peak's depth renders
+  // can be kept until its scoring: the few candidates scored are shaded from their kept
+  // surface instead of being rasterised a second time (a third of the renders were these
+  // repeats). At most the peaks in progress hold their renders.
   tbb::parallel_for(size_t(0), peaks.size(), [&](size_t n) {
     PeakCandidates& p = *peaks[n];
+    const std::vector<size_t>& mine = jobs_of[n];
+    if (mine.empty()) return;
+    std::vector<KeptSurface> kept(mine.size());
+    std::vector<double> bound(mine.size());
+    tbb::parallel_for(size_t(0), mine.size(), [&](size_t i) {
+      const size_t j = mine[i];
+      const PeakCandidates::Candidate& c = p.candidates[jobs[j].second];
+      if (!is_known[j]) {
+        known[j].depth = withRenderBuffer([&](RenderResult* buffer) {
+          renderKeepingSurface(k_, {{&mesh_, poseOf(c.rotation, c.centre)}}, RenderOptions{}, buffer, &kept[i]);
+          return depthAgreementOf(*buffer, image_.depth_mm, tolerance_mm_);
+        });
+      }
+      bound[i] = known[j].depth.fraction * std::sqrt(static_cast<double>(known[j].depth.explained));
+      p.explained[jobs[j].second] = known[j].depth.explained;
+      p.depth_fraction[jobs[j].second] = known[j].depth.fraction;
+    });
     double best = -1.0;
     for (size_t c = 0; c < first_new[n]; ++c) best = std::max(best, p.agreement[c] * std::sqrt(static_cast<double>(p.explained[c])));
-    std::vector<std::pair<double, size_t>> order;  // (bound, job)
-    for (size_t j = 0; j < jobs.size(); ++j)
-      if (jobs[j].first == n) order.emplace_back(bound[j], j);
+    std::vector<std::pair<double, size_t>> order;  // (bound, the job's place in `mine`)
+    for (size_t i = 0; i < mine.size(); ++i) order.emplace_back(bound[i], i);
     std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    for (const auto& [upper, j] : order) {
+    for (const auto& [upper, i] : order) {
       if (upper < best) break;  // neither this nor any later one can be chosen
+      const size_t j = mine[i];
       const size_t c = jobs[j].second;
       VerifiedPose& v = known[j];  // this job's own slot: no other thread writes it
       if (v.score < 0.0) {
         const PeakCandidates::Candidate& candidate = p.candidates[c];
+        const Rigid3d pose = poseOf(candidate.rotation, candidate.centre);
         v.score = withRenderBuffer([&](RenderResult* buffer) {
-          return verificationScore(mesh_, poseOf(candidate.rotation, candidate.centre), image_, k_, modalities_, tolerance_mm_,
-                                   buffer, &v.score_explained);
+          if (is_known[j]) {  // its depth came from the memo: no render kept
+            return verificationScore(mesh_, pose, image_, k_, modalities_, tolerance_mm_, buffer, &v.score_explained);
+          }
+          shadeKeptSurface(k_, {{&mesh_, pose}}, verificationRenderOptions(), kept[i], buffer);
+          return verificationScoreOf(*buffer, image_, k_, modalities_, tolerance_mm_, &v.score_explained);
         });
         scored_now[j] = 1;
       }

@@ -67,11 +67,12 @@ class CandidateVerifier {
   // about a hundred pixels where a render fills thousands. 0: all stay.
   void screenVoteCandidates(const PoseSearchTable& table, size_t keep, const std::vector<PeakCandidates*>& peaks);
 
-  // Scores every candidate not scored yet, in two phases. First the depth agreement of each (in
-  // parallel): an upper bound of its score. Then per peak (peaks in parallel), the new candidates
-  // from the highest bound down, the whole score only for those whose bound x sqrt(explained)
-  // can still beat the peak's best choice so far; the others cannot be chosen and get -1. The
-  // choice is the same as with every candidate scored.
+  // Scores every candidate not scored yet, peak by peak (peaks in parallel), in two phases. First
+  // the depth agreement of each new candidate (in parallel), an upper bound of its score, its
+  // render kept. Then the new candidates from the highest bound down, the whole score (the kept
+  // render shaded, not rasterised again) only for those whose bound x sqrt(explained) can still
+  // beat the peak's best choice so far; the others cannot be chosen and get -1. The choice is
+  // the same as with every candidate scored.
   void verify(const std::vector<PeakCandidates*>& peaks);
 
   // The chosen candidate of each found peak turned by each of `turns` (model_from_model) joins

@@ -40,8 +40,12 @@ DepthCounts countDepth(const RenderResult& render, const cv::Mat& depth_mm, floa
 DepthAgreement depthAgreement(const ObjectModel& model, const Rigid3d& cam_from_model, const cv::Mat& depth_mm,
                               const Intrinsics& k, double tolerance_mm, RenderResult* buffer) {
   renderInto(k, {{&model, cam_from_model}}, RenderOptions{}, buffer);
-  if (buffer->drawn.area() == 0) return {};
-  const DepthCounts counts = countDepth(*buffer, depth_mm, static_cast<float>(tolerance_mm));
+  return depthAgreementOf(*buffer, depth_mm, tolerance_mm);
+}
+
+DepthAgreement depthAgreementOf(const RenderResult& render, const cv::Mat& depth_mm, double tolerance_mm) {
+  if (render.drawn.area() == 0) return {};
+  const DepthCounts counts = countDepth(render, depth_mm, static_cast<float>(tolerance_mm));
   return {counts.fraction(), counts.inliers};
 }
 
@@ -65,12 +69,20 @@ double colourAgreement(const RenderResult& render, const cv::Mat& colour, const 
   return colour_total > 0 ? static_cast<double>(colour_match) / colour_total : -1.0;
 }
 
+RenderOptions verificationRenderOptions() {
+  RenderOptions options;
+  options.want_colour = true;
+  return options;
+}
+
 double verificationScore(const ObjectModel& model, const Rigid3d& pose, const Modalities& image, const Intrinsics& k,
                          const ModalityOptions& modalities, double tolerance_mm, RenderResult* buffer, long* explained) {
-  RenderResult& render = *buffer;
-  RenderOptions render_options;
-  render_options.want_colour = true;
-  renderInto(k, {{&model, pose}}, render_options, &render);
+  renderInto(k, {{&model, pose}}, verificationRenderOptions(), buffer);
+  return verificationScoreOf(*buffer, image, k, modalities, tolerance_mm, explained);
+}
+
+double verificationScoreOf(const RenderResult& render, const Modalities& image, const Intrinsics& k,
+                           const ModalityOptions& modalities, double tolerance_mm, long* explained) {
   const cv::Rect box = render.drawn;
   if (explained != nullptr) *explained = 0;
   if (box.area() == 0) return 0.0;

@@ -24,6 +24,10 @@ namespace lchf::detector {
 double verificationScore(const ObjectModel& model, const Rigid3d& cam_from_model, const Modalities& image,
                          const Intrinsics& intrinsics, const ModalityOptions& modalities, double tolerance_mm,
                          RenderResult* buffer, long* explained = nullptr);
+// The same from a render of the pose made already with verificationRenderOptions().
+RenderOptions verificationRenderOptions();  // with colour
+double verificationScoreOf(const RenderResult& render, const Modalities& image, const Intrinsics& intrinsics,
+                           const ModalityOptions& modalities, double tolerance_mm, long* explained = nullptr);
 
 // Beyond the paper: how much the pose's silhouette stands out of the measured depth, and how
 // much of the object the depth confirms.
@@ -63,6 +67,8 @@ struct DepthAgreement {
 };
 DepthAgreement depthAgreement(const ObjectModel& model, const Rigid3d& cam_from_model, const cv::Mat& depth_mm,
                               const Intrinsics& intrinsics, double tolerance_mm, RenderResult* buffer);
+// The same from a render of the pose made already (its depth).
+DepthAgreement depthAgreementOf(const RenderResult& render, const cv::Mat& depth_mm, double tolerance_mm);
 
 // Sets to 255 in `mask` (CV_8U, the image's size) the pixels the pose explains: rendered, with
 // a measured depth within `tolerance_mm` of the render's. Returns how many there are and, in

@@ -289,8 +289,11 @@ void shade(const std::vector<RenderInstance>& instances, const RenderOptions& op
 
 }  // namespace
 
-void renderInto(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
-                const RenderOptions& options, RenderResult* out) {
+namespace {
+
+// Readies `out`'s buffers for a render of the options' outputs: reused when they fit, only the
+// previous render's drawn box cleared; the colour filled with the background.
+void prepareOutputs(const Intrinsics& intrinsics, const RenderOptions& options, RenderResult* out) {
   const int h = intrinsics.height, w = intrinsics.width;
   const cv::Rect dirty = out->drawn;
   prepareZeroed(&out->depth_mm, h, w, CV_32F, dirty);
@@ -314,20 +317,71 @@ void renderInto(const Intrinsics& intrinsics, const std::vector<RenderInstance>&
     out->colour.release();
   }
   out->drawn = cv::Rect();
-  const bool record_surface = options.want_normals || options.want_colour;
-  // The surface buffer is scratch: entries outside the drawn pixels are never read, so it is
-  // allocated once per thread and never cleared.
+}
+
+// The surface buffer is scratch: entries outside the drawn pixels are never read, so it is
+// allocated once per thread and never cleared.
+SurfaceBuffer& threadSurface(int rows, int cols) {
   thread_local SurfaceBuffer surface;
-  if (record_surface && (surface.face.rows != h || surface.face.cols != w)) {
-    surface.face.create(h, w, CV_32S);
-    surface.bary.create(h, w, CV_32FC2);
+  if (surface.face.rows != rows || surface.face.cols != cols) {
+    surface.face.create(rows, cols, CV_32S);
+    surface.bary.create(rows, cols, CV_32FC2);
   }
-  Rasterizer rasterizer(intrinsics, options, out, record_surface ? &surface : nullptr);
+  return surface;
+}
+
+void rasterise(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances, const RenderOptions& options,
+               SurfaceBuffer* surface, RenderResult* out) {
+  Rasterizer rasterizer(intrinsics, options, out, surface);
   for (size_t i = 0; i < instances.size(); ++i) {
     if (instances[i].model != nullptr) rasterizer.drawInstance(instances[i], static_cast<uint16_t>(i + 1));
   }
   out->drawn = rasterizer.drawn();
-  if (record_surface) shade(instances, options, surface, out);
+}
+
+}  // namespace
+
+void renderInto(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
+                const RenderOptions& options, RenderResult* out) {
+  prepareOutputs(intrinsics, options, out);
+  const bool record_surface = options.want_normals || options.want_colour;
+  SurfaceBuffer* surface = record_surface ? &threadSurface(intrinsics.height, intrinsics.width) : nullptr;
+  rasterise(intrinsics, instances, options, surface, out);
+  if (record_surface) shade(instances, options, *surface, out);
+}
+
+void renderKeepingSurface(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
+                          const RenderOptions& options, RenderResult* out, KeptSurface* kept) {
+  RenderOptions depth_only = options;
+  depth_only.want_normals = depth_only.want_colour = false;
+  prepareOutputs(intrinsics, depth_only, out);
+  SurfaceBuffer& surface = threadSurface(intrinsics.height, intrinsics.width);
+  rasterise(intrinsics, instances, depth_only, &surface, out);
+  const cv::Rect r = out->drawn;
+  kept->drawn = r;
+  if (r.area() == 0) {
+    kept->depth_mm.release(), kept->instance_id.release(), kept->face.release(), kept->bary.release();
+    return;
+  }
+  out->depth_mm(r).copyTo(kept->depth_mm);
+  out->instance_id(r).copyTo(kept->instance_id);
+  surface.face(r).copyTo(kept->face);
+  surface.bary(r).copyTo(kept->bary);
+}
+
+void shadeKeptSurface(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
+                      const RenderOptions& options, const KeptSurface& kept, RenderResult* out) {
+  prepareOutputs(intrinsics, options, out);
+  const cv::Rect r = kept.drawn & cv::Rect(0, 0, intrinsics.width, intrinsics.height);
+  if (r.area() == 0 || r != kept.drawn) return;  // nothing drawn (or not this camera's render)
+  kept.depth_mm.copyTo(out->depth_mm(r));
+  kept.instance_id.copyTo(out->instance_id(r));
+  out->drawn = r;
+  if (!options.want_normals && !options.want_colour) return;
+  SurfaceBuffer& surface = threadSurface(intrinsics.height, intrinsics.width);
+  kept.face.copyTo(surface.face(r));
+  kept.bary.copyTo(surface.bary(r));
+  shade(instances, options, surface, out);
 }
 
 RenderResult render(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,

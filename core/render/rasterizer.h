@@ -59,6 +59,29 @@ RenderResult render(const Intrinsics& intrinsics, const std::vector<RenderInstan
 void renderInto(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
                 const RenderOptions& options, RenderResult* out);
 
+// A render's surface kept to be shaded later: the drawn box's depth and ids, and which face
+// each pixel shows and where in it. The detector's verification renders the depth of every
+// candidate pose but needs the colour of only the few whose depth agreement can still win;
+// shading a kept surface gives what rendering the pose again with colour would, bit for bit,
+// without rasterising it again.
+struct KeptSurface {
+  cv::Rect drawn;       // in the image; empty when nothing was drawn
+  cv::Mat depth_mm;     // CV_32F, the drawn box
+  cv::Mat instance_id;  // CV_16U
+  cv::Mat face;         // CV_32S: the face in its instance's model
+  cv::Mat bary;         // CV_32FC2: the weights of the face's vertices 1 and 2
+};
+
+// renderInto without normals or colour (whatever `options` asks), keeping the surface in `kept`.
+void renderKeepingSurface(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
+                          const RenderOptions& options, RenderResult* out, KeptSurface* kept);
+
+// What renderInto(intrinsics, instances, options, out) gives, from the surface kept by
+// renderKeepingSurface of the same instances: the depth and ids put back, the normals and
+// colour `options` asks for shaded.
+void shadeKeptSurface(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
+                      const RenderOptions& options, const KeptSurface& kept, RenderResult* out);
+
 // The full (amodal) mask of one instance alone: 255 where its surface projects.
 cv::Mat renderMask(const Intrinsics& intrinsics, const RenderInstance& instance,
                    const RenderOptions& options = {});

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "synth/bundled_objects.h"
 #include "synth/mesh_builder.h"
 #include "test_support.h"
 
@@ -229,6 +230,44 @@ TEST(Rasterizer, ReusedBuffersGiveTheSameImagesAsFreshOnes) {
     EXPECT_EQ(cv::norm(reused.normals, fresh.normals, cv::NORM_INF), 0.0);
     EXPECT_EQ(cv::norm(reused.colour, fresh.colour, cv::NORM_INF), 0.0);
     EXPECT_EQ(reused.drawn, cv::boundingRect(fresh.instance_id > 0));
+  }
+}
+
+// The verification renders a pose's depth keeping its surface and shades it later only if it
+// must: what it gets is renderInto's own render with colour and normals, bit for bit, with
+// other renders in between (the buffers' reuse) and with a pose that draws nothing.
+TEST(Rasterizer, AKeptSurfaceShadesToTheRenderWithColour) {
+  ObjectModel cup = synth::bundledObject(1).model;  // the coffee cup: a handle hides parts of it
+  cup.computeNormalsIfMissing();
+  RenderOptions options;
+  options.want_normals = options.want_colour = true;
+  options.background = {10, 20, 30};
+  std::vector<Rigid3d> poses;
+  for (int i = 0; i < 4; ++i) {
+    poses.emplace_back(Eigen::AngleAxisd(0.7 * i, Eigen::Vector3d(1, 0.3, 0.2).normalized()).toRotationMatrix(),
+                       Eigen::Vector3d(30.0 * (i - 2), -15.0 * i, 450.0 + 150 * i));
+  }
+  poses.emplace_back(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, -500));  // behind the camera
+  std::vector<KeptSurface> kept(poses.size());
+  RenderResult scratch, shaded;
+  long drawn = 0;
+  for (size_t i = 0; i < poses.size(); ++i) {
+    renderKeepingSurface(kCamera, {{&cup, poses[i]}}, options, &scratch, &kept[i]);
+    const RenderResult depth_only = render(kCamera, {{&cup, poses[i]}});
+    EXPECT_EQ(cv::norm(scratch.depth_mm, depth_only.depth_mm, cv::NORM_INF), 0.0) << i;
+    EXPECT_TRUE(scratch.colour.empty() && scratch.normals.empty()) << "renderKeepingSurface renders depth and ids only";
+    drawn += kept[i].drawn.area();
+  }
+  EXPECT_GT(drawn, 4 * 1000);
+  EXPECT_EQ(kept.back().drawn.area(), 0);
+  for (size_t i = poses.size(); i-- > 0;) {  // in another order than rendered
+    shadeKeptSurface(kCamera, {{&cup, poses[i]}}, options, kept[i], &shaded);
+    const RenderResult fresh = render(kCamera, {{&cup, poses[i]}}, options);
+    EXPECT_EQ(shaded.drawn, fresh.drawn) << i;
+    EXPECT_EQ(cv::norm(shaded.depth_mm, fresh.depth_mm, cv::NORM_INF), 0.0) << i;
+    EXPECT_EQ(cv::norm(shaded.instance_id, fresh.instance_id, cv::NORM_INF), 0.0) << i;
+    EXPECT_EQ(cv::norm(shaded.normals, fresh.normals, cv::NORM_INF), 0.0) << i;
+    EXPECT_EQ(cv::norm(shaded.colour, fresh.colour, cv::NORM_INF), 0.0) << i;
   }
 }
 
