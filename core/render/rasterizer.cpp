@@ -246,6 +246,9 @@ class Rasterizer {
 void shade(const std::vector<RenderInstance>& instances, const RenderOptions& options,
            const SurfaceBuffer& surface, RenderResult* out) {
   const Eigen::Vector3f light = options.light_towards.normalized().cast<float>();
+  // Each instance's rotation in float once, not once per pixel.
+  std::vector<Eigen::Matrix3f> rotations(instances.size());
+  for (size_t i = 0; i < instances.size(); ++i) rotations[i] = instances[i].cam_from_model.rotation.cast<float>();
   const cv::Rect r = out->drawn;
   for (int y = r.y; y < r.y + r.height; ++y) {
     const uint16_t* ids = out->instance_id.ptr<uint16_t>(y);
@@ -258,7 +261,7 @@ void shade(const std::vector<RenderInstance>& instances, const RenderOptions& op
       const ObjectModel& model = *inst.model;
       const auto& face = model.faces[faces[x]];
       const float b[3] = {1.0f - barys[x][0] - barys[x][1], barys[x][0], barys[x][1]};
-      const Eigen::Matrix3f rot = inst.cam_from_model.rotation.cast<float>();
+      const Eigen::Matrix3f& rot = rotations[id - 1];
       Eigen::Vector3f n;
       if (options.smooth_normals && model.normals.size() == model.vertices.size()) {
         n = rot * (b[0] * model.normals[face[0]] + b[1] * model.normals[face[1]] + b[2] * model.normals[face[2]]);
