@@ -200,7 +200,7 @@ cv::Mat spread(const cv::Mat& labels, int t) {
 int gradientBinOf(float gx, float gy) { return gradientBinner()(gx, gy); }
 
 Modalities computeModalities(const cv::Mat& bgr, const cv::Mat& depth_mm, const Intrinsics& k,
-                             const ModalityOptions& options) {
+                             const ModalityOptions& options, bool with_spreads) {
   CV_Assert(bgr.type() == CV_8UC3);
   CV_Assert(depth_mm.empty() || (depth_mm.type() == CV_32FC1 && depth_mm.size() == bgr.size()));
   Modalities m;
@@ -208,12 +208,12 @@ Modalities computeModalities(const cv::Mat& bgr, const cv::Mat& depth_mm, const 
   tbb::parallel_invoke(
       [&] {
         m.gradient = quantiseGradients(bgr, options.gradient_threshold);
-        m.gradient_spread = spread(m.gradient, options.spread_t);
+        if (with_spreads) m.gradient_spread = spread(m.gradient, options.spread_t);
       },
       [&] {
         m.normal = depth_mm.empty() ? cv::Mat::zeros(bgr.size(), CV_8U)
                                     : quantiseNormals(depth_mm, k, options.normal_step_px, options.normal_max_jump_mm);
-        m.normal_spread = spread(m.normal, options.spread_t);
+        if (with_spreads) m.normal_spread = spread(m.normal, options.spread_t);
       });
   m.depth_mm = depth_mm;
   m.colour = bgr;

@@ -41,8 +41,10 @@ struct Modalities {
 };
 
 // `bgr` must be CV_8UC3; `depth_mm` CV_32F of the same size, or empty (RGB only: no normals).
+// `with_spreads` false leaves the spread images empty: what the verification's renders need,
+// whose labels are compared with the frame's spreads.
 Modalities computeModalities(const cv::Mat& bgr, const cv::Mat& depth_mm, const Intrinsics& intrinsics,
-                             const ModalityOptions& options = {});
+                             const ModalityOptions& options = {}, bool with_spreads = true);
 
 // Gradient bins (8 over 180 degrees) for an orientation in radians.
 int gradientBin(double angle_rad);
