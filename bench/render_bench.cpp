@@ -53,9 +53,10 @@ double renderAll(const lchf::ObjectModel& mesh, const std::vector<lchf::Rigid3d>
 }
 
 // The detector's verification renders: depth only, of the mesh's coarse copy (render_cell 0.04
-// of the diameter, as DetectorOptions), at 700-2000 mm (the LINEMOD frames and the real-like benchmark). Returns the seconds and a checksum of
-// every depth and id pixel, so a change to the rasteriser can be checked bit for bit against
-// the binary before it (same checksum) as well as timed.
+// of the diameter, as DetectorOptions), at 700-2000 mm (the LINEMOD frames and the real-like
+// benchmark). Returns the seconds and a checksum of every depth and id pixel, so a change to
+// the rasteriser can be checked bit for bit against the binary before it (same checksum) as
+// well as timed.
 std::pair<double, uint64_t> renderDepthOnly(const lchf::ObjectModel& coarse, const std::vector<lchf::Rigid3d>& views,
                                             int threads) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
