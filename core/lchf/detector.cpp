@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -189,7 +190,7 @@ class Inference {
   std::vector<Peak> findPeaks(const cv::Mat& vote_map, const cv::Mat& raw_mass, const cv::Mat& z_map, int turn) {
     std::vector<Peak> peaks;
     for (const MapPeak& m : mapPeaks(vote_map, raw_mass, z_map, options_.localisation.max_hypotheses, 0.5 * forest_.diameter_mm, k_.fx,
-                                     options_.localisation.vote_sigma_px, &peak_scratch_)) {
+                                     options_.localisation.vote_sigma_px, &peak_scratch_[turn])) {
       Peak p;
       p.turn = turn, p.mass = m.mass, p.pixel = m.pixel, p.radius_px = m.radius_px;
       peaks.push_back(std::move(p));
@@ -324,16 +325,22 @@ class Inference {
   // Zeroes the weights of the votes cast by patches on `explained` pixels; false when none
   // had weight.
   bool silenceExplainedPatches(const std::vector<int>& voting, const cv::Mat& explained) {
-    bool any = false;
-    for (int t : voting) {
-      const std::vector<Vote>& votes = cache_.votes[t];
-      std::vector<float>& weights = cache_.weights[t];
+    // Which virtual patches lie on explained pixels, once, not once per vote; then each tree's
+    // weights on their own (in parallel).
+    std::vector<uint8_t> silenced(virtualPatches());
+    for (size_t v = 0; v < silenced.size(); ++v) silenced[v] = explained.at<uint8_t>(patchOf(v).pixel) != 0;
+    std::atomic<bool> any = false;
+    tbb::parallel_for(size_t(0), voting.size(), [&](size_t n) {
+      const std::vector<Vote>& votes = cache_.votes[voting[n]];
+      std::vector<float>& weights = cache_.weights[voting[n]];
+      bool silenced_any = false;
       for (size_t i = 0; i < votes.size(); ++i) {
-        if (weights[i] == 0.0f || !explained.at<uint8_t>(patchOf(votes[i].patch).pixel)) continue;
+        if (weights[i] == 0.0f || !silenced[votes[i].patch]) continue;
         weights[i] = 0.0f;
-        any = true;
+        silenced_any = true;
       }
-    }
+      if (silenced_any) any = true;
+    });
     return any;
   }
 
@@ -363,11 +370,11 @@ class Inference {
   // supporting each (for Eq. 8).
   std::vector<Hypothesis> hypothesesAt(const std::vector<int>& voting, int round, int pass, bool verify, const VoteMaps& maps,
                                        std::vector<std::vector<int>>* supports) {
+    std::vector<std::vector<Peak>> of_turn(rotations_);  // each turn's map on its own, in parallel
+    peak_scratch_.resize(rotations_);
+    tbb::parallel_for(0, rotations_, [&](int r) { of_turn[r] = findPeaks(maps.mass[r], maps.raw[r], maps.depth[r], r); });
     std::vector<Peak> peaks;
-    for (int r = 0; r < rotations_; ++r) {
-      std::vector<Peak> more = findPeaks(maps.mass[r], maps.raw[r], maps.depth[r], r);
-      peaks.insert(peaks.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
-    }
+    for (std::vector<Peak>& more : of_turn) peaks.insert(peaks.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
     std::stable_sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.mass > b.mass; });
     if (static_cast<int>(peaks.size()) > options_.localisation.max_hypotheses) peaks.resize(options_.localisation.max_hypotheses);
     const int wanted = verify ? options_.verification.verify_rotations : 1;
@@ -514,7 +521,7 @@ class Inference {
   std::vector<Eigen::Quaternionf> turns_;   // [turn]: about the ray, by 360 / rotations_ each
   std::vector<int> leaves_;                // [virtual patch * trees + tree]
   VoteMaps maps_;                          // of the current round
-  cv::Mat peak_scratch_;                   // mapPeaks' suppressed copy of a vote map
+  std::vector<cv::Mat> peak_scratch_;      // [turn]: mapPeaks' suppressed copy of that turn's vote map
   VoteCache cache_;                        // the frame's votes and the round's weights
   double verification_seconds_ = 0.0;      // of the current localise()
   std::vector<std::vector<float>> p_fg_;   // [tree][leaf]

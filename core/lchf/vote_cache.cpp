@@ -74,12 +74,13 @@ void cacheVotes(const VoteSources& s, VoteCache* cache) {
 void castVotes(const std::vector<std::vector<float>>& p_fg, const std::vector<int>& voting, const VoteLayout& layout,
                VoteCache* cache, VoteMaps* maps) {
   const float per_tree = 1.0f / static_cast<float>(voting.size());
-  for (int t : voting) {
+  tbb::parallel_for(size_t(0), voting.size(), [&](size_t n) {  // each tree's weights its own
+    const int t = voting[n];
     const std::vector<float>& leaf_p_fg = p_fg[t];
     const std::vector<Vote>& votes = cache->votes[t];
     std::vector<float>& weights = cache->weights[t];
     for (size_t i = 0; i < votes.size(); ++i) weights[i] = leaf_p_fg[votes[i].leaf] * votes[i].mode_weight * per_tree;
-  }
+  });
   accumulateVotes(*cache, voting, layout, maps);
 }
 
@@ -95,22 +96,26 @@ void accumulateVotes(const VoteCache& cache, const std::vector<int>& voting, con
     mass[r] = maps->raw[r].ptr<float>();
     depth[r] = maps->depth[r].ptr<float>();
   }
-  for (int t : voting) {
-    const std::vector<Vote>& votes = cache.votes[t];
-    const std::vector<float>& weights = cache.weights[t];
-    for (size_t i = 0; i < votes.size(); ++i) {
-      const Vote& c = votes[i];
-      const int turn = static_cast<int>(static_cast<size_t>(c.patch) / layout.patches);
-      mass[turn][c.pixel] += weights[i];
-      depth[turn][c.pixel] += weights[i] * c.centre.z();
+  // Each turn's map on its own (in parallel): a tree's votes are grouped by turn, so a turn's
+  // votes are one range of each tree's, added tree by tree in the same order as one pass over
+  // all votes would (the same sums, bit for bit).
+  const int rows = layout.image.height;
+  tbb::parallel_for(0, turns, [&](int r) {
+    for (int t : voting) {
+      const std::vector<Vote>& votes = cache.votes[t];
+      const std::vector<float>& weights = cache.weights[t];
+      const std::vector<int>& starts = cache.row_starts[t];
+      for (int i = starts[r * rows]; i < starts[(r + 1) * rows]; ++i) {
+        const Vote& c = votes[i];
+        mass[r][c.pixel] += weights[i];
+        depth[r][c.pixel] += weights[i] * c.centre.z();
+      }
     }
-  }
-  for (int r = 0; r < turns; ++r) {
     cv::Mat& smoothed = maps->mass[r];
     if (smoothed.data == maps->raw[r].data) smoothed.release();  // was shared when unsmoothed
     if (layout.vote_sigma_px > 0.0) cv::GaussianBlur(maps->raw[r], smoothed, cv::Size(), layout.vote_sigma_px);
     else smoothed = maps->raw[r];
-  }
+  });
 }
 
 }  // namespace lchf::detector::detail
