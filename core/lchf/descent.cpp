@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "lchf/leaf_colour.h"
@@ -38,21 +37,20 @@ std::vector<int> descendPatches(const Forest& forest, const Modalities& image, c
   const PatchProbe probe(image, k, forest.patch);
   std::vector<cv::Point> centres(count);
   for (size_t i = 0; i < count; ++i) centres[i] = patches[i].pixel;
-  // One tree (and turn) at a time over all patches (in image order): that tree's templates
-  // stay in cache while the patches go down it.
-  for (int r = 0; r < turns; ++r) {
-    for (size_t t = 0; t < trees; ++t) {
-      const PackedTree tree(forest.trees[t], r * (8 / turns));
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 256), [&](const tbb::blocked_range<size_t>& range) {
-        int found[256];
-        for (size_t begin = range.begin(); begin < range.end(); begin += 256) {
-          const size_t n = std::min<size_t>(256, range.end() - begin);
-          tree.leavesOf(probe, &centres[begin], n, found);
-          for (size_t i = 0; i < n; ++i) leaves[(r * count + begin + i) * trees + t] = found[i];
-        }
-      });
+  // Each (turn, tree) pair is one task over all patches (in image order): its packed templates
+  // are built by the thread that uses them (they were built one after another, the cores
+  // waiting) and stay in that core's cache while the patches go down the tree.
+  tbb::parallel_for(size_t(0), static_cast<size_t>(turns) * trees, [&](size_t job) {
+    const int r = static_cast<int>(job / trees);
+    const size_t t = job % trees;
+    const PackedTree tree(forest.trees[t], r * (8 / turns));
+    int found[256];
+    for (size_t begin = 0; begin < count; begin += 256) {
+      const size_t n = std::min<size_t>(256, count - begin);
+      tree.leavesOf(probe, &centres[begin], n, found);
+      for (size_t i = 0; i < n; ++i) leaves[(r * count + begin + i) * trees + t] = found[i];
     }
-  }
+  });
   return leaves;
 }
 
