@@ -224,19 +224,23 @@ class Inference {
       }
     }
     if (near.empty()) return;
+    // The votes' centres side by side for the iterations (each iteration read them through the
+    // votes, 64 bytes apart); the same sums in the same order.
+    std::vector<Eigen::Vector3f> centres(near.size());
+    for (size_t i = 0; i < near.size(); ++i) centres[i] = near[i]->centre;
     Eigen::Vector3d t = Eigen::Vector3d::Zero();
     double wsum = 0.0;
-    for (const VoteRef& v : near) t += v.weight * v->centre.cast<double>(), wsum += v.weight;
+    for (size_t i = 0; i < near.size(); ++i) t += near[i].weight * centres[i].cast<double>(), wsum += near[i].weight;
     t /= wsum;
     const float inv_h2 = static_cast<float>(1.0 / (h * h));
     for (int iter = 0; iter < 30; ++iter) {
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
       double ws = 0.0;
       const Eigen::Vector3f tf = t.cast<float>();
-      for (const VoteRef& v : near) {
-        const float k = v.weight * translation_kernel_((v->centre - tf).squaredNorm() * inv_h2);
+      for (size_t i = 0; i < near.size(); ++i) {
+        const float k = near[i].weight * translation_kernel_((centres[i] - tf).squaredNorm() * inv_h2);
         if (k == 0.0f) continue;
-        sum += static_cast<double>(k) * v->centre.cast<double>(), ws += k;
+        sum += static_cast<double>(k) * centres[i].cast<double>(), ws += k;
       }
       if (ws <= 0.0) break;
       const Eigen::Vector3d next = sum / ws;
