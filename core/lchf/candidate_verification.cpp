@@ -182,8 +182,9 @@ void CandidateVerifier::verify(const std::vector<PeakCandidates*>& peaks) {
     std::vector<std::pair<double, size_t>> order;  // (bound, the job's place in `mine`)
     for (size_t i = 0; i < mine.size(); ++i) order.emplace_back(bound[i], i);
     std::stable_sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    for (const auto& [upper, i] : order) {
+    for (const auto& [upper, place] : order) {
       if (upper < best) break;  // neither this nor any later one can be chosen
+      const size_t i = place;  // (a structured binding cannot be captured before C++20 clang 16)
       const size_t j = mine[i];
       const size_t c = jobs[j].second;
       VerifiedPose& v = known[j];  // this job's own slot: no other thread writes it

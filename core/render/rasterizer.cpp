@@ -5,6 +5,8 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace lchf {
 namespace {
@@ -376,7 +378,11 @@ void shadeKeptSurface(const Intrinsics& intrinsics, const std::vector<RenderInst
                       const RenderOptions& options, const KeptSurface& kept, RenderResult* out) {
   prepareOutputs(intrinsics, options, out);
   const cv::Rect r = kept.drawn & cv::Rect(0, 0, intrinsics.width, intrinsics.height);
-  if (r.area() == 0 || r != kept.drawn) return;  // nothing drawn (or not this camera's render)
+  if (r != kept.drawn || kept.depth_mm.size() != r.size()) {
+    throw std::invalid_argument("shadeKeptSurface: the kept render does not fit a " + std::to_string(intrinsics.width) + "x" +
+                                std::to_string(intrinsics.height) + " camera");
+  }
+  if (r.area() == 0) return;  // nothing was drawn
   kept.depth_mm.copyTo(out->depth_mm(r));
   kept.instance_id.copyTo(out->instance_id(r));
   out->drawn = r;

@@ -78,7 +78,8 @@ void renderKeepingSurface(const Intrinsics& intrinsics, const std::vector<Render
 
 // What renderInto(intrinsics, instances, options, out) gives, from the surface kept by
 // renderKeepingSurface of the same instances: the depth and ids put back, the normals and
-// colour `options` asks for shaded.
+// colour `options` asks for shaded. Throws std::invalid_argument when `kept` does not fit the
+// camera's image.
 void shadeKeptSurface(const Intrinsics& intrinsics, const std::vector<RenderInstance>& instances,
                       const RenderOptions& options, const KeptSurface& kept, RenderResult* out);
 

@@ -269,6 +269,10 @@ TEST(Rasterizer, AKeptSurfaceShadesToTheRenderWithColour) {
     EXPECT_EQ(cv::norm(shaded.normals, fresh.normals, cv::NORM_INF), 0.0) << i;
     EXPECT_EQ(cv::norm(shaded.colour, fresh.colour, cv::NORM_INF), 0.0) << i;
   }
+  // A kept render of another camera is refused, not shaded into the wrong image.
+  Intrinsics small = kCamera;
+  small.width = 160, small.height = 120;
+  EXPECT_THROW(shadeKeptSurface(small, {{&cup, poses[0]}}, options, kept[0], &shaded), std::invalid_argument);
 }
 
 }  // namespace lchf
