@@ -175,6 +175,8 @@ double placedAgreement(const PlacedPoints& p, const Eigen::Vector3f& centre, con
     }
     for (size_t j = 0; j < n; ++j) sum += terms[j];  // one by one, in point order
   }
+  // The ring only takes away: a placement already short of `beat` stays short.
+  if (sum < needed) return -2.0;
   // The ring: a surface measured right beside the silhouette, at the object's depth, is
   // something the pose leaves unexplained (the cup's handle where the pose has none).
   for (size_t start = 0; start < p.ring_count; start += kBlock) {
