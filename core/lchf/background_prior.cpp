@@ -31,9 +31,13 @@ std::vector<double> objectMismatchRates(const Forest& forest, const TrainingData
       if (by_view[v].empty()) continue;
       const TrainingView& view = data.views[v];
       const PatchProbe probe(view.modalities, view.intrinsics, forest.patch);
-      for (size_t i : by_view[v]) {
-        const TrainingPatch& p = data.patches[i];
-        const Leaf& leaf = tree.leaves[static_cast<size_t>(packed.leafOf(probe, p.centre))];
+      std::vector<cv::Point> centres;
+      for (size_t i : by_view[v]) centres.push_back(data.patches[i].centre);
+      std::vector<int> leaves(centres.size());
+      packed.leavesOf(probe, centres.data(), centres.size(), leaves.data());
+      for (size_t j = 0; j < by_view[v].size(); ++j) {
+        const TrainingPatch& p = data.patches[by_view[v][j]];
+        const Leaf& leaf = tree.leaves[static_cast<size_t>(leaves[j])];
         ++held_out;
         mismatched += chromaMismatch(leaf.chroma_cells, chromaCell(view.modalities.colour.at<cv::Vec3b>(p.centre)));
       }
@@ -73,8 +77,10 @@ void learnLeafPriors(Forest* forest, const TrainingData& data, const std::vector
       for (int k = 0; k < options.turns_per_frame; ++k) {
         const int eighths = static_cast<int>((f * options.turns_per_frame + k) % 8);
         const PackedTree packed(tree, eighths);
+        std::vector<int> leaves(centres.size());
+        packed.leavesOf(probe, centres.data(), centres.size(), leaves.data());
         for (size_t i = 0; i < centres.size(); ++i) {
-          const int l = packed.leafOf(probe, centres[i]);
+          const int l = leaves[i];
           ++hits[t][static_cast<size_t>(l)];
           background_mismatches[t] += chromaMismatch(tree.leaves[static_cast<size_t>(l)].chroma_cells, cells[i]);
         }

@@ -14,14 +14,16 @@ constexpr int kBlock = PackedTemplate::kLanes;
 
 }  // namespace
 
-PackedTemplate::PackedTemplate(const PatchTemplate& templ, int eighths) : count(static_cast<int>(templ.features.size())) {
+int PackedTemplate::appendBlocks(const PatchTemplate& templ, int eighths, std::vector<int32_t>* blocks) {
+  const int count = static_cast<int>(templ.features.size());
   const int turn = ((eighths % kBins) + kBins) % kBins;
   const float angle = static_cast<float>(turn * M_PI / 4.0);
   const float c = std::cos(angle), s = std::sin(angle);
   const size_t padded = (templ.features.size() + kBlock - 1) / kBlock * kBlock;
-  blocks.assign(padded * kRows, 0);
-  lut_offset.assign(padded, 0);
-  auto set = [&](int i, Row r, int32_t value) { *row(i, r) = value; };
+  const size_t start = blocks->size();
+  blocks->resize(start + padded * kRows, 0);
+  int32_t* out = blocks->data() + start;
+  auto set = [&](int i, Row r, int32_t value) { out[offset(i, r)] = value; };
   auto setf = [&](int i, Row r, float value) { set(i, r, std::bit_cast<int32_t>(value)); };
   for (int i = 0; i < count; ++i) {
     const PatchFeature& f = templ.features[i];
@@ -32,11 +34,11 @@ PackedTemplate::PackedTemplate(const PatchTemplate& templ, int eighths) : count(
     setf(i, kDy, turn == 0 ? f.dy_mm : s * f.dx_mm + c * f.dy_mm);
     setf(i, kDz, f.dz_mm);
     const int bin = (f.bin + (f.modality == Modality::kGradient ? 2 * turn : turn)) % kBins;
-    lut_offset[i] = (m * kBins + bin) * 256;
     set(i, kByteShift, 8 * m);
     set(i, kBinBit, 1 << bin);
     set(i, kNeighbourBits, (1 << ((bin + 1) % kBins)) | (1 << ((bin + kBins - 1) % kBins)));
   }
+  return count;
 }
 
 PatchProbe::PatchProbe(const Modalities& image, const Intrinsics& k, const PatchOptions& options, bool allow_simd)
@@ -63,18 +65,24 @@ bool PatchProbe::exceeds(const PackedTemplate& templ, cv::Point centre, float ta
   if (templ.count == 0 || cells_.empty()) return 0.0f > tau;
   const float zc = cells_[static_cast<size_t>(centre.y) * cols_ + centre.x].z;
   if (!(zc > 0.0f)) return 0.0f > tau;  // no depth, no scale (Eq. 5): similarity 0
-  return simd_ ? exceedsAvx2(templ, centre, zc, tau) : exceedsScalar(templ, centre, zc, tau);
+  return simd_ ? exceedsAvx2(templ.blocks.data(), templ.count, centre, zc, tau)
+               : exceedsScalar(templ.blocks.data(), templ.count, centre, zc, tau);
 }
 
-float PatchProbe::response(const PackedTemplate& t, size_t i, cv::Point centre, float zc, float sx, float sy) const {
-  const int k = static_cast<int>(i);
-  const int x = centre.x + roundToInt(*t.rowf(k, PackedTemplate::kDx) * sx);
-  const int y = centre.y + roundToInt(*t.rowf(k, PackedTemplate::kDy) * sy);
+float PatchProbe::response(const int32_t* blocks, int i, cv::Point centre, float zc, float sx, float sy) const {
+  auto rowf = [&](PackedTemplate::Row r) { return std::bit_cast<float>(blocks[PackedTemplate::offset(i, r)]); };
+  auto rowi = [&](PackedTemplate::Row r) { return blocks[PackedTemplate::offset(i, r)]; };
+  const int x = centre.x + roundToInt(rowf(PackedTemplate::kDx) * sx);
+  const int y = centre.y + roundToInt(rowf(PackedTemplate::kDy) * sy);
   const bool inside = x >= 0 && y >= 0 && x < cols_ && y < rows_;
   const Cell& c = cells_[inside ? static_cast<size_t>(y) * cols_ + x : 0];
   // Eq. 4: the depth profile must agree.
-  const bool depth_ok = tolerance_ <= 0.0f || (c.z > 0.0f && std::abs((zc - c.z) - *t.rowf(k, PackedTemplate::kDz)) < tolerance_);
-  return inside && depth_ok ? lut_[t.lut_offset[i] + c.spread[*t.row(k, PackedTemplate::kByteShift) / 8]] : 0.0f;
+  const bool depth_ok = tolerance_ <= 0.0f || (c.z > 0.0f && std::abs((zc - c.z) - rowf(PackedTemplate::kDz)) < tolerance_);
+  if (!(inside && depth_ok)) return 0.0f;
+  // The response table's row of the feature's modality and bin (the bin from its bit).
+  const int modality = rowi(PackedTemplate::kByteShift) / 8;
+  const int bin = std::countr_zero(static_cast<uint32_t>(rowi(PackedTemplate::kBinBit)));
+  return lut_[(modality * kBins + bin) * 256 + c.spread[modality]];
 }
 
 float PatchProbe::similarity(const PackedTemplate& t, cv::Point centre) const {
@@ -84,24 +92,23 @@ float PatchProbe::similarity(const PackedTemplate& t, cv::Point centre) const {
   if (simd_) return similarityAvx2(t, centre, zc);
   const float sx = fx_ / zc, sy = fy_ / zc;
   float sum = 0.0f;
-  for (size_t i = 0; i < static_cast<size_t>(t.count); ++i) sum += response(t, i, centre, zc, sx, sy);
+  for (int i = 0; i < t.count; ++i) sum += response(t.blocks.data(), i, centre, zc, sx, sy);
   return sum / static_cast<float>(t.count);
 }
 
-bool PatchProbe::exceedsScalar(const PackedTemplate& t, cv::Point centre, float zc, float tau) const {
+bool PatchProbe::exceedsScalar(const int32_t* blocks, int count, cv::Point centre, float zc, float tau) const {
   // patchSimilarityExceeds's decisions (sum / n against tau +- 1e-4) as sums, tested after
   // each block of 8 so the loads of a block overlap.
-  const size_t n = static_cast<size_t>(t.count);
-  const float nf = static_cast<float>(n);
+  const float nf = static_cast<float>(count);
   const float above = (tau + 1e-4f) * nf, below = (tau - 1e-4f) * nf;
   const float sx = fx_ / zc, sy = fy_ / zc;
   float sum = 0.0f;
-  size_t i = 0;
-  while (i < n) {
-    const size_t end = std::min(n, i + kBlock);
-    for (; i < end; ++i) sum += response(t, i, centre, zc, sx, sy);
+  int i = 0;
+  while (i < count) {
+    const int end = std::min(count, i + kBlock);
+    for (; i < end; ++i) sum += response(blocks, i, centre, zc, sx, sy);
     if (sum > above) return true;
-    if (sum + static_cast<float>(n - i) < below) return false;
+    if (sum + static_cast<float>(count - i) < below) return false;
   }
   return sum / nf > tau;
 }
@@ -175,11 +182,13 @@ __attribute__((target("avx2"))) static inline float laneSumAvx2(__m256 v) {
   return _mm_cvtss_f32(s4);
 }
 
-// Writes the responses of features [i, i + 8) to `out` and returns their sum.
-__attribute__((target("avx2"))) static inline float responseBlockAvx2(const PackedTemplate& t, int i, const DecisionConstants& d,
-                                                                      bool check_depth, int cols_, int rows_, const float* cell_floats,
-                                                                      float* out) {
-  const __m256 response = responsesAvx2(t.row(i, PackedTemplate::kDx), t.count - i, d, check_depth, cols_, rows_, cell_floats);
+// Writes the responses of features [i, i + 8) of a template of `count` to `out` and returns
+// their sum.
+__attribute__((target("avx2"))) static inline float responseBlockAvx2(const int32_t* blocks, int count, int i,
+                                                                      const DecisionConstants& d, bool check_depth, int cols_,
+                                                                      int rows_, const float* cell_floats, float* out) {
+  const __m256 response = responsesAvx2(blocks + PackedTemplate::offset(i, PackedTemplate::kDx), count - i, d, check_depth,
+                                        cols_, rows_, cell_floats);
   _mm256_storeu_ps(out, response);
   return laneSumAvx2(response);
 }
@@ -188,66 +197,45 @@ __attribute__((target("avx2"))) static inline float responseBlockAvx2(const Pack
 // the running sum over blocks is the sum in feature order, bit for bit, and an undecided patch
 // needs no second pass. The early exits are patchSimilarityExceeds's (sum / n against tau
 // +- 1e-4, as sums).
-__attribute__((target("avx2"))) static inline bool decideAvx2(const PackedTemplate& t, float tau, const DecisionConstants& d,
-                                                              bool check_depth, int cols, int rows, const float* cell_floats) {
-  const int n = t.count;
-  const float nf = static_cast<float>(n);
+__attribute__((target("avx2"))) bool PatchProbe::exceedsAvx2(const int32_t* blocks, int count, cv::Point centre, float zc,
+                                                               float tau) const {
+  const DecisionConstants d = decisionConstants(centre, zc, fx_, fy_, tolerance_);
+  const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
+  const float nf = static_cast<float>(count);
   const float above = (tau + 1e-4f) * nf, below = (tau - 1e-4f) * nf;
   alignas(32) float responses[kBlock];
   float sum = 0.0f;
-  for (int i = 0; i < n; i += kBlock) {
-    sum += responseBlockAvx2(t, i, d, check_depth, cols, rows, cell_floats, responses);
-    const int remaining = std::max(0, n - i - kBlock);
+  for (int i = 0; i < count; i += kBlock) {
+    sum += responseBlockAvx2(blocks, count, i, d, tolerance_ > 0.0f, cols_, rows_, cell_floats, responses);
+    const int remaining = std::max(0, count - i - kBlock);
     if (sum > above) return true;
     if (sum + static_cast<float>(remaining) < below) return false;
   }
   return sum / nf > tau;
 }
 
-__attribute__((target("avx2"))) bool PatchProbe::exceedsAvx2(const PackedTemplate& t, cv::Point centre, float zc,
-                                                               float tau) const {
-  return decideAvx2(t, tau, decisionConstants(centre, zc, fx_, fy_, tolerance_), tolerance_ > 0.0f, cols_, rows_,
-                    reinterpret_cast<const float*>(cells_.data()));
-}
-
-// The whole descent in one AVX2 function: the patch's constants are set once, and no call (nor
-// the switch out of AVX state that each call made) separates one node's test from the next.
-__attribute__((target("avx2"))) int PatchProbe::leafOfAvx2(const PackedNode* nodes, const PackedTemplate* templates,
-                                                           cv::Point centre, float zc) const {
-  const DecisionConstants d = decisionConstants(centre, zc, fx_, fy_, tolerance_);
+// Patches down one tree in step, for the descent over a whole image. One patch's descent is a
+// chain: a node's test must end before the next node's template is known, and its outcome
+// (right or left) is a coin toss to the branch predictor. Patches side by side share nothing,
+// so each round takes one node of each: their tests overlap in the CPU, and each test is the
+// whole sum (every block, no early exit) with the child chosen by index, not by a branch. The
+// decisions are exceeds()'s: the sum is exact in any order (responses 0, 1/4 or 1), and the
+// early exits only ever anticipated the final `sum / n > tau`. One patch alone (kPatches 1)
+// goes down the same way.
+template <int kPatches>
+__attribute__((target("avx2"))) void PatchProbe::descendAvx2(const PackedNode* nodes, const int32_t* blocks,
+                                                             const cv::Point* centres, const float* zc, int* leaves) const {
   const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
   const bool check_depth = tolerance_ > 0.0f;
-  int n = 0;
-  while (nodes[n].leaf < 0) {
-    const PackedTemplate& t = templates[n];
-    const bool right = t.count == 0 ? 0.0f > nodes[n].tau
-                                    : decideAvx2(t, nodes[n].tau, d, check_depth, cols_, rows_, cell_floats);
-    n = right ? nodes[n].right : nodes[n].left;
-  }
-  return nodes[n].leaf;
-}
-
-// Several patches down one tree in step, for the descent over a whole image. One patch's
-// descent is a chain: a node's test must end before the next node's template is known, and
-// its outcome (right or left) is a coin toss to the branch predictor. Patches side by side
-// share nothing, so each round takes one node of each: their tests overlap in the CPU, and
-// each test is the whole sum (every block, no early exit) with the child chosen by index, not
-// by a branch. The decisions are leafOf's: the sum is exact in any order (responses 0, 1/4 or
-// 1), and the early exits only ever anticipated the final `sum / n > tau`.
-__attribute__((target("avx2"))) void PatchProbe::leavesOfAvx2(const PackedNode* nodes, const int32_t* blocks,
-                                                              const cv::Point* centres, const float* zc, int* leaves) const {
-  const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
-  const bool check_depth = tolerance_ > 0.0f;
-  DecisionConstants d[kInStep];
-  int at[kInStep];
-  for (int k = 0; k < kInStep; ++k) d[k] = decisionConstants(centres[k], zc[k], fx_, fy_, tolerance_), at[k] = 0;
+  DecisionConstants d[kPatches];
+  int at[kPatches];
+  for (int k = 0; k < kPatches; ++k) d[k] = decisionConstants(centres[k], zc[k], fx_, fy_, tolerance_), at[k] = 0;
   for (bool moving = true; moving;) {
     moving = false;
-    for (int k = 0; k < kInStep; ++k) {
+    for (int k = 0; k < kPatches; ++k) {
       const PackedNode& node = nodes[at[k]];
       if (node.leaf >= 0) continue;
       moving = true;
-      // The node's template where the node says (one load fewer than through a PackedTemplate).
       const int32_t* block = blocks + node.blocks_offset;
       __m256 sum = _mm256_setzero_ps();
       for (int i = 0; i < node.count; i += kBlock, block += PackedTemplate::kRows * kBlock)
@@ -256,11 +244,11 @@ __attribute__((target("avx2"))) void PatchProbe::leavesOfAvx2(const PackedNode* 
       at[k] = right ? node.right : node.left;
     }
   }
-  for (int k = 0; k < kInStep; ++k) leaves[k] = nodes[at[k]].leaf;
+  for (int k = 0; k < kPatches; ++k) leaves[k] = nodes[at[k]].leaf;
 }
 
-void PatchProbe::leavesOf(const PackedNode* nodes, const PackedTemplate* templates, const int32_t* blocks,
-                          const cv::Point* centres, size_t count, int* leaves) const {
+void PatchProbe::leavesOf(const PackedNode* nodes, const int32_t* blocks, const cv::Point* centres, size_t count,
+                          int* leaves) const {
   size_t i = 0;
   if (simd_) {
     for (; i + kInStep <= count; i += kInStep) {
@@ -271,17 +259,27 @@ void PatchProbe::leavesOf(const PackedNode* nodes, const PackedTemplate* templat
         all_deep = all_deep && zc[k] > 0.0f;
       }
       if (!all_deep) break;  // the rest one by one (the descent samples only pixels with depth)
-      leavesOfAvx2(nodes, blocks, centres + i, zc, leaves + i);
+      descendAvx2<kInStep>(nodes, blocks, centres + i, zc, leaves + i);
     }
   }
-  for (; i < count; ++i) leaves[i] = leafOf(nodes, templates, centres[i]);
+  for (; i < count; ++i) leaves[i] = leafOf(nodes, blocks, centres[i]);
 }
 
-int PatchProbe::leafOf(const PackedNode* nodes, const PackedTemplate* templates, cv::Point centre) const {
+int PatchProbe::leafOf(const PackedNode* nodes, const int32_t* blocks, cv::Point centre) const {
   const float zc = cells_.empty() ? 0.0f : cells_[static_cast<size_t>(centre.y) * cols_ + centre.x].z;
-  if (simd_ && zc > 0.0f) return leafOfAvx2(nodes, templates, centre, zc);
+  if (simd_ && zc > 0.0f) {
+    int leaf = -1;
+    descendAvx2<1>(nodes, blocks, &centre, &zc, &leaf);
+    return leaf;
+  }
+  // No depth at the centre: every similarity is 0 (Eq. 5), exceedsScalar is not asked.
   int n = 0;
-  while (nodes[n].leaf < 0) n = exceeds(templates[n], centre, nodes[n].tau) ? nodes[n].right : nodes[n].left;
+  while (nodes[n].leaf < 0) {
+    const PackedNode& node = nodes[n];
+    const bool right = node.count == 0 || !(zc > 0.0f) ? 0.0f > node.tau
+                                                       : exceedsScalar(blocks + node.blocks_offset, node.count, centre, zc, node.tau);
+    n = right ? node.right : node.left;
+  }
   return nodes[n].leaf;
 }
 
@@ -290,7 +288,8 @@ __attribute__((target("avx2"))) float PatchProbe::similarityAvx2(const PackedTem
   const DecisionConstants d = decisionConstants(centre, zc, fx_, fy_, tolerance_);
   const float* cell_floats = reinterpret_cast<const float*>(cells_.data());
   alignas(32) float responses[128];
-  for (int i = 0; i < n; i += kBlock) responseBlockAvx2(t, i, d, tolerance_ > 0.0f, cols_, rows_, cell_floats, &responses[i]);
+  for (int i = 0; i < n; i += kBlock)
+    responseBlockAvx2(t.blocks.data(), n, i, d, tolerance_ > 0.0f, cols_, rows_, cell_floats, &responses[i]);
   float sum = 0.0f;  // in feature order, as patchSimilarity adds them
   for (int i = 0; i < n; ++i) sum += responses[i];
   return sum / static_cast<float>(n);

@@ -31,21 +31,20 @@ struct PackedTemplate {
   //   (circular), else 0.
   enum Row { kDx, kDy, kDz, kByteShift, kBinBit, kNeighbourBits, kRows };
   static constexpr int kLanes = 8;
-  std::vector<int32_t> blocks;     // [block][row][lane]
-  std::vector<int32_t> lut_offset;  // (modality x kBins + bin) x 256 into the response table (scalar path)
-  // Feature i's entry of a row; from a multiple of 8, the block's row of 8 lanes.
+  std::vector<int32_t> blocks;  // [block][row][lane]
+  // Where feature i's entry of a row lies in a template's blocks; from a multiple of 8, the
+  // block's row of 8 lanes.
+  static size_t offset(int i, Row r) { return (static_cast<size_t>(i / kLanes) * kRows + r) * kLanes + i % kLanes; }
   const int32_t* row(int i, Row r) const { return blocks.data() + offset(i, r); }
-  int32_t* row(int i, Row r) { return blocks.data() + offset(i, r); }
-  const float* rowf(int i, Row r) const { return reinterpret_cast<const float*>(row(i, r)); }
   // `eighths` turns the template in the image plane by eighths x 45 degrees: offsets rotated,
   // gradient bins shifted by 2 per eighth (8 bins over 180 degrees) and normal bins by 1 (8
   // azimuths over 360 degrees), so the turned template is exactly the template of the turned
   // image. What DetectorOptions::descent.in_plane_search evaluates.
-  explicit PackedTemplate(const PatchTemplate& templ, int eighths = 0);
+  explicit PackedTemplate(const PatchTemplate& templ, int eighths = 0) { count = appendBlocks(templ, eighths, &blocks); }
   PackedTemplate() = default;
-
- private:
-  static size_t offset(int i, Row r) { return (static_cast<size_t>(i / kLanes) * kRows + r) * kLanes + i % kLanes; }
+  // The same blocks appended to `blocks` (a tree's templates in one array, lchf/packed_tree.h);
+  // returns the feature count.
+  static int appendBlocks(const PatchTemplate& templ, int eighths, std::vector<int32_t>* blocks);
 };
 
 // A split node as the descent reads it (lchf/packed_tree.h keeps them beside their templates).
@@ -54,7 +53,7 @@ struct PackedNode {
   int leaf = -1;  // >= 0 at leaves
   float tau = 0.0f;
   int count = 0;          // the template's features
-  int blocks_offset = 0;  // where its blocks start in the tree's array of all blocks (PatchProbe::leavesOf)
+  int blocks_offset = 0;  // where its blocks start in the tree's array of all blocks
 };
 
 class PatchProbe {
@@ -63,14 +62,14 @@ class PatchProbe {
   PatchProbe(const Modalities& image, const Intrinsics& intrinsics, const PatchOptions& options, bool allow_simd = true);
   bool exceeds(const PackedTemplate& templ, cv::Point centre, float tau) const;
   // The leaf index (PackedNode::leaf) a patch centred at `centre` reaches from nodes[0], taking
-  // the same decisions as exceeds() at every node, with the patch's scale worked out once (what
-  // the descent asks of every patch, tree and turn).
-  int leafOf(const PackedNode* nodes, const PackedTemplate* templates, cv::Point centre) const;
+  // the same decisions as exceeds() at every node, with the patch's scale worked out once.
+  // `blocks` holds every template's blocks one after another, node n's from
+  // nodes[n].blocks_offset (PackedTree).
+  int leafOf(const PackedNode* nodes, const int32_t* blocks, cv::Point centre) const;
   // The leaves of `count` patches, leaves[i] = leafOf(..., centres[i]): several patches go
-  // down in step (faster than one after another; the same decisions). `blocks` holds every
-  // template's blocks one after another, node n's from nodes[n].blocks_offset (PackedTree).
-  void leavesOf(const PackedNode* nodes, const PackedTemplate* templates, const int32_t* blocks, const cv::Point* centres,
-                size_t count, int* leaves) const;
+  // down in step (faster than one after another; the same decisions). What the descent asks
+  // of every patch, tree and turn.
+  void leavesOf(const PackedNode* nodes, const int32_t* blocks, const cv::Point* centres, size_t count, int* leaves) const;
   // S(X, T) itself: bit for bit patchSimilarity()'s value for an unturned template (what
   // training evaluates for every patch at every node).
   float similarity(const PackedTemplate& templ, cv::Point centre) const;
@@ -82,13 +81,13 @@ class PatchProbe {
     uint8_t spread[4] = {0, 0, 0, 0};  // [Modality]: gradient, normal; 2 bytes of padding
   };
   static_assert(sizeof(Cell) == 8);
-  bool exceedsScalar(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
-  float response(const PackedTemplate& templ, size_t i, cv::Point centre, float zc, float sx, float sy) const;
-  bool exceedsAvx2(const PackedTemplate& templ, cv::Point centre, float zc, float tau) const;
-  int leafOfAvx2(const PackedNode* nodes, const PackedTemplate* templates, cv::Point centre, float zc) const;
+  bool exceedsScalar(const int32_t* blocks, int count, cv::Point centre, float zc, float tau) const;
+  float response(const int32_t* blocks, int i, cv::Point centre, float zc, float sx, float sy) const;
+  bool exceedsAvx2(const int32_t* blocks, int count, cv::Point centre, float zc, float tau) const;
   static constexpr int kInStep = 4;  // patches descending together in leavesOf
-  void leavesOfAvx2(const PackedNode* nodes, const int32_t* blocks, const cv::Point* centres, const float* zc,
-                    int* leaves) const;
+  template <int kPatches>
+  void descendAvx2(const PackedNode* nodes, const int32_t* blocks, const cv::Point* centres, const float* zc,
+                   int* leaves) const;
   float similarityAvx2(const PackedTemplate& templ, cv::Point centre, float zc) const;
 
   std::vector<Cell> cells_;
