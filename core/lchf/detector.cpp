@@ -46,6 +46,7 @@ class Inference {
     // +angle about z is the image turn PackedTemplate applies.
     for (int r = 0; r < rotations_; ++r)
       turns_.emplace_back(Eigen::AngleAxisf(static_cast<float>(2.0 * M_PI * r / rotations_), Eigen::Vector3f::UnitZ()));
+    peak_scratch_.resize(rotations_);
     Workspace& w = threadWorkspace();
     std::swap(cache_, w.cache), std::swap(maps_, w.maps);
     if (prepared.verification) {
@@ -375,7 +376,6 @@ class Inference {
   std::vector<Hypothesis> hypothesesAt(const std::vector<int>& voting, int round, int pass, bool verify, const VoteMaps& maps,
                                        std::vector<std::vector<int>>* supports) {
     std::vector<std::vector<Peak>> of_turn(rotations_);  // each turn's map on its own, in parallel
-    peak_scratch_.resize(rotations_);
     tbb::parallel_for(0, rotations_, [&](int r) { of_turn[r] = findPeaks(maps.mass[r], maps.raw[r], maps.depth[r], r); });
     std::vector<Peak> peaks;
     for (std::vector<Peak>& more : of_turn) peaks.insert(peaks.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
