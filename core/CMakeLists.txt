@@ -36,7 +36,7 @@ lchf_core_folder(dataset
   PUBLIC_LIBS nlohmann_json::nlohmann_json opencv_core
   PRIVATE_LIBS opencv_imgcodecs opencv_imgproc)
 lchf_core_folder(render
-  SOURCES render/rasterizer.cpp render/overlay.cpp render/gt_overlay.cpp render/visibility.cpp render/viewpoints.cpp render/viewpoint_option_table.cpp render/heat_map.cpp render/hypothesis_overlay.cpp
+  SOURCES render/rasterizer.cpp render/face_winding.cpp render/overlay.cpp render/gt_overlay.cpp render/visibility.cpp render/viewpoints.cpp render/viewpoint_option_table.cpp render/heat_map.cpp render/hypothesis_overlay.cpp
   DEPENDS dataset
   PUBLIC_LIBS opencv_core
   PRIVATE_LIBS opencv_imgproc)

@@ -29,6 +29,7 @@ add_executable(core_tests
   core/dataset/bundled_objects_test.cpp
   core/dataset/add_model_test.cpp
   core/render/rasterizer_test.cpp
+  core/render/face_winding_test.cpp
   core/render/viewpoints_test.cpp
   core/render/visibility_test.cpp
   core/synth/scene_generator_test.cpp

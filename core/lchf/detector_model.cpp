@@ -5,6 +5,7 @@
 
 #include "lchf/near_symmetry.h"
 #include "model/mesh_decimation.h"
+#include "render/face_winding.h"
 
 namespace lchf::detector {
 namespace {
@@ -43,11 +44,13 @@ DetectorModel prepareDetectorModel(std::shared_ptr<const Forest> forest, std::sh
   m.axis_turns = options.turns.axis_turns > 1 ? options.turns.axis_turns : 0;
   m.quarter_turns = options.turns.quarter_turns;
   if (m.pose_search) m.search_table = loadOrBuildPoseSearchTable(model);
-  if (options.verification.render_cell > 0.0 && model.faces.size() > kCoarseMeshFaces) {
-    m.render_mesh = std::make_shared<const ObjectModel>(clusterVertices(model, options.verification.render_cell * m.forest->diameter_mm));
-  } else {
-    m.render_mesh = m.mesh;
-  }
+  ObjectModel render_mesh = options.verification.render_cell > 0.0 && model.faces.size() > kCoarseMeshFaces
+                                ? clusterVertices(model, options.verification.render_cell * m.forest->diameter_mm)
+                                : model;
+  // The renders skip the back faces where the mesh measurably never shows them (about half of
+  // the faces that reach the rasteriser's set-up; render/face_winding.h).
+  render_mesh.winding = checkWinding(render_mesh).winding;
+  m.render_mesh = std::make_shared<const ObjectModel>(std::move(render_mesh));
   if (m.axis_turns > 1) {
     if (const std::optional<RevolutionAxis> axis = revolutionAxisFor(model)) {
       for (int t = 1; t < m.axis_turns; ++t) m.candidate_turns.push_back(turnAbout(*axis, 2.0 * M_PI * t / m.axis_turns));

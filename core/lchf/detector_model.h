@@ -20,7 +20,9 @@ namespace lchf::detector {
 struct DetectorModel {
   std::shared_ptr<const Forest> forest;
   std::shared_ptr<const ObjectModel> mesh;         // null: no verification
-  std::shared_ptr<const ObjectModel> render_mesh;  // with verification: `mesh` or its copy of DetectorOptions::verification.render_cell
+  // With verification: a copy of `mesh`, or its clustered copy (DetectorOptions::verification.render_cell), with
+  // its winding measured (ObjectModel::winding: the renders skip its back faces where that is right).
+  std::shared_ptr<const ObjectModel> render_mesh;
   std::shared_ptr<const PoseSearchTable> search_table;  // with verification and DetectorOptions::search.pose_search
   std::vector<Rigid3d> candidate_turns;  // model_from_model: DetectorOptions::turns.axis_turns, quarter_turns
 

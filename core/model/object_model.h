@@ -16,6 +16,11 @@ struct ObjectModel {
   std::vector<Eigen::Vector3f> normals;         // empty or one per vertex, unit length
   std::vector<std::array<uint8_t, 3>> colours;  // empty or one RGB per vertex
   std::vector<std::array<int, 3>> faces;        // indices into vertices
+  // Which way the faces' winding (right-hand rule) points, where it was measured that the mesh
+  // is closed enough for its back faces never to show (render/face_winding.h): the rasteriser
+  // then skips them. kUnknown (what every loaded mesh has) draws every face.
+  enum class Winding { kUnknown, kOutward, kInward };
+  Winding winding = Winding::kUnknown;
 
   Eigen::Vector3f bboxMin() const;
   Eigen::Vector3f bboxSize() const;

@@ -44,6 +44,9 @@ class Rasterizer {
 
   void drawInstance(const RenderInstance& instance, uint16_t id) {
     const ObjectModel& model = *instance.model;
+    // A back face of an outward-wound mesh winds clockwise on the screen (x right, y down):
+    // its signed area below is positive.
+    skipped_sign_ = model.winding == ObjectModel::Winding::kOutward ? 1 : model.winding == ObjectModel::Winding::kInward ? -1 : 0;
     const Eigen::Matrix3f r = instance.cam_from_model.rotation.cast<float>();
     const Eigen::Vector3f t = instance.cam_from_model.translation.cast<float>();
     const float fx = static_cast<float>(k_.fx), fy = static_cast<float>(k_.fy);
@@ -143,6 +146,9 @@ class Rasterizer {
     double area = (double(sx[1]) - sx[0]) * (double(sy[2]) - sy[0]) -
                   (double(sx[2]) - sx[0]) * (double(sy[1]) - sy[0]);
     if (area == 0.0 || !std::isfinite(area)) return;
+    // A back face of a closed mesh is always behind a front face: skipping it draws the same
+    // pixels for about half the set-ups (ObjectModel::winding).
+    if (skipped_sign_ * area > 0.0) return;
     if (area < 0.0) {
       std::swap(v[1], v[2]);
       std::swap(sx[1], sx[2]);
@@ -241,6 +247,7 @@ class Rasterizer {
   };
   std::vector<Eigen::Vector3f> cam_points_;
   std::vector<Screen> screen_;
+  int skipped_sign_ = 0;  // faces whose signed screen area has this sign are not drawn (0: none)
   int x_min_ = std::numeric_limits<int>::max(), x_max_ = -1;
   int y_min_ = std::numeric_limits<int>::max(), y_max_ = -1;
 };

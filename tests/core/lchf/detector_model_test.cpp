@@ -18,7 +18,11 @@ TEST(DetectorModel, HoldsWhatTheOptionsNeedAndIsRefusedForOthers) {
   EXPECT_TRUE(prepared.verification);
   ASSERT_NE(prepared.search_table, nullptr);
   EXPECT_FALSE(prepared.search_table->views.empty());
-  EXPECT_EQ(prepared.render_mesh, prepared.mesh);  // a 12-triangle box is rendered as it is
+  // A 12-triangle box is rendered as it is (not clustered), its back faces skipped: it is closed.
+  ASSERT_NE(prepared.render_mesh, nullptr);
+  EXPECT_EQ(prepared.render_mesh->faces, box->faces);
+  EXPECT_EQ(prepared.render_mesh->winding, ObjectModel::Winding::kOutward);
+  EXPECT_EQ(box->winding, ObjectModel::Winding::kUnknown);  // the caller's mesh is left as it was
   EXPECT_FALSE(prepared.candidate_turns.empty());  // its principal quarter turns
   EXPECT_EQ(prepared.mismatch(defaults), "");
 
