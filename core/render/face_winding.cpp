@@ -1,7 +1,10 @@
 #include "render/face_winding.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+
+#include <tbb/parallel_for.h>
 
 #include "render/rasterizer.h"
 #include "render/viewpoints.h"
@@ -22,24 +25,29 @@ WindingCheck checkWinding(const ObjectModel& model, double max_changed) {
   inward.winding = ObjectModel::Winding::kInward;
   RenderOptions options;
   options.near_mm = std::max(1.0, 0.1 * distance);
-  RenderResult all, skipped;
-  long drawn = 0, outward_changed = 0, inward_changed = 0;
-  for (const Eigen::Vector3d& dir : icosahedronVertices(1)) {
-    const Rigid3d cam_from_model = lookAt(centre + distance * dir, centre);
-    renderInto(k, {{&full, cam_from_model}}, options, &all);
-    drawn += cv::countNonZero(all.depth_mm > 0.0f);
-    for (auto [mesh, changed] : {std::pair{&outward, &outward_changed}, std::pair{&inward, &inward_changed}}) {
-      renderInto(k, {{mesh, cam_from_model}}, options, &skipped);
-      const cv::Mat differs = cv::abs(all.depth_mm - skipped.depth_mm) > 1.0f;
-      *changed += cv::countNonZero(differs);
-    }
+  const std::vector<Eigen::Vector3d> directions = icosahedronVertices(1);
+  // The share of the full renders' pixels that skipping `mesh`'s back faces changes (the views
+  // in parallel: the check runs for every object the detector prepares).
+  auto changedShare = [&](const ObjectModel& mesh) {
+    std::atomic<long> drawn{0}, changed{0};
+    tbb::parallel_for(size_t(0), directions.size(), [&](size_t d) {
+      const Rigid3d cam_from_model = lookAt(centre + distance * directions[d], centre);
+      RenderResult all, skipped;
+      renderInto(k, {{&full, cam_from_model}}, options, &all);
+      renderInto(k, {{&mesh, cam_from_model}}, options, &skipped);
+      drawn += cv::countNonZero(all.depth_mm > 0.0f);
+      changed += cv::countNonZero(cv::abs(all.depth_mm - skipped.depth_mm) > 1.0f);
+    });
+    return drawn > 0 ? static_cast<double>(changed) / static_cast<double>(drawn) : 1.0;
+  };
+  // Meshes are mostly wound outwards: the inward check only when the outward one fails.
+  check.outward_changed = changedShare(outward);
+  if (check.outward_changed <= max_changed) {
+    check.winding = ObjectModel::Winding::kOutward;
+    return check;
   }
-  if (drawn == 0) return check;
-  check.outward_changed = static_cast<double>(outward_changed) / static_cast<double>(drawn);
-  check.inward_changed = static_cast<double>(inward_changed) / static_cast<double>(drawn);
-  const bool outward_ok = check.outward_changed <= max_changed, inward_ok = check.inward_changed <= max_changed;
-  if (outward_ok && (!inward_ok || check.outward_changed <= check.inward_changed)) check.winding = ObjectModel::Winding::kOutward;
-  else if (inward_ok) check.winding = ObjectModel::Winding::kInward;
+  check.inward_changed = changedShare(inward);
+  if (check.inward_changed <= max_changed) check.winding = ObjectModel::Winding::kInward;
   return check;
 }
 

@@ -10,16 +10,17 @@ namespace lchf {
 
 struct WindingCheck {
   ObjectModel::Winding winding = ObjectModel::Winding::kUnknown;
-  // Of the pixels the full renders draw, the share that skipping the faces of either winding
-  // changes by more than 1 mm (or leaves empty), over all views.
+  // Of the pixels the full renders draw, the share that skipping the back faces of an outward
+  // (inward) winding changes by more than 1 mm or leaves empty, over all views; the inward
+  // share is measured only when the outward one is too large (else 1).
   double outward_changed = 1.0, inward_changed = 1.0;
 };
 
 // Renders the mesh from the 42 directions of a once-subdivided icosahedron (its diameter about
-// 200 px across), with every face and with the back faces of either winding skipped. The
-// winding is the one whose renders change at most `max_changed` of the pixels (the smaller,
-// if both do), else kUnknown: an open or inconsistently wound mesh keeps every face. The
-// model's own `winding` is ignored.
+// 200 px across), with every face and with the back faces of an outward, then if need be an
+// inward, winding skipped. The winding is the first whose renders change at most
+// `max_changed` of the pixels, else kUnknown: an open or inconsistently wound mesh keeps every
+// face. The model's own `winding` is ignored. 20-45 ms for a clustered LINEMOD mesh on 2 cores.
 WindingCheck checkWinding(const ObjectModel& model, double max_changed = 0.005);
 
 }  // namespace lchf

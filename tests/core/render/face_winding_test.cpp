@@ -43,8 +43,10 @@ TEST(FaceWinding, AClosedMeshRendersTheSameWithoutItsBackFaces) {
   const WindingCheck check = checkWinding(box);
   EXPECT_EQ(check.winding, ObjectModel::Winding::kOutward);
   EXPECT_EQ(check.outward_changed, 0.0);
-  EXPECT_GT(check.inward_changed, 0.9);  // skipping the front faces leaves the insides
-  EXPECT_EQ(checkWinding(flipped(box)).winding, ObjectModel::Winding::kInward);
+  const WindingCheck inward = checkWinding(flipped(box));
+  EXPECT_EQ(inward.winding, ObjectModel::Winding::kInward);
+  EXPECT_GT(inward.outward_changed, 0.9);  // skipping its front faces leaves the insides
+  EXPECT_EQ(inward.inward_changed, 0.0);
   // From an awkward pose, bit for bit the render with every face.
   const Rigid3d pose = test::poseAt(box, test::awkwardRotation(), {30, -20, 700});
   const RenderResult all = render(kCamera, {{&box, pose}});
