@@ -34,8 +34,7 @@ int runDetect(DetectOptions& o) {
     return 2;
   }
   const auto dataset = Dataset::open(o.dataset);
-  std::vector<std::shared_ptr<const detector::Forest>> forests;
-  for (const std::string& f : o.forests) forests.push_back(std::make_shared<detector::Forest>(detector::loadForest(f)));
+  const std::vector<std::shared_ptr<const detector::Forest>> forests = detector::loadForests(o.forests);
   // The mesh for rotation verification, from the dataset's models when it has the object.
   const detector::ModelLookup models = [&](int obj_id) {
     return dataset->modelsInfo().count(obj_id) ? dataset->model(obj_id) : nullptr;

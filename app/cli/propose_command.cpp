@@ -49,8 +49,7 @@ int runPropose(const ProposeCommandOptions& o) {
     std::fprintf(stderr, "error: %s is the project of scene %d, not %d\n", project_file.c_str(), project.scene_id, o.scene);
     return 2;
   }
-  std::vector<std::shared_ptr<const detector::Forest>> forests;
-  for (const std::string& f : o.forests) forests.push_back(std::make_shared<detector::Forest>(detector::loadForest(f)));
+  const std::vector<std::shared_ptr<const detector::Forest>> forests = detector::loadForests(o.forests);
   const detector::ModelLookup models = [&](int obj_id) {
     return dataset->modelsInfo().count(obj_id) ? dataset->model(obj_id) : nullptr;
   };

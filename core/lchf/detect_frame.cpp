@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include <tbb/parallel_for.h>
+
 #include <stdexcept>
 #include <string>
 
@@ -14,8 +16,12 @@ bool sameModalities(const ModalityOptions& a, const ModalityOptions& b) {
 
 std::vector<DetectorModel> prepareDetectorModels(const std::vector<std::shared_ptr<const Forest>>& forests,
                                                  const ModelLookup& models, const DetectorOptions& options) {
-  std::vector<DetectorModel> prepared;
-  for (const auto& forest : forests) prepared.push_back(prepareDetectorModel(forest, models ? models(forest->obj_id) : nullptr, options));
+  // The objects side by side: each loads its mesh and pose-search table, clusters the mesh and
+  // checks its winding (8 LINEMOD objects: about 1 s one after another).
+  std::vector<DetectorModel> prepared(forests.size());
+  tbb::parallel_for(size_t(0), forests.size(), [&](size_t i) {
+    prepared[i] = prepareDetectorModel(forests[i], models ? models(forests[i]->obj_id) : nullptr, options);
+  });
   return prepared;
 }
 

@@ -23,7 +23,8 @@ struct FrameDetection {
   double seconds = 0.0;                  // the whole frame, all objects (the BOP time column)
 };
 
-// Returns the mesh of an object, or nullptr when it is unknown (then no verification).
+// Returns the mesh of an object, or nullptr when it is unknown (then no verification). Called
+// from several threads at once (prepareDetectorModels prepares the objects in parallel).
 using ModelLookup = std::function<std::shared_ptr<const ObjectModel>(int obj_id)>;
 
 // Each forest with its object's mesh (from `models`; none: no verification), prepared for

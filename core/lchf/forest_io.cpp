@@ -6,6 +6,8 @@
 #include <cstring>
 #include <string>
 
+#include <tbb/parallel_for.h>
+
 #include "util/atomic_file.h"
 #include "util/error.h"
 
@@ -280,6 +282,12 @@ Forest loadForest(const std::filesystem::path& path) {
   }
   if (!r.atEnd()) r.fail("trailing bytes after the last tree");
   return f;
+}
+
+std::vector<std::shared_ptr<const Forest>> loadForests(const std::vector<std::string>& paths) {
+  std::vector<std::shared_ptr<const Forest>> forests(paths.size());
+  tbb::parallel_for(size_t(0), paths.size(), [&](size_t i) { forests[i] = std::make_shared<const Forest>(loadForest(paths[i])); });
+  return forests;
 }
 
 }  // namespace lchf::detector

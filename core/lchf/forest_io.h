@@ -10,6 +10,9 @@
 // Loading a truncated, corrupted, foreign or newer-version file throws DataError naming the
 // file and the problem; saving is atomic.
 #include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "lchf/forest.h"
 
@@ -19,6 +22,9 @@ constexpr uint32_t kForestFormatVersion = 3;  // 2: training.simulate_sensor, se
 
 void saveForest(const std::filesystem::path& path, const Forest& forest);
 Forest loadForest(const std::filesystem::path& path);
+// Several forests, read side by side (about 50 ms each for a LINEMOD object); the first
+// file's error is thrown.
+std::vector<std::shared_ptr<const Forest>> loadForests(const std::vector<std::string>& paths);
 
 uint32_t crc32(const void* data, size_t size);
 
