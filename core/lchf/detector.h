@@ -141,7 +141,8 @@ struct VerificationOptions {
   int verify_rotations = 5;
   // With the pose search, of each peak's rotation modes and their half turns only the best
   // `vote_candidates_rendered` by the search's point score (no render) are rendered. 0: all.
-  int vote_candidates_rendered = 4;
+  // 2 (was 4): the same valid detections on every set measured, fewer renders (docs/detector.md).
+  int vote_candidates_rendered = 2;
   // A final hypothesis is valid when its verification score reaches min_verification and its
   // vote score reaches min_vote_score (the votes then only need to say "something is here").
   double min_verification = 0.5;
