@@ -35,6 +35,13 @@ DetectorOptions detectorPreset(const std::string& name) {
     // preset's mean F1 0.467 -> 0.627 for 1.15x the CPU time (4 turns 0.666 at 1.5x, 8 0.683);
     // on the real-like benchmark 0.600 -> 0.724 (docs/detector.md, Presets).
     o.descent.in_plane_search = 2;
+    // 20 rolls of the pose search's coarse pass instead of 24, and one search for the peaks
+    // within 0.2 of the diameter of a stronger one (session 19): mean F1 on the real-like
+    // benchmark 0.724 -> 0.738, tuning set 0.688 -> 0.679, bin-picking set 0.333 -> 0.389, valid
+    // false detections on the real clutter frames 2 -> 1, for about 0.9x the time
+    // (docs/detector.md, Presets).
+    o.search.pose_search_rolls = 20;
+    o.search.merge_peaks_within = 0.2;
     return o;
   }
   if (name == "paper") {
@@ -55,9 +62,9 @@ std::string detectorPresetSummary(const std::string& name) {
            "silhouette scoring, explaining away); the best measured on real-like data";
   }
   if (name == "fast") {
-    return "two turns of the templates (0 and 180 degrees), 10 peaks, pose search, rotation verification and "
-           "silhouette scoring; no turns about near-symmetries, explaining away or iterations: about a fifth of the "
-           "accurate preset's time";
+    return "two turns of the templates (0 and 180 degrees), 10 peaks (those close together searched once), pose search "
+           "(20 rolls), rotation verification and silhouette scoring; no turns about near-symmetries, explaining away or "
+           "iterations: about a fifth of the accurate preset's time";
   }
   if (name == "paper") return "the paper's own pipeline: votes only, p_fg = 1, Eq. 9 undamped, 10 iterations";
   throw std::invalid_argument("preset must be accurate, fast or paper, not '" + name + "'");

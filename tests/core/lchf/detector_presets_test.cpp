@@ -50,6 +50,9 @@ TEST(DetectorPresets, FastCutsTheCostlyStages) {
   EXPECT_GT(fast.verification.verify_rotations, 0);
   EXPECT_TRUE(fast.verification.silhouette_scoring);
   EXPECT_EQ(fast.latent.iterations, 0);
+  EXPECT_LT(fast.search.pose_search_rolls, accurate.search.pose_search_rolls);
+  EXPECT_GT(fast.search.merge_peaks_within, accurate.search.merge_peaks_within);
+  EXPECT_EQ(fast.validate(), "");
 }
 
 }  // namespace lchf::detector
