@@ -18,17 +18,9 @@ void DetectionModel::removeForest(int index) {
   emit forestsChanged();
 }
 
-std::vector<std::shared_ptr<const detector::Forest>> DetectionModel::votingForests(int max_trees) const {
+std::vector<std::shared_ptr<const detector::Forest>> DetectionModel::votingForests() const {
   std::vector<std::shared_ptr<const detector::Forest>> out;
-  for (const LoadedForest& f : forests_) {
-    if (max_trees > 0 && max_trees < static_cast<int>(f.forest->trees.size())) {
-      auto fewer = std::make_shared<detector::Forest>(*f.forest);
-      fewer->trees.resize(max_trees);
-      out.push_back(fewer);
-    } else {
-      out.push_back(f.forest);
-    }
-  }
+  for (const LoadedForest& f : forests_) out.push_back(f.forest);
   return out;
 }
 

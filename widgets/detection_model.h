@@ -34,8 +34,8 @@ class DetectionModel : public QObject {
   // A forest for an object replaces the one loaded for it before.
   void setForest(std::shared_ptr<const detector::Forest> forest, const QString& path);
   void removeForest(int index);
-  // The forests with only their first `max_trees` trees voting (0: all).
-  std::vector<std::shared_ptr<const detector::Forest>> votingForests(int max_trees) const;
+  // The loaded forests (how many of their trees vote is DescentOptions::trees).
+  std::vector<std::shared_ptr<const detector::Forest>> votingForests() const;
 
   int generation() const { return generation_; }
   // Forgets the detections and the prepared objects: a new generation.

@@ -2,7 +2,6 @@
 
 #include <QComboBox>
 #include <QFormLayout>
-#include <QSpinBox>
 #include <QVBoxLayout>
 
 #include "lchf/detector_option_table.h"
@@ -24,10 +23,6 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   }
   preset_->setToolTip(preset_tip);
   form->addRow("Preset", preset_);
-  trees_ = new QSpinBox;
-  trees_->setRange(0, 1000);
-  trees_->setToolTip("Trees of each forest that vote: the first n (0 = all)");
-  form->addRow("Trees", trees_);
   fields_ = std::make_unique<OptionFields<detector::DetectorOptions>>(detector::detectorOptionTable(),
                                                                       detector::describeOption, form, more.form);
   fields_->onChange(this, [this] { emit changed(); });
@@ -35,7 +30,6 @@ DetectorForm::DetectorForm(QWidget* parent) : QWidget(parent) {
   layout->addWidget(more.toggle);
   layout->addWidget(more.panel);
   setOptions({});
-  connect(trees_, &QSpinBox::valueChanged, this, &DetectorForm::changed);
   connect(preset_, &QComboBox::activated, this, [this](int index) {
     setOptions(detector::detectorPreset(preset_->itemText(index).toStdString()));
   });
@@ -59,7 +53,6 @@ void DetectorForm::setOptions(const detector::DetectorOptions& o) {
   fields_->show(o);
 }
 
-int DetectorForm::maxTrees() const { return trees_->value(); }
 
 void DetectorForm::setIterations(int iterations) {
   OptionFields<detector::DetectorOptions>::setValue(fields_->field("latent.iterations"), iterations);

@@ -11,7 +11,6 @@
 #include "option_fields.h"
 
 class QComboBox;
-class QSpinBox;
 
 namespace lchf::widgets {
 
@@ -21,9 +20,6 @@ class DetectorForm : public QWidget {
   explicit DetectorForm(QWidget* parent = nullptr);
   detector::DetectorOptions options() const;
   void setOptions(const detector::DetectorOptions& options);
-  // Trees of each forest that vote (the first n; 0: all). A choice of the studio, not an option
-  // of the detector.
-  int maxTrees() const;
   void setIterations(int iterations);
   // Sets every field to the named preset (lchf/detector_presets.h) and shows it in the menu.
   void applyPreset(const std::string& name);
@@ -34,7 +30,6 @@ class DetectorForm : public QWidget {
  private:
   detector::DetectorOptions base_;  // the last options set, for the members without a field (keep_trace)
   QComboBox* preset_ = nullptr;
-  QSpinBox* trees_ = nullptr;
   std::unique_ptr<OptionFields<detector::DetectorOptions>> fields_;  // one per row of the option table
 };
 

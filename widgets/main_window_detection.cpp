@@ -283,7 +283,7 @@ bool MainWindow::startTraining(const detector::TrainRequest& given, const QStrin
 }
 
 std::vector<std::shared_ptr<const detector::Forest>> MainWindow::votingForests() const {
-  return detection_model_->votingForests(detector_form_->maxTrees());
+  return detection_model_->votingForests();
 }
 
 detector::ModelLookup MainWindow::modelLookup() const {

@@ -40,6 +40,9 @@ struct DescentOptions {
   // or 8: 8 x 45 degrees is exact for the quantised labels) and votes with the vote turned
   // alike; the leaves' p_fg are shared. Costs n times the descent and the votes. 1: the paper.
   int in_plane_search = 8;
+  // Only the forest's first n trees go down and vote (0: every tree): less descent and vote
+  // work for noisier votes. The fast preset's 8 of 10 (docs/detector.md, Presets).
+  int trees = 0;
   std::string validate() const;
 };
 

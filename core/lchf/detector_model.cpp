@@ -17,9 +17,15 @@ constexpr size_t kCoarseMeshFaces = 5000;
 
 bool verifies(const ObjectModel* mesh, const DetectorOptions& o) { return mesh != nullptr && o.verification.verify_rotations > 0; }
 
+// The trees a detection with `o` keeps of a forest of `count` (0: every one).
+int treesUsed(const DetectorOptions& o, size_t count) {
+  return o.descent.trees > 0 && static_cast<size_t>(o.descent.trees) < count ? o.descent.trees : 0;
+}
+
 }  // namespace
 
 std::string DetectorModel::mismatch(const DetectorOptions& o) const {
+  if (trees != treesUsed(o, forest_trees)) return "descent.trees";
   if (verification != verifies(mesh.get(), o)) return "verification (verification.verify_rotations)";
   if (!verification) return "";
   if (pose_search != (o.search.pose_search > 0)) return "search.pose_search";
@@ -34,6 +40,13 @@ DetectorModel prepareDetectorModel(std::shared_ptr<const Forest> forest, std::sh
   if (forest == nullptr) throw std::invalid_argument("prepareDetectorModel: no forest");
   if (std::string e = options.validate(); !e.empty()) throw std::invalid_argument(e);
   DetectorModel m;
+  m.forest_trees = forest->trees.size();
+  m.trees = treesUsed(options, m.forest_trees);
+  if (m.trees > 0) {
+    auto trimmed = std::make_shared<Forest>(*forest);
+    trimmed->trees.resize(static_cast<size_t>(m.trees));
+    forest = std::move(trimmed);
+  }
   m.forest = std::move(forest);
   m.mesh = std::move(mesh);
   m.verification = verifies(m.mesh.get(), options);

@@ -18,7 +18,7 @@
 namespace lchf::detector {
 
 struct DetectorModel {
-  std::shared_ptr<const Forest> forest;
+  std::shared_ptr<const Forest> forest;  // the caller's, or its copy with DetectorOptions::descent.trees trees
   std::shared_ptr<const ObjectModel> mesh;         // null: no verification
   // With verification: a copy of `mesh`, or its clustered copy (DetectorOptions::verification.render_cell), with
   // its winding measured (ObjectModel::winding: the renders skip its back faces where that is right).
@@ -27,6 +27,8 @@ struct DetectorModel {
   std::vector<Rigid3d> candidate_turns;  // model_from_model: DetectorOptions::turns.axis_turns, quarter_turns
 
   // What it was prepared for: the options that shape it.
+  size_t forest_trees = 0;  // the caller's forest's
+  int trees = 0;            // of them kept (DescentOptions::trees; 0: every tree)
   bool verification = false;
   bool pose_search = false;
   double render_cell = 0.0;

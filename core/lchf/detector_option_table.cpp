@@ -24,6 +24,9 @@ const std::vector<OptionSpec<DescentOptions>>& descentOptionTable() {
                "rotations the training views do not show, at a multiple of the time (1: the paper's detector)",
        .field = &O::in_plane_search, .choices = {1, 2, 4, 8},
        .choice_names = {"off (the paper)", "2 turns of 180 deg", "4 turns of 90 deg", "8 turns of 45 deg"}},
+      {.member = "trees", .flag = "trees", .label = "Trees",
+       .help = "Only the forest's first n trees go down and vote: less work, noisier votes (0: every tree)",
+       .field = &O::trees, .low = 0, .high = 1000, .advanced = true},
   };
   return table;
 }

@@ -42,6 +42,10 @@ DetectorOptions detectorPreset(const std::string& name) {
     // (docs/detector.md, Presets).
     o.search.pose_search_rolls = 20;
     o.search.merge_peaks_within = 0.2;
+    // 8 of the forest's 10 trees (session 19): benchmark 0.738 -> 0.737, tuning set 0.679 ->
+    // 0.696, bin-picking set 0.389 -> 0.358, real clutter 1 -> 2 valid false detections (the
+    // preset's count before the session), for 0.84x the CPU time.
+    o.descent.trees = 8;
     return o;
   }
   if (name == "paper") {
@@ -62,7 +66,7 @@ std::string detectorPresetSummary(const std::string& name) {
            "silhouette scoring, explaining away); the best measured on real-like data";
   }
   if (name == "fast") {
-    return "two turns of the templates (0 and 180 degrees), 10 peaks (those close together searched once), pose search "
+    return "8 trees, two turns of the templates (0 and 180 degrees), 10 peaks (those close together searched once), pose search "
            "(20 rolls), rotation verification and silhouette scoring; no turns about near-symmetries, explaining away or "
            "iterations: about a fifth of the accurate preset's time";
   }

@@ -24,7 +24,7 @@ TEST(DetectorOptionTable, DefaultsAndPresetsValidateAndEveryMemberAppearsOnce) {
   EXPECT_EQ(DetectorOptions{}.validate(), "");
   for (const std::string& name : detector::detectorPresetNames()) EXPECT_EQ(detector::detectorPreset(name).validate(), "") << name;
   // Every member a user sets (all but keep_trace, which the studio and --trace decide).
-  EXPECT_EQ(test::expectWellFormed(detectorOptionTable()), 33u);  // a member added to DetectorOptions joins the table
+  EXPECT_EQ(test::expectWellFormed(detectorOptionTable()), 34u);  // a member added to DetectorOptions joins the table
 }
 
 TEST(DetectorOptionTable, ValidateEnforcesEveryLimitAndNamesTheMember) {

@@ -17,7 +17,7 @@ std::shared_ptr<const detector::Forest> forestFor(int obj_id, int trees) {
   return f;
 }
 
-TEST(DetectionModel, OneForestPerObjectAndFewerVotingTrees) {
+TEST(DetectionModel, OneForestPerObject) {
   DetectionModel model;
   QSignalSpy changed(&model, &DetectionModel::forestsChanged);
   model.setForest(forestFor(1, 10), "a.lchf");
@@ -27,12 +27,11 @@ TEST(DetectionModel, OneForestPerObjectAndFewerVotingTrees) {
   EXPECT_EQ(model.forests()[0].forest->obj_id, 2);
   EXPECT_EQ(model.forests()[1].path, "c.lchf");
   EXPECT_EQ(changed.count(), 3);
-  const auto voting = model.votingForests(5);
-  EXPECT_EQ(voting[0]->trees.size(), 4u);  // fewer than 5 already: the forest itself
+  // Every loaded forest votes as it is (DescentOptions::trees trims them when they are prepared).
+  const auto voting = model.votingForests();
+  ASSERT_EQ(voting.size(), 2u);
   EXPECT_EQ(voting[0], model.forests()[0].forest);
-  EXPECT_EQ(voting[1]->trees.size(), 5u);
-  EXPECT_EQ(model.forests()[1].forest->trees.size(), 6u);  // the loaded forest is untouched
-  EXPECT_EQ(model.votingForests(0)[1]->trees.size(), 6u);
+  EXPECT_EQ(voting[1], model.forests()[1].forest);
   model.removeForest(5);  // no such row: nothing
   model.removeForest(0);
   ASSERT_EQ(model.forests().size(), 1u);

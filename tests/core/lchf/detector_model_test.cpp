@@ -42,6 +42,24 @@ TEST(DetectorModel, HoldsWhatTheOptionsNeedAndIsRefusedForOthers) {
   other.verification.min_verification = 0.7;
   EXPECT_EQ(prepared.mismatch(other), "");
 
+  // Fewer trees: the prepared forest is a copy with the first n, the caller's is left whole, and
+  // a prepared object is refused for another count.
+  DetectorOptions fewer_trees = defaults;
+  fewer_trees.descent.trees = 1;
+  const DetectorModel one_tree = prepareDetectorModel(forest, box, fewer_trees);
+  ASSERT_EQ(one_tree.forest->trees.size(), 1u);
+  EXPECT_EQ(one_tree.forest->trees[0].nodes.size(), forest->trees[0].nodes.size());
+  EXPECT_EQ(forest->trees.size(), 2u);
+  EXPECT_EQ(one_tree.mismatch(fewer_trees), "");
+  EXPECT_EQ(one_tree.mismatch(defaults), "descent.trees");
+  EXPECT_EQ(prepared.mismatch(fewer_trees), "descent.trees");
+  DetectorOptions more_than_there_are = defaults;
+  more_than_there_are.descent.trees = 50;  // every tree: the forest itself
+  const DetectorModel all_trees = prepareDetectorModel(forest, box, more_than_there_are);
+  EXPECT_EQ(all_trees.forest, forest);
+  EXPECT_EQ(all_trees.mismatch(defaults), "");
+  EXPECT_THROW(detect(one_tree, image, k, defaults), std::invalid_argument);
+
   // Without a mesh there is no verification, whatever the options ask.
   const DetectorModel votes_only = prepareDetectorModel(forest, nullptr, defaults);
   EXPECT_FALSE(votes_only.verification);

@@ -52,6 +52,8 @@ TEST(DetectorPresets, FastCutsTheCostlyStages) {
   EXPECT_EQ(fast.latent.iterations, 0);
   EXPECT_LT(fast.search.pose_search_rolls, accurate.search.pose_search_rolls);
   EXPECT_GT(fast.search.merge_peaks_within, accurate.search.merge_peaks_within);
+  EXPECT_GT(fast.descent.trees, 0);  // some of the trees
+  EXPECT_EQ(accurate.descent.trees, 0);  // every tree
   EXPECT_EQ(fast.validate(), "");
 }
 
