@@ -16,8 +16,11 @@ WindingCheck checkWinding(const ObjectModel& model, double max_changed) {
   if (model.vertices.empty() || model.faces.empty()) return check;
   const double diameter = model.diameter();
   if (!(diameter > 0.0) || !std::isfinite(diameter)) return check;
-  const Intrinsics k{575.0, 575.0, 319.5, 239.5, 640, 480};
-  const double distance = diameter * k.fx / 200.0;
+  // A small image (the mesh about 150 px across): the renders, their clearing and the
+  // comparisons cost a quarter of a 640 x 480 one's, and holes of the clustered copies (a few
+  // pixels at this size) still show.
+  const Intrinsics k{287.5, 287.5, 159.5, 119.5, 320, 240};
+  const double distance = diameter * k.fx / 150.0;
   const Eigen::Vector3d centre = model.bboxCentre().cast<double>();
   ObjectModel outward = model, inward = model, full = model;
   full.winding = ObjectModel::Winding::kUnknown;

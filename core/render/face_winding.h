@@ -17,10 +17,11 @@ struct WindingCheck {
 };
 
 // Renders the mesh from the 42 directions of a once-subdivided icosahedron (its diameter about
-// 200 px across), with every face and with the back faces of an outward, then if need be an
-// inward, winding skipped. The winding is the first whose renders change at most
-// `max_changed` of the pixels, else kUnknown: an open or inconsistently wound mesh keeps every
-// face. The model's own `winding` is ignored. 20-45 ms for a clustered LINEMOD mesh on 2 cores.
+// 150 px across, in 320 x 240 images), with every face and with the back faces of an outward,
+// then if need be an inward, winding skipped. The winding is the first whose renders change at
+// most `max_changed` of the pixels, else kUnknown: an open or inconsistently wound mesh keeps
+// every face. The model's own `winding` is ignored. 10-25 ms for a clustered LINEMOD mesh on 2
+// cores.
 WindingCheck checkWinding(const ObjectModel& model, double max_changed = 0.005);
 
 }  // namespace lchf
