@@ -119,8 +119,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     const auto dataset = Dataset::open(args.dataset);
-    std::vector<std::shared_ptr<const Forest>> forests;
-    for (const std::string& f : args.forests) forests.push_back(std::make_shared<const Forest>(loadForest(f)));
+    const std::vector<std::shared_ptr<const Forest>> forests = loadForests(args.forests);
     std::map<int, std::shared_ptr<const ObjectModel>> models;
     for (const auto& f : forests) models[f->obj_id] = dataset->model(f->obj_id);
     const ModelLookup lookup = [&](int id) { return models.at(id); };

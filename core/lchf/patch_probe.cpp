@@ -62,11 +62,13 @@ PatchProbe::PatchProbe(const Modalities& image, const Intrinsics& k, const Patch
 }
 
 bool PatchProbe::exceeds(const PackedTemplate& templ, cv::Point centre, float tau) const {
-  if (templ.count == 0 || cells_.empty()) return 0.0f > tau;
-  const float zc = cells_[static_cast<size_t>(centre.y) * cols_ + centre.x].z;
-  if (!(zc > 0.0f)) return 0.0f > tau;  // no depth, no scale (Eq. 5): similarity 0
-  return simd_ ? exceedsAvx2(templ.blocks.data(), templ.count, centre, zc, tau)
-               : exceedsScalar(templ.blocks.data(), templ.count, centre, zc, tau);
+  if (cells_.empty()) return 0.0f > tau;
+  return exceedsAt(templ.blocks.data(), templ.count, centre, cells_[static_cast<size_t>(centre.y) * cols_ + centre.x].z, tau);
+}
+
+bool PatchProbe::exceedsAt(const int32_t* blocks, int count, cv::Point centre, float zc, float tau) const {
+  if (count == 0 || !(zc > 0.0f)) return 0.0f > tau;  // no depth, no scale (Eq. 5): similarity 0
+  return simd_ ? exceedsAvx2(blocks, count, centre, zc, tau) : exceedsScalar(blocks, count, centre, zc, tau);
 }
 
 float PatchProbe::response(const int32_t* blocks, int i, cv::Point centre, float zc, float sx, float sy) const {
@@ -272,13 +274,11 @@ int PatchProbe::leafOf(const PackedNode* nodes, const int32_t* blocks, cv::Point
     descendAvx2<1>(nodes, blocks, &centre, &zc, &leaf);
     return leaf;
   }
-  // No depth at the centre: every similarity is 0 (Eq. 5), exceedsScalar is not asked.
+  // The scalar path, or a centre without depth (every similarity 0, Eq. 5).
   int n = 0;
   while (nodes[n].leaf < 0) {
     const PackedNode& node = nodes[n];
-    const bool right = node.count == 0 || !(zc > 0.0f) ? 0.0f > node.tau
-                                                       : exceedsScalar(blocks + node.blocks_offset, node.count, centre, zc, node.tau);
-    n = right ? node.right : node.left;
+    n = exceedsAt(blocks + node.blocks_offset, node.count, centre, zc, node.tau) ? node.right : node.left;
   }
   return nodes[n].leaf;
 }

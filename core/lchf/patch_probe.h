@@ -35,7 +35,6 @@ struct PackedTemplate {
   // Where feature i's entry of a row lies in a template's blocks; from a multiple of 8, the
   // block's row of 8 lanes.
   static size_t offset(int i, Row r) { return (static_cast<size_t>(i / kLanes) * kRows + r) * kLanes + i % kLanes; }
-  const int32_t* row(int i, Row r) const { return blocks.data() + offset(i, r); }
   // `eighths` turns the template in the image plane by eighths x 45 degrees: offsets rotated,
   // gradient bins shifted by 2 per eighth (8 bins over 180 degrees) and normal bins by 1 (8
   // azimuths over 360 degrees), so the turned template is exactly the template of the turned
@@ -81,6 +80,9 @@ class PatchProbe {
     uint8_t spread[4] = {0, 0, 0, 0};  // [Modality]: gradient, normal; 2 bytes of padding
   };
   static_assert(sizeof(Cell) == 8);
+  // exceeds() for a template's blocks and a centre depth already read: 0 > tau without features
+  // or depth (Eq. 5), else the AVX2 or the scalar test.
+  bool exceedsAt(const int32_t* blocks, int count, cv::Point centre, float zc, float tau) const;
   bool exceedsScalar(const int32_t* blocks, int count, cv::Point centre, float zc, float tau) const;
   float response(const int32_t* blocks, int i, cv::Point centre, float zc, float sx, float sy) const;
   bool exceedsAvx2(const int32_t* blocks, int count, cv::Point centre, float zc, float tau) const;
