@@ -213,7 +213,7 @@ class Inference {
     const int first_row = std::clamp(static_cast<int>(std::floor(peak.y - p->radius_px)), 0, rows - 1);
     const int last_row = std::clamp(static_cast<int>(std::ceil(peak.y + p->radius_px)), 0, rows - 1);
     for (int tree : voting) {
-      const std::vector<Vote>& votes = cache_.votes[tree];
+      const HugePageVector<Vote>& votes = cache_.votes[tree];
       const std::vector<float>& weights = cache_.weights[tree];
       const std::vector<int>& starts = cache_.row_starts[tree];
       const int turn_rows = p->turn * rows;
@@ -336,7 +336,7 @@ class Inference {
     for (size_t v = 0; v < silenced.size(); ++v) silenced[v] = explained.at<uint8_t>(patchOf(v).pixel) != 0;
     std::atomic<bool> any = false;
     tbb::parallel_for(size_t(0), voting.size(), [&](size_t n) {
-      const std::vector<Vote>& votes = cache_.votes[voting[n]];
+      const HugePageVector<Vote>& votes = cache_.votes[voting[n]];
       std::vector<float>& weights = cache_.weights[voting[n]];
       bool silenced_any = false;
       for (size_t i = 0; i < votes.size(); ++i) {

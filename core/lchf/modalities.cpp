@@ -97,7 +97,8 @@ const GradientBinner& gradientBinner() {
   return binner;
 }
 
-cv::Mat quantiseGradients(const cv::Mat& bgr, double threshold) {
+// The labels at pixels (x, y) with x and y multiples of `every` (1: all of them); 0 elsewhere.
+cv::Mat quantiseGradients(const cv::Mat& bgr, double threshold, int every = 1) {
   cv::Mat smooth;
   cv::GaussianBlur(bgr, smooth, cv::Size(5, 5), 0);
   cv::Mat dx, dy;
@@ -123,10 +124,11 @@ cv::Mat quantiseGradients(const cv::Mat& bgr, double threshold) {
   }
   // 3x3 vote: keep the label at least 5 of the 9 neighbours share (LINEMOD's rule).
   cv::Mat voted = cv::Mat::zeros(bgr.size(), CV_8U);
-  for (int y = 1; y + 1 < bgr.rows; ++y) {
+  const int first = every == 1 ? 1 : every;  // the first multiple of `every` from 1
+  for (int y = first; y + 1 < bgr.rows; y += every) {
     const uint8_t* rows[3] = {raw.ptr<uint8_t>(y - 1), raw.ptr<uint8_t>(y), raw.ptr<uint8_t>(y + 1)};
     uint8_t* out = voted.ptr<uint8_t>(y);
-    for (int x = 1; x + 1 < bgr.cols; ++x) {
+    for (int x = first; x + 1 < bgr.cols; x += every) {
       if (rows[1][x] == 0) continue;
       int counts[kBins + 1] = {0};
       for (const uint8_t* r : rows) ++counts[r[x - 1]], ++counts[r[x]], ++counts[r[x + 1]];
@@ -138,19 +140,22 @@ cv::Mat quantiseGradients(const cv::Mat& bgr, double threshold) {
   return voted;
 }
 
-cv::Mat quantiseNormals(const cv::Mat& depth, const Intrinsics& k, int step, double max_jump) {
+cv::Mat quantiseNormals(const cv::Mat& depth, const Intrinsics& k, int step, double max_jump, int every = 1) {
   cv::Mat out = cv::Mat::zeros(depth.size(), CV_8U);
   const float ifx = static_cast<float>(1.0 / k.fx), ify = static_cast<float>(1.0 / k.fy);
   const float cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy), jump = static_cast<float>(max_jump);
   auto point = [&](int x, int y, float z) { return cv::Vec3f((static_cast<float>(x) - cx) * z * ifx, (static_cast<float>(y) - cy) * z * ify, z); };
   // Rows in parallel (the normals are the larger half of the modalities' time).
+  // With `every` > 1, the rows and columns from the first multiple of `every` at or after `step`.
+  const int first = (step + every - 1) / every * every;
   tbb::parallel_for(tbb::blocked_range<int>(step, std::max(step, depth.rows - step), 16), [&](const tbb::blocked_range<int>& range) {
     for (int y = range.begin(); y != range.end(); ++y) {
+      if (y % every != 0) continue;
       const float* row = depth.ptr<float>(y);
       const float* up = depth.ptr<float>(y - step);
       const float* down = depth.ptr<float>(y + step);
       uint8_t* o = out.ptr<uint8_t>(y);
-      for (int x = step; x + step < depth.cols; ++x) {
+      for (int x = first; x + step < depth.cols; x += every) {
         const float z = row[x];
         if (!(z > 0.0f)) continue;
         const float zl = row[x - step], zr = row[x + step], zu = up[x], zd = down[x];
@@ -198,6 +203,20 @@ cv::Mat spread(const cv::Mat& labels, int t) {
 }  // namespace
 
 int gradientBinOf(float gx, float gy) { return gradientBinner()(gx, gy); }
+
+Modalities computeLabelsEvery(const cv::Mat& bgr, const cv::Mat& depth_mm, const Intrinsics& k,
+                              const ModalityOptions& options, int every) {
+  CV_Assert(bgr.type() == CV_8UC3 && every >= 1);
+  CV_Assert(depth_mm.empty() || (depth_mm.type() == CV_32FC1 && depth_mm.size() == bgr.size()));
+  Modalities m;
+  // One after the other: the verification calls this from its own parallel loop, on crops.
+  m.gradient = quantiseGradients(bgr, options.gradient_threshold, every);
+  m.normal = depth_mm.empty() ? cv::Mat::zeros(bgr.size(), CV_8U)
+                              : quantiseNormals(depth_mm, k, options.normal_step_px, options.normal_max_jump_mm, every);
+  m.depth_mm = depth_mm;
+  m.colour = bgr;
+  return m;
+}
 
 Modalities computeModalities(const cv::Mat& bgr, const cv::Mat& depth_mm, const Intrinsics& k,
                              const ModalityOptions& options, bool with_spreads) {

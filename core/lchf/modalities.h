@@ -45,6 +45,12 @@ struct Modalities {
 // whose labels are compared with the frame's spreads.
 Modalities computeModalities(const cv::Mat& bgr, const cv::Mat& depth_mm, const Intrinsics& intrinsics,
                              const ModalityOptions& options = {}, bool with_spreads = true);
+// The labels (no spreads) only at the pixels whose x and y are multiples of `every`, each the
+// very label computeModalities gives there; 0 elsewhere. The verification reads a render's
+// labels at every second pixel: computing them there only is a quarter of the normals and of
+// the gradients' votes (the gradients themselves still need every pixel around).
+Modalities computeLabelsEvery(const cv::Mat& bgr, const cv::Mat& depth_mm, const Intrinsics& intrinsics,
+                              const ModalityOptions& options, int every);
 
 // Gradient bins (8 over 180 degrees) for an orientation in radians.
 int gradientBin(double angle_rad);

@@ -107,8 +107,8 @@ double verificationScoreOf(const RenderResult& render, const Modalities& image, 
   cv::dilate(hidden, hidden, cv::Mat(), cv::Point(-1, -1), 2);
   Intrinsics kc = k;
   kc.cx -= crop.x, kc.cy -= crop.y, kc.width = crop.width, kc.height = crop.height;
-  const Modalities rendered = computeModalities(render.colour(crop).clone(), render.depth_mm(crop).clone(), kc, modalities,
-                                                /*with_spreads=*/false);
+  // The labels at every second pixel, which is all the loop below reads.
+  const Modalities rendered = computeLabelsEvery(render.colour(crop).clone(), render.depth_mm(crop).clone(), kc, modalities, 2);
   const ResponseTable& lut = responseTable();
   double sum = 0.0;
   long n = 0;

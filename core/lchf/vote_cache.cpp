@@ -36,7 +36,7 @@ void cacheVotes(const VoteSources& s, VoteCache* cache) {
     auto bucketOf = [&](const Vote& c) { return static_cast<int>(static_cast<size_t>(c.patch) / count) * rows + c.pixel / cols; };
     std::vector<int>& starts = cache->row_starts[t];
     starts.assign(buckets + 1, 0);
-    thread_local std::vector<Vote> computed;
+    thread_local HugePageVector<Vote> computed;
     computed.clear();
     const Tree& tree = s.forest.trees[t];
     for (size_t v = 0; v < count * turns; ++v) {
@@ -64,7 +64,7 @@ void cacheVotes(const VoteSources& s, VoteCache* cache) {
     }
     for (int b = 0; b < buckets; ++b) starts[b + 1] += starts[b];
     std::vector<int> next(starts.begin(), starts.end() - 1);
-    std::vector<Vote>& grouped = cache->votes[t];
+    HugePageVector<Vote>& grouped = cache->votes[t];
     grouped.resize(computed.size());
     for (const Vote& c : computed) grouped[next[bucketOf(c)]++] = c;
     cache->weights[t].assign(grouped.size(), 0.0f);
@@ -77,7 +77,7 @@ void castVotes(const std::vector<std::vector<float>>& p_fg, const std::vector<in
   tbb::parallel_for(size_t(0), voting.size(), [&](size_t n) {  // each tree's weights its own
     const int t = voting[n];
     const std::vector<float>& leaf_p_fg = p_fg[t];
-    const std::vector<Vote>& votes = cache->votes[t];
+    const HugePageVector<Vote>& votes = cache->votes[t];
     std::vector<float>& weights = cache->weights[t];
     for (size_t i = 0; i < votes.size(); ++i) weights[i] = leaf_p_fg[votes[i].leaf] * votes[i].mode_weight * per_tree;
   });
@@ -102,7 +102,7 @@ void accumulateVotes(const VoteCache& cache, const std::vector<int>& voting, con
   const int rows = layout.image.height;
   tbb::parallel_for(0, turns, [&](int r) {
     for (int t : voting) {
-      const std::vector<Vote>& votes = cache.votes[t];
+      const HugePageVector<Vote>& votes = cache.votes[t];
       const std::vector<float>& weights = cache.weights[t];
       const std::vector<int>& starts = cache.row_starts[t];
       for (int i = starts[r * rows]; i < starts[(r + 1) * rows]; ++i) {

@@ -6,6 +6,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "util/huge_page_allocator.h"
+
 namespace lchf::detector::detail {
 
 // A vote of one (patch, tree, leaf mode): computed once per frame, as they do not change
@@ -43,7 +45,7 @@ struct VoteMaps {
 // Every vote of a detection, per tree grouped by (in-plane turn, image row) with where each
 // group starts, and the current round's weights (lchf/vote_cache.h fills them).
 struct VoteCache {
-  std::vector<std::vector<Vote>> votes;      // [tree]
+  std::vector<HugePageVector<Vote>> votes;   // [tree] (10-15 MB each with the in-plane search)
   std::vector<std::vector<int>> row_starts;  // [tree][turn x rows + row]: where the group starts (+ 1: the end)
   std::vector<std::vector<float>> weights;   // [tree][vote]
 };

@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "util/atomic_file.h"
@@ -147,47 +148,74 @@ void checkPlyStructure(const std::filesystem::path& path) {
       if (c == '\r' && (i + 1 == bytes.size() || bytes[i + 1] != '\n'))
         fail("ASCII PLY data holds a carriage return that does not end a line at byte " + std::to_string(i));
     }
-    std::istringstream data(bytes.substr(body));
+    // The entries read in place (the bytes are checked above: the only separators left within
+    // a line are spaces, tabs and a CRLF's carriage return): an istringstream per line and a
+    // string per number took twice as long as assimp's own reading of the file (8 LINEMOD
+    // meshes, 11 MB of ASCII: 0.2 s of every `lchf detect`).
+    const char* at = bytes.data() + body;
+    const char* const data_end = bytes.data() + bytes.size();
+    auto isBlank = [](std::string_view l) { return l.find_first_not_of(" \t\r") == std::string_view::npos; };
+    auto readLine = [&]() {  // the next line (without its '\n'); at == data_end afterwards at the end
+      const char* newline = static_cast<const char*>(std::memchr(at, '\n', static_cast<size_t>(data_end - at)));
+      const char* line_end = newline != nullptr ? newline : data_end;
+      const std::string_view l(at, static_cast<size_t>(line_end - at));
+      at = newline != nullptr ? newline + 1 : data_end;
+      return l;
+    };
     auto nextLine = [&](const Element& e, long i) {
-      while (std::getline(data, line)) {
-        if (line.find_first_not_of(" \t\r") != std::string::npos) return line;
+      while (at < data_end) {
+        const std::string_view l = readLine();
+        if (!isBlank(l)) return l;
       }
       fail("truncated: the header promises " + std::to_string(e.count) + " entries of element '" + e.name +
            "', the file ends at entry " + std::to_string(i));
-      return std::string();  // (fail throws)
+      return std::string_view();  // (fail throws)
     };
-    auto number = [&](std::istringstream& words, const Element& e, long i) {
-      std::string token;
-      if (!(words >> token)) fail("element '" + e.name + "' entry " + std::to_string(i) + " has too few values");
+    // The next whitespace-separated word of `words` (consumed), empty when none is left.
+    auto nextWord = [](std::string_view* words) {
+      const size_t begin = words->find_first_not_of(" \t\r");
+      if (begin == std::string_view::npos) {
+        *words = {};
+        return std::string_view();
+      }
+      size_t end = words->find_first_of(" \t\r", begin);
+      if (end == std::string_view::npos) end = words->size();
+      const std::string_view word = words->substr(begin, end - begin);
+      words->remove_prefix(end);
+      return word;
+    };
+    auto number = [&](std::string_view* words, const Element& e, long i) {
+      const std::string_view token = nextWord(words);
+      if (token.empty()) fail("element '" + e.name + "' entry " + std::to_string(i) + " has too few values");
       // assimp's number reader takes no '+' sign: "+3" as a face's corner count misaligned its
       // faces and its triangulation aborted the process (found by tests/fuzz).
-      if (token[0] == '+') fail("element '" + e.name + "' entry " + std::to_string(i) + ": a '+' sign ('" + token.substr(0, 40) + "')");
+      if (token[0] == '+') fail("element '" + e.name + "' entry " + std::to_string(i) + ": a '+' sign ('" + std::string(token.substr(0, 40)) + "')");
+      // strtod stops at the separator (or the string's terminating NUL) after the token.
       char* end = nullptr;
-      const double v = std::strtod(token.c_str(), &end);
-      if (end != token.c_str() + token.size() || !std::isfinite(v))
-        fail("element '" + e.name + "' entry " + std::to_string(i) + ": '" + token.substr(0, 40) + "' is not a number");
+      const double v = std::strtod(token.data(), &end);
+      if (end != token.data() + token.size() || !std::isfinite(v))
+        fail("element '" + e.name + "' entry " + std::to_string(i) + ": '" + std::string(token.substr(0, 40)) + "' is not a number");
       return v;  // (finite and whole)
     };
     for (const Element& e : elements) {
       for (long i = 0; i < e.count; ++i) {
-        std::istringstream words(nextLine(e, i));
+        std::string_view words = nextLine(e, i);
         for (const Property& p : e.properties) {
           if (!p.is_list) {
-            number(words, e, i);
+            number(&words, e, i);
             continue;
           }
-          const double n = number(words, e, i);
+          const double n = number(&words, e, i);
           if (n < 0 || n != std::floor(n) || n > 1e6)
             fail("element '" + e.name + "' entry " + std::to_string(i) + ": a list length of " + std::to_string(n));
-          for (long k = 0; k < static_cast<long>(n); ++k) number(words, e, i);
+          for (long k = 0; k < static_cast<long>(n); ++k) number(&words, e, i);
         }
-        std::string extra;
-        if (words >> extra) fail("element '" + e.name + "' entry " + std::to_string(i) + " has more values than its properties");
+        if (!nextWord(&words).empty()) fail("element '" + e.name + "' entry " + std::to_string(i) + " has more values than its properties");
       }
     }
     // Nothing after the last entry: assimp read such lines as more entries.
-    while (std::getline(data, line)) {
-      if (line.find_first_not_of(" \t\r") != std::string::npos) fail("ASCII PLY data goes on after the entries its header declares");
+    while (at < data_end) {
+      if (!isBlank(readLine())) fail("ASCII PLY data goes on after the entries its header declares");
     }
     return;
   }

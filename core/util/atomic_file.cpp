@@ -97,10 +97,24 @@ std::string readFile(const fs::path& path) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DataError(ErrorKind::kUnreadable, path, "", "cannot open for reading");
-  std::ostringstream content;
-  content << in.rdbuf();
+  // One read into a string of the file's size: streaming into an ostringstream grew and copied
+  // its buffer and then copied it once more (the 8 forests of a frame, 50 MB: 0.2 s of reading).
+  // A file that changes size meanwhile is read to its end all the same.
+  const auto size = fs::file_size(path, ec);
+  std::string content;
+  if (!ec) {
+    content.resize(static_cast<size_t>(size));
+    in.read(content.data(), static_cast<std::streamsize>(content.size()));
+    content.resize(static_cast<size_t>(in.gcount()));
+  }
   if (in.bad()) throw DataError(ErrorKind::kUnreadable, path, "", "read error");
-  return content.str();
+  if (in) {  // not at its end yet (grew, or a size the file system does not know)
+    std::ostringstream rest;
+    rest << in.rdbuf();
+    if (in.bad()) throw DataError(ErrorKind::kUnreadable, path, "", "read error");
+    content += rest.str();
+  }
+  return content;
 }
 
 }  // namespace lchf

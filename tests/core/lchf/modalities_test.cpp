@@ -110,4 +110,43 @@ TEST(Modalities, ResponseTableIsCosineOfTheBestLabel) {
   EXPECT_NEAR(mean, 1.5 / 8.0, 1e-6);
 }
 
+
+// The verification's labels at every second pixel are the full labels there, and nothing
+// elsewhere: on a shaded box over a noisy background (gradients and normals everywhere), on a
+// crop of odd size and offset, as the verification cuts them.
+TEST(Modalities, LabelsEveryNthPixelAreTheFullLabelsThere) {
+  const ObjectModel box = test::makeBox(120, 80, 60);
+  RenderOptions options;
+  options.want_colour = true;
+  const RenderResult out = render(kCamera, {{&box, test::poseAt(box, test::awkwardRotation(), {15, -10, 600})}}, options);
+  cv::Mat colour(480, 640, CV_8UC3);
+  cv::randu(colour, cv::Scalar::all(0), cv::Scalar::all(255));
+  out.colour.copyTo(colour, out.depth_mm > 0.0f);
+  cv::Mat depth(480, 640, CV_32F, cv::Scalar(900.0f));
+  out.depth_mm.copyTo(depth, out.depth_mm > 0.0f);
+  const cv::Rect crop = (out.drawn + cv::Size(7, 5) - cv::Point(3, 2)) & cv::Rect(0, 0, 640, 480);
+  Intrinsics kc = kCamera;
+  kc.cx -= crop.x, kc.cy -= crop.y, kc.width = crop.width, kc.height = crop.height;
+  const Modalities full = computeModalities(colour(crop).clone(), depth(crop).clone(), kc, {}, false);
+  for (int every : {2, 3}) {
+    const Modalities some = computeLabelsEvery(colour(crop).clone(), depth(crop).clone(), kc, {}, every);
+    long gradients = 0, normals = 0, mismatches = 0, outside = 0;
+    for (int y = 0; y < crop.height; ++y) {
+      for (int x = 0; x < crop.width; ++x) {
+        const uint8_t g = some.gradient.at<uint8_t>(y, x), n = some.normal.at<uint8_t>(y, x);
+        if (x % every == 0 && y % every == 0) {
+          mismatches += g != full.gradient.at<uint8_t>(y, x) || n != full.normal.at<uint8_t>(y, x);
+          gradients += g != 0, normals += n != 0;
+        } else {
+          outside += g != 0 || n != 0;
+        }
+      }
+    }
+    EXPECT_EQ(mismatches, 0) << every;
+    EXPECT_EQ(outside, 0) << every;
+    EXPECT_GT(gradients, 100) << every;
+    EXPECT_GT(normals, 100) << every;
+  }
+}
+
 }  // namespace lchf::detector
