@@ -8,6 +8,7 @@ find_package(assimp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(ZLIB REQUIRED)  # crc32 of the forest files
 
 if(LCHF_BUILD_GUI)
   set(QT_NO_CREATE_VERSIONLESS_TARGETS ON)

@@ -45,9 +45,9 @@ lchf_core_folder(synth
   DEPENDS render
   PRIVATE_LIBS opencv_imgproc)
 lchf_core_folder(lchf
-  SOURCES lchf/modalities.cpp lchf/patch.cpp lchf/patch_probe.cpp lchf/verification.cpp lchf/placed_agreement.cpp lchf/pose_search.cpp lchf/pose_search_cache.cpp lchf/revolution_axis_cache.cpp lchf/near_symmetry.cpp lchf/votes.cpp lchf/vote_cache.cpp lchf/vote_peaks.cpp lchf/training_data.cpp lchf/forest.cpp lchf/forest_io.cpp lchf/background_prior.cpp lchf/candidate_verification.cpp lchf/leaf_colour.cpp lchf/descent.cpp lchf/explaining_away.cpp lchf/detector.cpp lchf/detector_model.cpp lchf/detector_option_table.cpp lchf/train_option_table.cpp lchf/detector_presets.cpp lchf/trace_io.cpp lchf/icp_refine.cpp lchf/hypothesis_finishing.cpp lchf/train_object.cpp lchf/detect_frame.cpp
+  SOURCES lchf/modalities.cpp lchf/patch.cpp lchf/patch_probe.cpp lchf/verification.cpp lchf/placed_agreement.cpp lchf/pose_search.cpp lchf/pose_search_cache.cpp lchf/revolution_axis_cache.cpp lchf/winding_cache.cpp lchf/near_symmetry.cpp lchf/votes.cpp lchf/vote_cache.cpp lchf/vote_peaks.cpp lchf/training_data.cpp lchf/forest.cpp lchf/forest_io.cpp lchf/background_prior.cpp lchf/candidate_verification.cpp lchf/leaf_colour.cpp lchf/descent.cpp lchf/explaining_away.cpp lchf/detector.cpp lchf/detector_model.cpp lchf/detector_option_table.cpp lchf/train_option_table.cpp lchf/detector_presets.cpp lchf/trace_io.cpp lchf/icp_refine.cpp lchf/hypothesis_finishing.cpp lchf/train_object.cpp lchf/detect_frame.cpp
   DEPENDS synth
-  PRIVATE_LIBS opencv_imgproc TBB::tbb Threads::Threads pcl_common pcl_kdtree pcl_search pcl_registration)
+  PRIVATE_LIBS opencv_imgproc TBB::tbb Threads::Threads ZLIB::ZLIB pcl_common pcl_kdtree pcl_search pcl_registration)
 lchf_core_folder(baselines
   SOURCES baselines/depth_consistency.cpp baselines/linemod_baseline.cpp baselines/ppf_baseline.cpp
   DEPENDS lchf

@@ -10,7 +10,7 @@ PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config
   # core libraries
   libeigen3-dev libopencv-dev libopencv-contrib-dev libassimp-dev libpcl-dev
-  nlohmann-json3-dev libcli11-dev libtbb-dev
+  nlohmann-json3-dev libcli11-dev libtbb-dev zlib1g-dev
   # GUI
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev libvtk9-dev
   libgl-dev

@@ -44,6 +44,7 @@ add_executable(core_tests
   core/lchf/train_detect_pipeline_test.cpp
   core/lchf/placed_agreement_test.cpp
   core/lchf/revolution_axis_cache_test.cpp
+  core/lchf/winding_cache_test.cpp
   core/lchf/pose_search_test.cpp
   core/lchf/background_prior_test.cpp
   core/lchf/near_symmetry_test.cpp

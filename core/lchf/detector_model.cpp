@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "lchf/near_symmetry.h"
+#include "lchf/winding_cache.h"
 #include "model/mesh_decimation.h"
-#include "render/face_winding.h"
 
 namespace lchf::detector {
 namespace {
@@ -61,8 +61,9 @@ DetectorModel prepareDetectorModel(std::shared_ptr<const Forest> forest, std::sh
                                 ? clusterVertices(model, options.verification.render_cell * m.forest->diameter_mm)
                                 : model;
   // The renders skip the back faces where the mesh measurably never shows them (about half of
-  // the faces that reach the rasteriser's set-up; render/face_winding.h).
-  render_mesh.winding = checkWinding(render_mesh).winding;
+  // the faces that reach the rasteriser's set-up; render/face_winding.h), measured once per mesh
+  // (lchf/winding_cache.h).
+  render_mesh.winding = measuredWinding(render_mesh);
   m.render_mesh = std::make_shared<const ObjectModel>(std::move(render_mesh));
   if (m.axis_turns > 1) {
     if (const std::optional<RevolutionAxis> axis = revolutionAxisFor(model)) {

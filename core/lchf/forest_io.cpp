@@ -7,6 +7,7 @@
 #include <string>
 
 #include <tbb/parallel_for.h>
+#include <zlib.h>
 
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -146,19 +147,10 @@ std::string payloadOf(const Forest& f) {
 }  // namespace
 
 uint32_t crc32(const void* data, size_t size) {
-  static const auto table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  uint32_t c = 0xFFFFFFFFu;
-  const auto* p = static_cast<const uint8_t*>(data);
-  for (size_t i = 0; i < size; ++i) c = table[(c ^ p[i]) & 0xFF] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
+  // zlib's: the same CRC-32 (reflected 0xEDB88320, the usual pre and post inversion) as the
+  // byte-wise table this replaced, several times as fast (8 forests, 50 MB, checked on every
+  // `lchf detect`: 0.1 s of CPU by the table).
+  return static_cast<uint32_t>(::crc32_z(::crc32_z(0L, Z_NULL, 0), static_cast<const Bytef*>(data), size));
 }
 
 void saveForest(const std::filesystem::path& path, const Forest& forest) {

@@ -198,6 +198,23 @@ TEST(ForestFile, RoundTrip) {
   EXPECT_EQ(primed_back.trees[0].leaves[0].background_prior, 1.0f);  // untouched leaves keep the paper's p_fg
 }
 
+// The forest files' checksum is the standard CRC-32 (files written before it moved to zlib's
+// must still read): its check value, the empty input, and a long one against a bytewise
+// reference, across zlib's chunk boundaries.
+TEST(ForestFile, ChecksumIsTheStandardCrc32) {
+  EXPECT_EQ(crc32("123456789", 9), 0xCBF43926u);
+  EXPECT_EQ(crc32("", 0), 0u);
+  std::string bytes(100003, '\0');
+  std::mt19937 random(5);
+  for (char& c : bytes) c = static_cast<char>(random());
+  uint32_t reference = 0xFFFFFFFFu;
+  for (char c : bytes) {
+    reference ^= static_cast<uint8_t>(c);
+    for (int k = 0; k < 8; ++k) reference = (reference & 1) ? 0xEDB88320u ^ (reference >> 1) : reference >> 1;
+  }
+  EXPECT_EQ(crc32(bytes.data(), bytes.size()), reference ^ 0xFFFFFFFFu);
+}
+
 TEST(ForestFile, BadFilesAreClearErrors) {
   test::TempDir dir;
   saveForest(dir / "f.lchf", smallForest());
