@@ -34,7 +34,7 @@ class Writer {
 
 class Reader {
  public:
-  Reader(const std::filesystem::path& path, const std::string& bytes, size_t offset)
+  Reader(const std::filesystem::path& path, std::string_view bytes, size_t offset)
       : path_(path), bytes_(bytes), offset_(offset) {}
   template <typename T>
   T get(const char* what) {
@@ -60,7 +60,7 @@ class Reader {
 
  private:
   const std::filesystem::path& path_;
-  const std::string& bytes_;
+  std::string_view bytes_;
   size_t offset_;
 };
 
@@ -164,7 +164,8 @@ void saveForest(const std::filesystem::path& path, const Forest& forest) {
 }
 
 Forest loadForest(const std::filesystem::path& path) {
-  const std::string bytes = readFile(path);
+  const FileBytes file = readFileBytes(path);
+  const std::string_view bytes = file.view();
   if (bytes.size() < kHeaderSize || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
     throw DataError(ErrorKind::kUnreadable, path, "", "not an LCHF forest file (bad magic number)");
   }

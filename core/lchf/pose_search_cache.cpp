@@ -45,7 +45,7 @@ class Writer {
 
 class Reader {
  public:
-  Reader(const std::string& bytes, size_t end) : bytes_(bytes), end_(end) {}
+  Reader(std::string_view bytes, size_t end) : bytes_(bytes), end_(end) {}
   template <typename T>
   bool get(T* v) {
     if (end_ - pos_ < sizeof(T)) return false;
@@ -65,7 +65,7 @@ class Reader {
   bool done() const { return pos_ == end_; }
 
  private:
-  const std::string& bytes_;
+  std::string_view bytes_;
   size_t end_, pos_ = 0;
 };
 
@@ -100,13 +100,14 @@ void savePoseSearchTable(const std::filesystem::path& path, const PoseSearchTabl
 }
 
 std::optional<PoseSearchTable> loadPoseSearchTable(const std::filesystem::path& path, uint64_t mesh_fingerprint) {
-  std::string bytes;
+  FileBytes file;
   try {
     if (!std::filesystem::is_regular_file(path)) return std::nullopt;
-    bytes = readFile(path);
+    file = readFileBytes(path);
   } catch (const std::exception&) {
     return std::nullopt;
   }
+  const std::string_view bytes = file.view();
   if (bytes.size() < sizeof(kMagic) + sizeof(uint64_t) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) return std::nullopt;
   const size_t body = bytes.size() - sizeof(uint64_t);
   uint64_t checksum = 0;

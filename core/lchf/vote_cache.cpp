@@ -18,6 +18,17 @@ float colourAgreement(bool background_prior, const TestPatch& p, const Leaf& lea
   return leaf.background_prior > 0.0f ? std::min(1.0f, leaf.colour_mismatch_prior / leaf.background_prior) : 0.0f;
 }
 
+// The pixel column or row of image coordinate `u`: std::lround's value (half away from zero)
+// wherever it can fall inside an image, without the libm call std::lround stays (1 % of a
+// frame's time with 8 forests); `outside` (-1) for what no image reaches (and NaN), which the
+// caller drops as it drops lround's. u - trunc(u) is exact in float.
+int pixelOf(float u) {
+  constexpr int kOutside = -1;
+  if (!(std::abs(u) < 1e8f)) return kOutside;
+  const float t = std::trunc(u), f = u - t;
+  return static_cast<int>(t) + (f >= 0.5f) - (f <= -0.5f);
+}
+
 }  // namespace
 
 void cacheVotes(const VoteSources& s, VoteCache* cache) {
@@ -49,7 +60,7 @@ void cacheVotes(const VoteSources& s, VoteCache* cache) {
         if (!(centre.z() > 0.0f)) continue;
         const float u = static_cast<float>(s.k.fx * centre.x() / centre.z() + s.k.cx);
         const float w = static_cast<float>(s.k.fy * centre.y() / centre.z() + s.k.cy);
-        const int x = static_cast<int>(std::lround(u)), y = static_cast<int>(std::lround(w));
+        const int x = pixelOf(u), y = pixelOf(w);
         if (x < 0 || y < 0 || x >= cols || y >= rows) continue;
         Vote& c = computed.emplace_back();
         c.patch = static_cast<int>(v);

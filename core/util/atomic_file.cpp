@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "util/error.h"
+#include "util/huge_page_allocator.h"
 
 namespace lchf {
 namespace fs = std::filesystem;
@@ -115,6 +116,37 @@ std::string readFile(const fs::path& path) {
     content += rest.str();
   }
   return content;
+}
+
+void FileBytes::Release::operator()(char* p) const { HugePageAllocator<char>().deallocate(p, capacity); }
+
+FileBytes readFileBytes(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw DataError(ErrorKind::kMissingFile, path, "", "file not found");
+  if (fs::is_directory(path, ec)) throw DataError(ErrorKind::kUnreadable, path, "", "is a folder, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw DataError(ErrorKind::kUnreadable, path, "", "cannot open for reading");
+  const auto size = fs::file_size(path, ec);
+  FileBytes bytes;
+  if (!ec && size > 0) {
+    const size_t capacity = static_cast<size_t>(size);
+    bytes.data_ = std::unique_ptr<char, FileBytes::Release>(HugePageAllocator<char>().allocate(capacity), FileBytes::Release{capacity});
+    in.read(bytes.data_.get(), static_cast<std::streamsize>(capacity));
+    bytes.size_ = static_cast<size_t>(in.gcount());
+  }
+  if (in.bad()) throw DataError(ErrorKind::kUnreadable, path, "", "read error");
+  if (ec || (in && in.peek() != std::char_traits<char>::eof())) {
+    // A size the file system does not know, or a file that grew meanwhile: read as readFile does.
+    const std::string text = readFile(path);
+    FileBytes whole;
+    if (!text.empty()) {
+      whole.data_ = std::unique_ptr<char, FileBytes::Release>(HugePageAllocator<char>().allocate(text.size()), FileBytes::Release{text.size()});
+      std::memcpy(whole.data_.get(), text.data(), text.size());
+      whole.size_ = text.size();
+    }
+    return whole;
+  }
+  return bytes;
 }
 
 }  // namespace lchf

@@ -39,4 +39,22 @@ TEST(AtomicFile, UnwritableTargetIsAnError) {
   EXPECT_DATA_ERROR(writeFileAtomically(dir / "file/sub.txt", "y"), ErrorKind::kWriteFailed, "sub.txt");
 }
 
+// readFileBytes gives readFile's bytes (a small file, an empty one, one of 5 MB that takes the
+// huge-page buffer) and its errors, naming the file.
+TEST(AtomicFile, FileBytesAreTheFilesBytes) {
+  test::TempDir dir;
+  std::string large(5 << 20, '\0');
+  for (size_t i = 0; i < large.size(); ++i) large[i] = static_cast<char>((i * 2654435761u) >> 13);
+  for (const std::string& content : {std::string("ply\nformat ascii 1.0\n"), std::string(), large}) {
+    const fs::path file = dir.path() / "f.bin";
+    writeFileAtomically(file, content);
+    const FileBytes bytes = readFileBytes(file);
+    EXPECT_EQ(bytes.view().size(), content.size());
+    EXPECT_TRUE(bytes.view() == content);
+    EXPECT_EQ(readFile(file), content);
+  }
+  EXPECT_DATA_ERROR(readFileBytes(dir / "missing.lchf"), ErrorKind::kMissingFile, "missing.lchf");
+  EXPECT_DATA_ERROR(readFileBytes(dir.path()), ErrorKind::kUnreadable, dir.path().string());
+}
+
 }  // namespace lchf
