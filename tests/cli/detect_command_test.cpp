@@ -53,26 +53,29 @@ int runDetect(const fs::path& dir, const std::string& prefix, const std::string&
 
 TEST(DetectCommand, CtrlCStopsWithinTheFrameAndWritesTheFramesDone) {
   test::TempDir dir;
-  joystickSet(dir.path(), 8, 2, 3);
-  // The default (accurate) detector takes seconds per frame; SIGINT after three seconds, by
-  // `timeout`, as a terminal's Ctrl+C would send it.
+  // 30 frames: the default (accurate) detector takes 0.3 s per frame of this set once the
+  // joystick's pose-search table is cached (an earlier test of the process builds it), so the
+  // run lasts about 9 s (8 frames were done within the 3 s once the detector got faster).
+  // SIGINT after two seconds, by `timeout`, as a terminal's Ctrl+C would send it.
+  joystickSet(dir.path(), 30, 2, 3);
   const fs::path csv = dir / "out.csv";
   std::string text;
   const auto start = std::chrono::steady_clock::now();
-  const int status = runDetect(dir.path(), "timeout -s INT 3 ", "", csv, dir / "log.txt", &text);
+  const int status = runDetect(dir.path(), "timeout -s INT 2 ", "", csv, dir / "log.txt", &text);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_NE(text.find("cancelled after"), std::string::npos) << text;
   // The log is a file, not a terminal: the progress comes as whole lines, no carriage returns.
   EXPECT_EQ(text.find('\r'), std::string::npos) << text;
-  EXPECT_NE(text.find("detecting 0/8 (0%)"), std::string::npos) << text;
+  EXPECT_NE(text.find("detecting 0/30 (0%)"), std::string::npos) << text;
+  EXPECT_EQ(text.find("30 frames"), std::string::npos) << "ran to the end: " << text;
   // A complete results file (its header at least) for the frames done.
   ASSERT_TRUE(fs::exists(csv));
   std::ifstream results(csv);
   std::string header;
   std::getline(results, header);
   EXPECT_EQ(header.rfind("scene_id,im_id,obj_id", 0), 0u) << header;
-  // Stopped inside the first frames, not after all eight (generous for sanitizer builds).
+  // Stopped inside the first frames, not after all thirty (generous for slow machines).
   EXPECT_LT(seconds, 60.0);
 }
 
