@@ -50,6 +50,12 @@ void cacheVotes(const VoteSources& s, VoteCache* cache) {
     thread_local HugePageVector<Vote> computed;
     computed.clear();
     const Tree& tree = s.forest.trees[t];
+    // Room for every mode of every leaf reached, at once: grown by doubling instead, the list
+    // was allocated, faulted in and copied four or five times over by a process's first
+    // detection (its largest buffer, 10-15 MB per tree with the in-plane search).
+    size_t most = 0;
+    for (size_t v = 0; v < count * turns; ++v) most += tree.leaves[s.leaves[v * trees + t]].modes.size();
+    computed.reserve(most);
     for (size_t v = 0; v < count * turns; ++v) {
       const TestPatch& p = s.patches[v % count];
       const Eigen::Quaternionf frame = p.ray * s.turns[v / count];  // the ray frame, turned
