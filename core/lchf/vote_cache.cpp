@@ -50,12 +50,14 @@ void cacheVotes(const VoteSources& s, VoteCache* cache) {
     thread_local HugePageVector<Vote> computed;
     computed.clear();
     const Tree& tree = s.forest.trees[t];
-    // Room for every mode of every leaf reached, at once: grown by doubling instead, the list
-    // was allocated, faulted in and copied four or five times over by a process's first
-    // detection (its largest buffer, 10-15 MB per tree with the in-plane search).
-    size_t most = 0;
-    for (size_t v = 0; v < count * turns; ++v) most += tree.leaves[s.leaves[v * trees + t]].modes.size();
-    computed.reserve(most);
+    // Room for six votes per patch and turn at once (the eight real-like LINEMOD forests cast
+    // 3.5-4.0 on average on real and real-like frames, at most 5.6 for one tree; a leaf keeps up
+    // to max_modes_per_leaf translation modes, each with up to as many rotations), grown by
+    // doubling past that; grown from nothing instead, the list was allocated, faulted in and
+    // copied four or five times over by a process's first detection (its largest buffer, 10-15
+    // MB per tree with the in-plane search). Reserving costs no memory until it is written.
+    // Counting the leaves' modes first, for the exact size, took 15 ms per object and frame.
+    computed.reserve(6 * count * static_cast<size_t>(turns));
     for (size_t v = 0; v < count * turns; ++v) {
       const TestPatch& p = s.patches[v % count];
       const Eigen::Quaternionf frame = p.ray * s.turns[v / count];  // the ray frame, turned
