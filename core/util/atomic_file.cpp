@@ -91,31 +91,8 @@ void writeFileAtomicallyWith(const fs::path& path,
 }
 
 std::string readFile(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw DataError(ErrorKind::kMissingFile, path, "", "file not found");
-  if (fs::is_directory(path, ec)) {
-    throw DataError(ErrorKind::kUnreadable, path, "", "is a folder, not a file");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DataError(ErrorKind::kUnreadable, path, "", "cannot open for reading");
-  // One read into a string of the file's size: streaming into an ostringstream grew and copied
-  // its buffer and then copied it once more (the 8 forests of a frame, 50 MB: 0.2 s of reading).
-  // A file that changes size meanwhile is read to its end all the same.
-  const auto size = fs::file_size(path, ec);
-  std::string content;
-  if (!ec) {
-    content.resize(static_cast<size_t>(size));
-    in.read(content.data(), static_cast<std::streamsize>(content.size()));
-    content.resize(static_cast<size_t>(in.gcount()));
-  }
-  if (in.bad()) throw DataError(ErrorKind::kUnreadable, path, "", "read error");
-  if (in) {  // not at its end yet (grew, or a size the file system does not know)
-    std::ostringstream rest;
-    rest << in.rdbuf();
-    if (in.bad()) throw DataError(ErrorKind::kUnreadable, path, "", "read error");
-    content += rest.str();
-  }
-  return content;
+  const FileBytes bytes = readFileBytes(path);
+  return std::string(bytes.view());
 }
 
 void FileBytes::Release::operator()(char* p) const { HugePageAllocator<char>().deallocate(p, capacity); }
@@ -126,23 +103,32 @@ FileBytes readFileBytes(const fs::path& path) {
   if (fs::is_directory(path, ec)) throw DataError(ErrorKind::kUnreadable, path, "", "is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw DataError(ErrorKind::kUnreadable, path, "", "cannot open for reading");
+  auto buffer = [](size_t size) {
+    return std::unique_ptr<char, FileBytes::Release>(HugePageAllocator<char>().allocate(size), FileBytes::Release{size});
+  };
+  // One read of the file's size (streaming it into an ostringstream, as readFile did, grew and
+  // copied the buffer and then copied it once more).
   const auto size = fs::file_size(path, ec);
   FileBytes bytes;
   if (!ec && size > 0) {
-    const size_t capacity = static_cast<size_t>(size);
-    bytes.data_ = std::unique_ptr<char, FileBytes::Release>(HugePageAllocator<char>().allocate(capacity), FileBytes::Release{capacity});
-    in.read(bytes.data_.get(), static_cast<std::streamsize>(capacity));
+    bytes.data_ = buffer(static_cast<size_t>(size));
+    in.read(bytes.data_.get(), static_cast<std::streamsize>(size));
     bytes.size_ = static_cast<size_t>(in.gcount());
   }
   if (in.bad()) throw DataError(ErrorKind::kUnreadable, path, "", "read error");
   if (ec || (in && in.peek() != std::char_traits<char>::eof())) {
-    // A size the file system does not know, or a file that grew meanwhile: read as readFile does.
-    const std::string text = readFile(path);
+    // A size the file system does not know, or a file that grew meanwhile: the rest streamed,
+    // and the whole into a buffer of its size.
+    std::ostringstream rest;
+    rest << in.rdbuf();
+    if (in.bad()) throw DataError(ErrorKind::kUnreadable, path, "", "read error");
+    const std::string tail = rest.str();
     FileBytes whole;
-    if (!text.empty()) {
-      whole.data_ = std::unique_ptr<char, FileBytes::Release>(HugePageAllocator<char>().allocate(text.size()), FileBytes::Release{text.size()});
-      std::memcpy(whole.data_.get(), text.data(), text.size());
-      whole.size_ = text.size();
+    whole.size_ = bytes.size_ + tail.size();
+    if (whole.size_ > 0) {
+      whole.data_ = buffer(whole.size_);
+      if (bytes.size_ > 0) std::memcpy(whole.data_.get(), bytes.data_.get(), bytes.size_);
+      if (!tail.empty()) std::memcpy(whole.data_.get() + bytes.size_, tail.data(), tail.size());
     }
     return whole;
   }

@@ -41,7 +41,7 @@ class FileBytes {
   size_t size_ = 0;
 };
 
-// readFile's errors and checks; the bytes as they are when it reads them.
+// What readFile reads, with the same errors (readFile is this, copied into a string).
 FileBytes readFileBytes(const std::filesystem::path& path);
 
 }  // namespace lchf
