@@ -78,10 +78,14 @@ std::filesystem::path poseSearchCacheDir() {
   return {};
 }
 
+std::string fingerprintHex(uint64_t mesh_fingerprint) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(mesh_fingerprint));
+  return text;
+}
+
 std::filesystem::path poseSearchCacheFile(const std::filesystem::path& dir, uint64_t mesh_fingerprint) {
-  char name[64];
-  std::snprintf(name, sizeof(name), "%016llx.table", static_cast<unsigned long long>(mesh_fingerprint));
-  return dir / "pose-search" / name;
+  return dir / "pose-search" / (fingerprintHex(mesh_fingerprint) + ".table");
 }
 
 void savePoseSearchTable(const std::filesystem::path& path, const PoseSearchTable& table, uint64_t mesh_fingerprint) {

@@ -7,6 +7,7 @@
 // is set: no disk cache). A file that is missing, truncated, corrupt or of another version or
 // mesh is ignored and the table built again; a folder that cannot be written costs only that.
 #include <filesystem>
+#include <string>
 #include <exception>
 #include <optional>
 
@@ -15,6 +16,10 @@
 namespace lchf::detector {
 
 std::filesystem::path poseSearchCacheDir();
+
+// A mesh's fingerprint as the caches write it, 16 hex digits: their file names and the "mesh" of
+// their entries.
+std::string fingerprintHex(uint64_t mesh_fingerprint);
 
 // The disk step of the per-mesh caches (the pose-search tables, lchf/revolution_axis_cache.h):
 // what `load` reads from `file` when it is valid, else what `build` makes, saved by `save` for

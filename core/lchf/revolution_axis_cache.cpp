@@ -1,10 +1,10 @@
 #include "lchf/revolution_axis_cache.h"
 
 #include <cmath>
-#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
+#include "lchf/pose_search_cache.h"
 #include "util/atomic_file.h"
 
 namespace lchf::detector {
@@ -13,12 +13,6 @@ namespace {
 
 // Bump whenever bestRevolutionAxis or kRevolutionMinSurfaceFraction changes what it finds.
 constexpr int kVersion = 1;
-
-std::string hex(uint64_t v) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(v));
-  return text;
-}
 
 bool finiteVector(const nlohmann::json& j, Eigen::Vector3d* v) {
   if (!j.is_array() || j.size() != 3) return false;
@@ -33,13 +27,13 @@ bool finiteVector(const nlohmann::json& j, Eigen::Vector3d* v) {
 }  // namespace
 
 std::filesystem::path revolutionAxisCacheFile(const std::filesystem::path& dir, uint64_t mesh_fingerprint) {
-  return dir / "revolution-axis" / (hex(mesh_fingerprint) + ".json");
+  return dir / "revolution-axis" / (fingerprintHex(mesh_fingerprint) + ".json");
 }
 
 void saveRevolutionAxis(const std::filesystem::path& path, const std::optional<RevolutionAxis>& axis, uint64_t mesh_fingerprint) {
   nlohmann::json j;
   j["version"] = kVersion;
-  j["mesh"] = hex(mesh_fingerprint);
+  j["mesh"] = fingerprintHex(mesh_fingerprint);
   j["min_surface_fraction"] = kRevolutionMinSurfaceFraction;
   if (axis) {
     j["axis"] = {{"point", {axis->point.x(), axis->point.y(), axis->point.z()}},
@@ -55,7 +49,7 @@ std::optional<CachedRevolutionAxis> loadRevolutionAxis(const std::filesystem::pa
   try {
     if (!std::filesystem::is_regular_file(path)) return std::nullopt;
     const nlohmann::json j = nlohmann::json::parse(readFile(path));
-    if (j.value("version", 0) != kVersion || j.value("mesh", std::string()) != hex(mesh_fingerprint) ||
+    if (j.value("version", 0) != kVersion || j.value("mesh", std::string()) != fingerprintHex(mesh_fingerprint) ||
         j.value("min_surface_fraction", -1.0) != kRevolutionMinSurfaceFraction || !j.contains("axis"))
       return std::nullopt;
     CachedRevolutionAxis cached;

@@ -1,6 +1,5 @@
 #include "lchf/winding_cache.h"
 
-#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
@@ -14,12 +13,6 @@ namespace {
 // Bump whenever checkWinding changes what it finds (its views, image size or tolerance).
 constexpr int kVersion = 1;
 
-std::string hex(uint64_t v) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(v));
-  return text;
-}
-
 const char* nameOf(ObjectModel::Winding w) {
   switch (w) {
     case ObjectModel::Winding::kOutward: return "outward";
@@ -32,13 +25,13 @@ const char* nameOf(ObjectModel::Winding w) {
 }  // namespace
 
 std::filesystem::path windingCacheFile(const std::filesystem::path& dir, uint64_t mesh_fingerprint) {
-  return dir / "winding" / (hex(mesh_fingerprint) + ".json");
+  return dir / "winding" / (fingerprintHex(mesh_fingerprint) + ".json");
 }
 
 void saveWinding(const std::filesystem::path& path, ObjectModel::Winding winding, uint64_t mesh_fingerprint, double max_changed) {
   nlohmann::json j;
   j["version"] = kVersion;
-  j["mesh"] = hex(mesh_fingerprint);
+  j["mesh"] = fingerprintHex(mesh_fingerprint);
   j["max_changed"] = max_changed;
   j["winding"] = nameOf(winding);
   writeFileAtomically(path, j.dump(1) + "\n");
@@ -48,7 +41,7 @@ std::optional<ObjectModel::Winding> loadWinding(const std::filesystem::path& pat
   try {
     if (!std::filesystem::is_regular_file(path)) return std::nullopt;
     const nlohmann::json j = nlohmann::json::parse(readFile(path));
-    if (!j.is_object() || j.value("version", 0) != kVersion || j.value("mesh", std::string()) != hex(mesh_fingerprint) ||
+    if (!j.is_object() || j.value("version", 0) != kVersion || j.value("mesh", std::string()) != fingerprintHex(mesh_fingerprint) ||
         j.value("max_changed", -1.0) != max_changed)
       return std::nullopt;
     const std::string name = j.value("winding", std::string());
